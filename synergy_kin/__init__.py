@@ -1,0 +1,40 @@
+"""synergy_kin: map the postural synergies of a human hand onto robotic hands of any kinematics.
+
+The method is the object-based mapping of Gioioso, Salvietti, Malvezzi and Prattichizzo: a virtual
+object defined by reference points on the paradigmatic human hand moves and strains along the
+synergies, and the robot hand's virtual object is made to do the same, scaled.
+"""
+
+from synergy_kin.builtin import BUILTIN_HANDS
+from synergy_kin.config import HandConfig, load_hand, read_config
+from synergy_kin.errors import (
+    ConfigurationError,
+    FrameError,
+    GeometryError,
+    HandError,
+    MappingError,
+    SolverError,
+    SynergyError,
+    SynergyKinError,
+)
+from synergy_kin.hand import Hand, ReferencePoint
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BUILTIN_HANDS",
+    "ConfigurationError",
+    "FrameError",
+    "GeometryError",
+    "Hand",
+    "HandConfig",
+    "HandError",
+    "MappingError",
+    "ReferencePoint",
+    "SolverError",
+    "SynergyError",
+    "SynergyKinError",
+    "load_hand",
+    "read_config",
+    "__version__",
+]

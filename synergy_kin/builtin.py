@@ -1,0 +1,76 @@
+"""Built-in hand names and where their files are.
+
+Each built-in hand is a TOML config file under ``synergy_kin/data/hands/`` (the format of
+:mod:`synergy_kin.config`). Their ``urdf`` entries use two prefixes that this module resolves:
+
+- ``project:`` a path under the project's own ``urdf/`` directory (generated from ``xacro/``);
+- ``example-robot-data:`` a path under the installed ``example-robot-data`` package's ``robots/``.
+"""
+
+from __future__ import annotations
+
+from importlib import metadata
+from pathlib import Path
+
+from synergy_kin.errors import HandError
+
+__all__ = ["BUILTIN_HANDS", "builtin_config_path", "resolve_source", "example_robot_data_dir"]
+
+_DATA = Path(__file__).resolve().parent / "data" / "hands"
+_PROJECT_ROOT = Path(__file__).resolve().parent.parent
+
+#: Names accepted by :func:`synergy_kin.load_hand` in place of a path.
+BUILTIN_HANDS: tuple[str, ...] = (
+    "paradigmatic",
+    "modular",
+    "dlr_hit2",
+    "allegro_right",
+    "allegro_left",
+)
+
+
+def builtin_config_path(name: str) -> Path:
+    """The config file of built-in hand ``name``."""
+    if name not in BUILTIN_HANDS:
+        raise HandError(f"unknown built-in hand {name!r}; choose one of {', '.join(BUILTIN_HANDS)}")
+    return _DATA / f"{name}.toml"
+
+
+def example_robot_data_dir() -> Path:
+    """The ``share`` dir of the installed example-robot-data, where ``package://`` resolves."""
+    try:
+        dist = metadata.distribution("example-robot-data")
+    except metadata.PackageNotFoundError:
+        raise HandError(
+            "example-robot-data is not installed; run pip install example-robot-data"
+        ) from None
+    for f in dist.files or ():
+        parts = Path(str(f)).parts
+        if "example-robot-data" in parts and "robots" in parts:
+            full = Path(str(dist.locate_file(f))).resolve()
+            while full.name != "example-robot-data":
+                full = full.parent
+            return full.parent
+    raise HandError("example-robot-data is installed without its robots/ data; reinstall it")
+
+
+def resolve_source(source: str, base: Path) -> tuple[Path, list[Path]]:
+    """Resolve a config's ``urdf`` entry into a file path and the ``package://`` search dirs.
+
+    Plain relative paths are relative to ``base`` (the config file's directory).
+    """
+    if source.startswith("project:"):
+        path = _PROJECT_ROOT / "urdf" / source.removeprefix("project:")
+        if not path.exists():
+            raise HandError(
+                f"built-in URDF {path.name} is missing from {path.parent}; "
+                "run python scripts/build_urdf.py in the project checkout"
+            )
+        return path, []
+    if source.startswith("example-robot-data:"):
+        share = example_robot_data_dir()
+        return share / "example-robot-data" / "robots" / source.removeprefix(
+            "example-robot-data:"
+        ), [share]
+    path = Path(source).expanduser()
+    return (path if path.is_absolute() else base / path), [base]
