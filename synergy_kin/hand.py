@@ -473,6 +473,23 @@ class Hand:
         pin.forwardKinematics(self.model, self.data, self.to_pinocchio(q))
         return pin.updateFramePlacement(self.model, self.data, fid).translation.copy()
 
+    def geometry_model(self, kind: str = "visual") -> pin.GeometryModel:
+        """The hand's visual or collision geometry, meshes resolved through ``package_dirs``.
+
+        Raises :class:`HandError` when a mesh cannot be found.
+        """
+        gtype = {"visual": pin.GeometryType.VISUAL, "collision": pin.GeometryType.COLLISION}[kind]
+        try:
+            return pin.buildGeomFromUrdfString(
+                self.model, self.urdf_xml, gtype, package_dirs=list(self.package_dirs)
+            )
+        except (RuntimeError, ValueError, OSError) as exc:
+            msg = " ".join(str(exc).split())
+            raise HandError(
+                f"cannot load the {kind} geometry of {self.name} ({msg}); check that its "
+                "package:// meshes are installed or give their directory in package_dirs"
+            ) from None
+
     def __repr__(self) -> str:
         return (
             f"Hand({self.name!r}, nq={self.nq}, points={list(self.point_names)}, "

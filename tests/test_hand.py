@@ -244,3 +244,20 @@ def test_start_outside_limits_raises():
     hand = sk.load_hand("modular")
     with pytest.raises(sk.ConfigurationError, match="outside the joint limits"):
         sk.load_hand("modular", start=hand.upper + 0.1)
+
+
+@pytest.mark.parametrize("name", ["allegro_right", "allegro_left"])
+def test_allegro_meshes_resolve_from_package_uris(name):
+    hand = sk.load_hand(name)
+    assert "package://" in hand.urdf_xml
+    geom = hand.geometry_model("visual")
+    meshes = [g.meshPath for g in geom.geometryObjects if g.meshPath]
+    assert len(meshes) >= 16
+    from pathlib import Path
+
+    assert all(Path(m).is_file() and m.endswith(".STL") for m in meshes)
+
+
+def test_own_hands_have_primitive_geometry():
+    geom = sk.load_hand("paradigmatic").geometry_model("collision")
+    assert geom.ngeoms >= 5 * 4 * 2 + 1
