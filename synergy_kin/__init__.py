@@ -18,6 +18,9 @@ from synergy_kin.errors import (
     SynergyKinError,
 )
 from synergy_kin.hand import Hand, ReferencePoint
+from synergy_kin.mapping import MAPPING_METHODS, Mapper, MappingState
+from synergy_kin.solvers import SOLVERS, make_solver
+from synergy_kin.trajectory import Trajectory
 
 __version__ = "0.1.0"
 
@@ -35,6 +38,12 @@ __all__ = [
     "SynergyError",
     "SynergyKinError",
     "load_hand",
+    "make_solver",
+    "MAPPING_METHODS",
+    "Mapper",
+    "MappingState",
+    "SOLVERS",
+    "Trajectory",
     "read_config",
     "__version__",
 ]

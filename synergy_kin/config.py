@@ -9,6 +9,10 @@ A config file names a hand's description and the choices made for it::
     reference_points = ["f1_tip", { frame = "f2_link3", offset = [0.01, 0, 0], name = "f2_pad" }]
     start = [0.1, 0.2, ...]              # optional, hand joint order [rad]; default: mid-limits
     mimic = true                         # optional; false loads mimic joints as independent joints
+    [joint_to_joint]                     # optional: robot joint <- human joint (or [joint, gain])
+    f1_j1 = "index_j2"
+    [point_pairs]                        # optional: robot point <- human point (fingertip baseline)
+    f1_tip = "index_tip"
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ _KEYS = {
     "start",
     "mimic",
     "joint_to_joint",
+    "point_pairs",
 }
 
 
@@ -57,6 +62,7 @@ class HandConfig:
     start: list[float] | None = None
     mimic: bool = True
     joint_to_joint: dict[str, Any] = field(default_factory=dict)
+    point_pairs: dict[str, str] = field(default_factory=dict)
 
 
 def _point(entry: Any, path: Path) -> ReferencePoint:
@@ -103,6 +109,7 @@ def read_config(path: str | Path) -> HandConfig:
         start=[float(v) for v in raw["start"]] if "start" in raw else None,
         mimic=bool(raw.get("mimic", True)),
         joint_to_joint=dict(raw.get("joint_to_joint", {})),
+        point_pairs={str(k): str(v) for k, v in raw.get("point_pairs", {}).items()},
     )
 
 
@@ -161,4 +168,6 @@ def load_hand(
         mimic=cfg.mimic if mimic is None else mimic,
         package_dirs=cfg.package_dirs,
         source=cfg.urdf,
+        joint_correspondence=cfg.joint_to_joint,
+        point_pairs=cfg.point_pairs,
     )

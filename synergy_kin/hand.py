@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -198,6 +199,11 @@ class Hand:
         Directories that ``package://`` URIs resolve against (for meshes).
     source
         Where the description came from (a path), kept for outputs.
+    joint_correspondence
+        For the joint-to-joint baseline when this hand is the robot: ``{joint: human_joint}`` or
+        ``{joint: [human_joint, gain]}``.
+    point_pairs
+        For the fingertip baseline when this hand is the robot: ``{point: human_point}``.
     """
 
     def __init__(
@@ -212,12 +218,16 @@ class Hand:
         mimic: bool = True,
         package_dirs: Sequence[str | Path] = (),
         source: str | Path | None = None,
+        joint_correspondence: Mapping[str, Any] | None = None,
+        point_pairs: Mapping[str, str] | None = None,
     ) -> None:
         self.name = name
         self.urdf_xml = urdf_xml
         self.source = Path(source) if source is not None else None
         self.package_dirs = tuple(str(p) for p in package_dirs)
         self.mimic = mimic
+        self.joint_correspondence = dict(joint_correspondence or {})
+        self.point_pairs = dict(point_pairs or {})
         declared, self._mimic = _declared_joints(urdf_xml, name, keep_mimic=not mimic)
         self.mimic_joint_names: tuple[str, ...] = tuple(self._mimic)
         try:

@@ -1,0 +1,230 @@
+"""Joint-velocity solves: find ``q̇`` with ``J q̇ ≈ ṗ*`` for the robot's reference points.
+
+One small interface, three solvers:
+
+- ``pinv``: the paper's Moore-Penrose pseudo-inverse, ``q̇ = J^# ṗ*``;
+- ``dls``: damped least squares, ``q̇ = J^T (J J^T + λ² I)^-1 ṗ*``, with the damping λ [m] raised
+  near singular configurations (Nakamura-Hanafusa style: when the smallest singular value σ_min of
+  J falls below ``singular_threshold`` ε, ``λ² = damping² + max_damping² (1 - (σ_min/ε)²)``);
+- ``qp``: ``min ||J q̇ - ṗ*||² + λ² ||q̇||²`` subject to the position limits reachable in one step
+  ``dt`` and the velocity limits, through qpsolvers (``daqp`` by default, ``proxqp`` available). The
+  objective is the DLS one, so with no limit active the QP returns the DLS solution.
+
+``pinv`` and ``dls`` ignore joint limits; ``qp`` keeps them exactly (its output is projected onto
+the bounds, so solver tolerances never leak out as violations).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import qpsolvers
+
+from synergy_kin.errors import SolverError
+
+__all__ = [
+    "SOLVERS",
+    "QP_BACKENDS",
+    "JointLimits",
+    "Solver",
+    "PinvSolver",
+    "DlsSolver",
+    "QpSolver",
+    "make_solver",
+    "step_bounds",
+    "smallest_singular_value",
+]
+
+#: Solver names accepted by :func:`make_solver`.
+SOLVERS: tuple[str, ...] = ("pinv", "dls", "qp")
+#: qpsolvers backends the QP solver may use; the first is the default (faster, exact on boxes).
+QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
+
+#: Default damping λ [m]: small against the 0.02-0.2 m singular values of a hand's tip Jacobian,
+#: so DLS matches pinv away from singularities.
+DEFAULT_DAMPING = 1e-3
+#: σ_min [m] below which the damping is raised.
+DEFAULT_SINGULAR_THRESHOLD = 1e-2
+#: Damping [m] reached at an exact singularity.
+DEFAULT_MAX_DAMPING = 2e-2
+#: Relative singular-value cut-off of the plain pseudo-inverse.
+PINV_RCOND = 1e-12
+#: Singular values below this fraction of the largest are structural zeros (see
+#: :func:`smallest_singular_value`).
+RANK_RTOL = 1e-9
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Position [rad] and velocity [rad/s] limits, in the hand's joint order."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+
+
+def step_bounds(q: np.ndarray, limits: JointLimits, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Joint-velocity bounds that keep ``q + q̇ dt`` within the limits and ``|q̇|`` within speed."""
+    lb = np.maximum(-limits.velocity, (limits.lower - q) / dt)
+    ub = np.minimum(limits.velocity, (limits.upper - q) / dt)
+    # A configuration already past a limit may only move back: keep the box non-empty.
+    return np.minimum(lb, ub), ub
+
+
+def smallest_singular_value(s: np.ndarray) -> float:
+    """The smallest singular value that is not a structural zero.
+
+    A rank-deficient J by design (a planar finger's tip cannot leave its plane) has exact zeros
+    that no motion approaches; damping must react to the smallest *nonzero* singular value, which
+    is the one that shrinks as a finger straightens. Exact zeros are harmless: DLS maps them to 0.
+    """
+    nonzero = s[s > RANK_RTOL * s[0]] if s.size and s[0] > 0 else s[:0]
+    return float(nonzero[-1]) if nonzero.size else 0.0
+
+
+class Solver:
+    """Interface of a joint-velocity solver.
+
+    ``solve`` gives one joint velocity; ``matrix`` the linear map ``ṗ* -> q̇`` at ``J`` (the
+    ``J_r^#`` of eq. 19), the unconstrained one for the QP.
+    """
+
+    name = "solver"
+
+    def matrix(self, J: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+        """The inverse used for ``S_r``, shape (nq, 3n)."""
+        raise NotImplementedError
+
+    def solve(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+    ) -> np.ndarray:
+        """Joint velocity [rad/s] for the reference-point velocity ``target`` [m/s]."""
+        return self.matrix(J) @ target
+
+
+class PinvSolver(Solver):
+    """The paper's ``q̇ = J^# ṗ*`` (Moore-Penrose pseudo-inverse)."""
+
+    name = "pinv"
+
+    def matrix(self, J: np.ndarray) -> np.ndarray:
+        return np.linalg.pinv(J, rcond=PINV_RCOND)
+
+
+class DlsSolver(Solver):
+    """Damped least squares with damping raised near singular configurations.
+
+    Parameters
+    ----------
+    damping
+        Constant damping λ [m].
+    singular_threshold
+        ε [m]: the damping rises when σ_min(J) < ε. Zero disables the rise.
+    max_damping
+        Extra damping [m] reached at σ_min = 0.
+    """
+
+    name = "dls"
+
+    def __init__(
+        self,
+        damping: float = DEFAULT_DAMPING,
+        singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
+        max_damping: float = DEFAULT_MAX_DAMPING,
+    ) -> None:
+        for label, value in (("damping", damping), ("singular_threshold", singular_threshold),
+                             ("max_damping", max_damping)):
+            if not (np.isfinite(value) and value >= 0):
+                raise SolverError(f"{label} must be a finite number >= 0 [m], got {value!r}")
+        self.damping = float(damping)
+        self.singular_threshold = float(singular_threshold)
+        self.max_damping = float(max_damping)
+
+    def damping_squared(self, sigma_min: float) -> float:
+        """λ² [m²] for the smallest singular value ``sigma_min`` of J."""
+        lam2 = self.damping**2
+        eps = self.singular_threshold
+        if eps > 0 and sigma_min < eps:
+            lam2 += self.max_damping**2 * (1.0 - (sigma_min / eps) ** 2)
+        return lam2
+
+    def matrix(self, J: np.ndarray) -> np.ndarray:
+        U, s, Vt = np.linalg.svd(J, full_matrices=False)
+        lam2 = self.damping_squared(smallest_singular_value(s))
+        return (Vt.T * (s / (s**2 + lam2))) @ U.T
+
+
+class QpSolver(DlsSolver):
+    """The DLS objective with joint position (one step ahead) and velocity limits.
+
+    Parameters
+    ----------
+    backend
+        qpsolvers backend: ``"daqp"`` (default) or ``"proxqp"``.
+    damping, singular_threshold, max_damping
+        As :class:`DlsSolver` (the same λ², so that the unconstrained QP is the DLS solve).
+    """
+
+    name = "qp"
+
+    def __init__(
+        self,
+        backend: str = QP_BACKENDS[0],
+        damping: float = DEFAULT_DAMPING,
+        singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
+        max_damping: float = DEFAULT_MAX_DAMPING,
+    ) -> None:
+        super().__init__(damping, singular_threshold, max_damping)
+        if backend not in QP_BACKENDS:
+            raise SolverError(f"unknown QP backend {backend!r}; choose one of {', '.join(QP_BACKENDS)}")
+        if backend not in qpsolvers.available_solvers:
+            raise SolverError(f"QP backend {backend!r} is not installed; pip install {backend}")
+        self.backend = backend
+        # proxqp stops at its tolerance; tighten it so the projection below moves the solution
+        # by no more than rounding.
+        self._options = {"eps_abs": 1e-10, "eps_rel": 0.0} if backend == "proxqp" else {}
+
+    def solve(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+    ) -> np.ndarray:
+        if q is None or limits is None or dt is None:
+            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        lam2 = self.damping_squared(smallest_singular_value(np.linalg.svd(J, compute_uv=False)))
+        P = J.T @ J + lam2 * np.eye(J.shape[1])
+        c = -J.T @ target
+        lb, ub = step_bounds(q, limits, dt)
+        x = qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
+        if x is None or not np.all(np.isfinite(x)):
+            raise SolverError(
+                f"QP backend {self.backend} found no solution; try the other backend or dls"
+            )
+        return np.clip(x, lb, ub)
+
+
+def make_solver(name: str | Solver, **options: float | str) -> Solver:
+    """Build a solver by name (``pinv``, ``dls``, ``qp``) with its options, or pass one through."""
+    if isinstance(name, Solver):
+        return name
+    if name == "pinv":
+        if options:
+            raise SolverError(f"pinv takes no options, got {', '.join(options)}; drop them")
+        return PinvSolver()
+    try:
+        if name == "dls":
+            return DlsSolver(**options)  # type: ignore[arg-type]
+        if name == "qp":
+            return QpSolver(**options)  # type: ignore[arg-type]
+    except TypeError as exc:
+        raise SolverError(f"bad option for solver {name}: {exc}; see synergy_kin.solvers") from None
+    raise SolverError(f"unknown solver {name!r}; choose one of {', '.join(SOLVERS)}")

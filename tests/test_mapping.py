@@ -1,0 +1,264 @@
+"""The object-based mapping: SynGrasp parity, the method's invariant, solvers, baselines."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import mm, syngrasp_json
+
+import synergy_kin as sk
+from synergy_kin.mapping import Mapper
+from synergy_kin.solvers import DlsSolver, QpSolver, make_solver
+from synergy_kin.virtual_object import object_matrix, object_pinv, scale_matrix
+
+
+@pytest.fixture(scope="module")
+def human() -> sk.Hand:
+    return sk.load_hand("paradigmatic")
+
+
+def random_synergies(nq: int, nz: int, seed: int = 7) -> np.ndarray:
+    """An orthonormal S_h: the invariant holds for any S, so the test does not need real data."""
+    q, _ = np.linalg.qr(np.random.default_rng(seed).normal(size=(nq, nz)))
+    return q
+
+
+# ------------------------------------------------------------------------- SynGrasp parity
+def test_sphere_pinv_matches_syngrasp_mapping_example(human):
+    case = syngrasp_json("mapping_example_modular.json")["case"]
+    from conftest import SYNGRASP
+
+    S = np.loadtxt(SYNGRASP / "santello_synergies.csv", delimiter=",", comments="#")
+    robot = sk.load_hand("modular")
+    mapper = Mapper(human, robot, method="sphere", solver="pinv", synergies=S,
+                    human_q0=case["q_human"], robot_q0=case["q_robot"])
+    st = mapper.state()
+
+    def close(actual, expected, rtol=1e-8):
+        expected = np.asarray(expected, dtype=float)
+        assert np.linalg.norm(actual - expected) <= rtol * np.linalg.norm(expected)
+
+    close(st.p_h, mm(case["human_tips"]).T)
+    close(st.p_r, mm(case["robot_tips"]).T)
+    close(st.object_h.center, mm(case["human_sphere_center"]))
+    close(st.object_r.center, mm(case["robot_sphere_center"]))
+    close(st.object_h.radius, mm(case["human_sphere_radius"]))
+    close(st.object_r.radius, mm(case["robot_sphere_radius"]))
+    close(st.k_sc, case["k_sc"])
+    close(st.J_h, mm(case["J_h"]))
+    close(st.J_r, mm(case["J_r"]))
+    # A's rotation and strain columns are lengths: mm -> m; translation columns are unitless
+    to_m = np.array([1, 1, 1, 1e-3, 1e-3, 1e-3, 1e-3])
+    close(object_matrix(st.object_h, st.p_h), np.asarray(case["A_h"]) * to_m)
+    close(object_matrix(st.object_r, st.p_r), np.asarray(case["A_r"]) * to_m)
+    close(mapper.synergy_matrix(), case["S_r"])  # dimensionless: the same in mm and m
+
+
+# ---------------------------------------------------------------------------- the invariant
+@pytest.mark.parametrize("robot_name", ["allegro_right", "dlr_hit2"])
+@pytest.mark.parametrize("method", ["sphere", "ellipsoid"])
+def test_robot_object_moves_as_scaled_human_object(human, robot_name, method):
+    """A_r^# J_r q̇_r = K_c A_h^# J_h S_h ż (pinv, robot with enough DoF), along a motion."""
+    robot = sk.load_hand(robot_name)
+    S = random_synergies(human.nq, 3)
+    mapper = Mapper(human, robot, method=method, solver="pinv", synergies=S,
+                    human_q0=human.start)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        zdot = rng.normal(size=3)
+        st = mapper.state()
+        qdot_r = mapper.robot_velocity(zdot, dt=0.01)
+        mask = st.object_r.param_mask
+        robot_rates = object_pinv(object_matrix(st.object_r, st.p_r), mask) @ st.J_r @ qdot_r
+        commanded = mapper.object_velocity_matrix() @ zdot
+        assert mask[:6].all()
+        assert np.allclose(robot_rates[mask], commanded[mask], rtol=0, atol=1e-9)
+        # and the commanded rates are K_c times the human object's own rates
+        A_h = object_matrix(st.object_h, st.p_h)
+        human_rates = object_pinv(A_h, st.object_h.param_mask) @ st.J_h @ S @ zdot
+        assert np.allclose(commanded, scale_matrix(st.k_sc, method) @ human_rates, atol=1e-12)
+        mapper.step(0.2 * zdot, dt=0.01)
+
+
+def test_synergy_matrix_is_the_step_velocity(human):
+    robot = sk.load_hand("allegro_right")
+    mapper = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 4))
+    zdot = np.array([0.3, -0.2, 0.1, 0.05])
+    assert np.allclose(mapper.synergy_matrix() @ zdot, mapper.robot_velocity(zdot, 0.01))
+    assert mapper.synergy_matrix().shape == (robot.nq, 4)
+
+
+def test_k_sc_is_the_ratio_of_enclosing_spheres(human):
+    robot = sk.load_hand("modular")
+    st = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2)).state()
+    assert st.k_sc == pytest.approx(st.object_r.radius / st.object_h.radius, rel=1e-15)
+    fixed = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2), k_sc=1.0)
+    assert fixed.state().k_sc == 1.0
+
+
+def test_synergy_subset_selects_columns(human):
+    robot = sk.load_hand("dlr_hit2")
+    S = random_synergies(human.nq, 5)
+    full = Mapper(human, robot, "ellipsoid", "pinv", S).synergy_matrix()
+    sub = Mapper(human, robot, "ellipsoid", "pinv", S, synergy_indices=[1, 3]).synergy_matrix()
+    assert np.allclose(sub, full[:, [1, 3]], atol=1e-12)
+
+
+def test_different_numbers_of_reference_points(human):
+    """n_h != n_r: 5 human points onto 3 robot points (and a robot with 2 points)."""
+    robot = sk.load_hand("dlr_hit2", reference_points=["thumb_tip", "index_tip", "middle_tip"])
+    mapper = Mapper(human, robot, "ellipsoid", "pinv", random_synergies(human.nq, 2))
+    st = mapper.state()
+    qdot = mapper.robot_velocity([1.0, 0.0], 0.01)
+    target = st.M @ mapper.S_h @ np.array([1.0, 0.0])
+    assert np.allclose(st.J_r @ qdot, target, atol=1e-10)
+
+
+# -------------------------------------------------------------------------------- solvers
+def test_qp_without_active_limits_is_dls(rng):
+    J = rng.normal(scale=0.05, size=(12, 16))
+    target = rng.normal(scale=0.01, size=12)
+    from synergy_kin.solvers import JointLimits
+
+    wide = JointLimits(np.full(16, -10.0), np.full(16, 10.0), np.full(16, 100.0))
+    dls = DlsSolver().solve(J, target)
+    # daqp solves the box QP exactly; proxqp stops at its (tightened) tolerance
+    for backend, rtol in (("daqp", 1e-10), ("proxqp", 1e-5)):
+        qp = QpSolver(backend=backend).solve(J, target, np.zeros(16), wide, 0.01)
+        assert np.linalg.norm(qp - dls) <= rtol * np.linalg.norm(dls)
+
+
+@pytest.mark.parametrize("backend", ["daqp", "proxqp"])
+def test_qp_run_into_limits_never_leaves_them(human, backend):
+    robot = sk.load_hand("allegro_right")
+    mapper = Mapper(human, robot, "ellipsoid", "qp", random_synergies(human.nq, 2),
+                    human_q0=human.start, backend=backend)
+    traj = mapper.run([3.0, 1.5], duration=2.0, dt=0.01)
+    q = traj.q_r
+    assert np.all(q >= robot.lower) and np.all(q <= robot.upper)  # exactly, no tolerance
+    at_limit = np.isclose(q, robot.lower, atol=1e-12) | np.isclose(q, robot.upper, atol=1e-12)
+    assert at_limit[-1].any(), "the run should have driven some joint into its limit"
+    assert np.all(np.abs(traj.qdot_r) <= robot.velocity_limit)
+
+
+def test_dls_bounded_where_pinv_is_not_at_straight_fingers():
+    robot = sk.load_hand("dlr_hit2")
+    q = np.zeros(robot.nq)
+    q[1::3] = 1e-7  # MCP flexion: all but straight
+    q[2::3] = 1e-7  # PIP
+    _, J = robot.kinematics(q)
+    target = np.tile([1e-3, 0.0, 0.0], robot.n_points)  # 1 mm/s on every tip, x
+    pinv = make_solver("pinv").solve(J, target)
+    dls = make_solver("dls").solve(J, target)
+    assert np.abs(pinv).max() > 1e3
+    assert np.abs(dls).max() < 1.0
+
+
+def test_adaptive_damping_ignores_structural_zeros():
+    """The modular hand's J is rank 6 by design (planar fingers): no extra damping there."""
+    robot = sk.load_hand("modular")
+    _, J = robot.kinematics(robot.start)
+    from synergy_kin.solvers import smallest_singular_value
+
+    s = np.linalg.svd(J, compute_uv=False)
+    assert s[-1] < 1e-15 and smallest_singular_value(s) > 0.03
+    dls, pinv = make_solver("dls"), make_solver("pinv")
+    target = J @ np.random.default_rng(1).normal(size=robot.nq) * 0.01
+    # only the constant 1 mm damping acts: (1e-3 / 0.0346)^2 ~ 8e-4 relative, not the 25 % of
+    # the raised damping
+    err = np.linalg.norm(J @ dls.solve(J, target) - target)
+    assert err <= 1e-3 * np.linalg.norm(target)
+    assert np.linalg.norm(dls.solve(J, target) - pinv.solve(J, target)) <= 1e-3 * np.linalg.norm(
+        pinv.solve(J, target))
+
+
+# ------------------------------------------------------------------------------ baselines
+def test_joint_to_joint_moves_only_matched_joints(human):
+    robot = sk.load_hand("modular")
+    corr = {"f1_j1": "index_j2", "f2_j2": ["thumb_j3", -0.5]}
+    S = random_synergies(human.nq, 3)
+    mapper = Mapper(human, robot, "joint_to_joint", "dls", S, correspondence=corr)
+    Sr = mapper.synergy_matrix()
+    assert np.allclose(Sr[robot.joint_names.index("f1_j1")], S[human.joint_names.index("index_j2")])
+    assert np.allclose(Sr[robot.joint_names.index("f2_j2")],
+                       -0.5 * S[human.joint_names.index("thumb_j3")])
+    moved = {"f1_j1", "f2_j2"}
+    for name, row in zip(robot.joint_names, Sr, strict=True):
+        if name not in moved:
+            assert not row.any()
+
+
+def test_fingertip_robot_points_follow_scaled_human_points(human):
+    robot = sk.load_hand("allegro_right")
+    S = random_synergies(human.nq, 3)
+    mapper = Mapper(human, robot, "fingertip", "pinv", S)
+    st = mapper.state()
+    zdot = np.array([0.2, -0.1, 0.3])
+    pdot_h = (st.J_h @ S @ zdot).reshape(-1, 3)
+    pdot_r = (st.J_r @ mapper.robot_velocity(zdot, 0.01)).reshape(-1, 3)
+    # allegro's points are listed thumb, index, middle, ring: the first four human points
+    assert np.allclose(pdot_r, st.k_sc * pdot_h[:4], atol=1e-10)
+
+
+# --------------------------------------------------------------------- runs and trajectories
+def test_run_records_consistent_trajectory(human, tmp_path):
+    robot = sk.load_hand("modular")
+    mapper = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2))
+    traj = mapper.run([0.5, 0.0], duration=0.2, dt=0.01)
+    assert len(traj) == 21
+    assert np.allclose(traj.t, np.arange(21) * 0.01)
+    assert np.allclose(traj.z[-1], [0.1, 0.0])
+    assert np.allclose(traj.q_h[-1], mapper.human_q0 + mapper.S_h @ np.array([0.1, 0.0]))
+    assert np.allclose(traj.p_r[-1], robot.positions(traj.q_r[-1]))
+    assert np.allclose(np.diff(traj.q_r, axis=0), traj.qdot_r[:-1] * 0.01)
+    path = tmp_path / "t.npz"
+    traj.save_npz(path)
+    back = sk.Trajectory.load_npz(path)
+    assert np.array_equal(back.q_r, traj.q_r) and back.robot_joints == robot.joint_names
+
+
+def test_run_with_series_and_function_inputs(human):
+    robot = sk.load_hand("modular")
+    S = random_synergies(human.nq, 2)
+    series = np.tile([0.3, 0.1], (10, 1))
+    a = Mapper(human, robot, "sphere", "dls", S).run(series, dt=0.01)
+    b = Mapper(human, robot, "sphere", "dls", S).run(lambda t: np.array([0.3, 0.1]), 0.1, 0.01)
+    c = Mapper(human, robot, "sphere", "dls", S).run([0.3, 0.1], 0.1, 0.01)
+    assert np.allclose(a.q_r, c.q_r) and np.allclose(b.q_r, c.q_r)
+
+
+def test_ellipsoid_axes_stay_continuous_along_a_run(human):
+    robot = sk.load_hand("allegro_right")
+    traj = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2)).run(
+        [1.0, 0.5], duration=0.5, dt=0.01)
+    for axes in (traj.axes_h, traj.axes_r):
+        dots = np.einsum("tij,tij->tj", axes[1:], axes[:-1])
+        assert dots.min() > 0.9
+
+
+# ---------------------------------------------------------------------------- bad inputs
+def test_bad_inputs_raise(human):
+    robot = sk.load_hand("modular")
+    S = random_synergies(human.nq, 2)
+    with pytest.raises(sk.MappingError, match="unknown method"):
+        Mapper(human, robot, "cartesian", "dls", S)
+    with pytest.raises(sk.SolverError, match="unknown solver"):
+        Mapper(human, robot, "ellipsoid", "lsq", S)
+    with pytest.raises(sk.SynergyError, match="shape"):
+        Mapper(human, robot, "ellipsoid", "dls", S[:10])
+    with pytest.raises(sk.SynergyError, match="NaN"):
+        Mapper(human, robot, "ellipsoid", "dls", np.full_like(S, np.nan))
+    mapper = Mapper(human, robot, "ellipsoid", "dls", S)
+    with pytest.raises(sk.MappingError, match="zdot has shape"):
+        mapper.step([1.0, 2.0, 3.0], 0.01)
+    with pytest.raises(sk.MappingError, match="NaN"):
+        mapper.step([np.nan, 0.0], 0.01)
+    with pytest.raises(sk.MappingError, match="positive"):
+        mapper.step([0.0, 0.0], 0.0)
+    with pytest.raises(sk.MappingError, match="duration"):
+        mapper.run([0.0, 0.0], duration=-1.0, dt=0.01)
+    with pytest.raises(sk.ConfigurationError, match="outside the joint limits"):
+        Mapper(human, robot, "ellipsoid", "dls", S, robot_q0=robot.upper + 1.0)
+    one = sk.load_hand("modular", reference_points=["f1_tip"])
+    with pytest.raises(sk.MappingError, match="at least 2"):
+        Mapper(human, one, "ellipsoid", "dls", S)
