@@ -17,6 +17,21 @@ from synergy_kin.errors import (
     SynergyError,
     SynergyKinError,
 )
+from synergy_kin.grasp import (
+    Contacts,
+    ForceClosureResult,
+    GraspAnalysis,
+    QuasistaticMaps,
+    RigidBodyMotions,
+    analyse_grasp,
+    contact_jacobian,
+    force_closure_cost,
+    grasp_matrix,
+    internal_force_basis,
+    optimise_internal_forces,
+    quasistatic_maps,
+    rigid_body_motions,
+)
 from synergy_kin.hand import Hand, ReferencePoint
 from synergy_kin.mapping import MAPPING_METHODS, Mapper, MappingState
 from synergy_kin.solvers import SOLVERS, make_solver
@@ -25,6 +40,19 @@ from synergy_kin.trajectory import Trajectory
 __version__ = "0.1.0"
 
 __all__ = [
+    "Contacts",
+    "ForceClosureResult",
+    "GraspAnalysis",
+    "QuasistaticMaps",
+    "RigidBodyMotions",
+    "analyse_grasp",
+    "contact_jacobian",
+    "force_closure_cost",
+    "grasp_matrix",
+    "internal_force_basis",
+    "optimise_internal_forces",
+    "quasistatic_maps",
+    "rigid_body_motions",
     "BUILTIN_HANDS",
     "ConfigurationError",
     "FrameError",

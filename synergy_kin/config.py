@@ -9,6 +9,7 @@ A config file names a hand's description and the choices made for it::
     reference_points = ["f1_tip", { frame = "f2_link3", offset = [0.01, 0, 0], name = "f2_pad" }]
     start = [0.1, 0.2, ...]              # optional, hand joint order [rad]; default: mid-limits
     mimic = true                         # optional; false loads mimic joints as independent joints
+    hand_frame = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # optional: rows = common x, y, z in base
     [joint_to_joint]                     # optional: robot joint <- human joint (or [joint, gain])
     f1_j1 = "index_j2"
     [point_pairs]                        # optional: robot point <- human point (fingertip baseline)
@@ -45,6 +46,7 @@ _KEYS = {
     "mimic",
     "joint_to_joint",
     "point_pairs",
+    "hand_frame",
 }
 
 
@@ -63,6 +65,7 @@ class HandConfig:
     mimic: bool = True
     joint_to_joint: dict[str, Any] = field(default_factory=dict)
     point_pairs: dict[str, str] = field(default_factory=dict)
+    hand_frame: list[list[float]] | None = None
 
 
 def _point(entry: Any, path: Path) -> ReferencePoint:
@@ -110,6 +113,7 @@ def read_config(path: str | Path) -> HandConfig:
         mimic=bool(raw.get("mimic", True)),
         joint_to_joint=dict(raw.get("joint_to_joint", {})),
         point_pairs={str(k): str(v) for k, v in raw.get("point_pairs", {}).items()},
+        hand_frame=raw.get("hand_frame"),
     )
 
 
@@ -170,4 +174,5 @@ def load_hand(
         source=cfg.urdf,
         joint_correspondence=cfg.joint_to_joint,
         point_pairs=cfg.point_pairs,
+        hand_frame=cfg.hand_frame,
     )

@@ -12,7 +12,6 @@ from Pinocchio's order by joint name; ``Hand.joint_names`` is the hand's order a
 from __future__ import annotations
 
 import io
-import logging
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -32,7 +31,7 @@ __all__ = [
     "read_description",
 ]
 
-log = logging.getLogger(__name__)
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 @dataclass(frozen=True)
@@ -172,6 +171,18 @@ def _declared_joints(
     return movable, mimic
 
 
+def _rotation(matrix: Sequence[Sequence[float]] | np.ndarray | None, name: str) -> np.ndarray:
+    if matrix is None:
+        return np.eye(3)
+    R = np.asarray(matrix, dtype=float)
+    if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+        raise HandError(
+            f"hand_frame of {name} is not a 3 x 3 rotation (orthonormal, det +1); "
+            "give its rows as the common x, y, z axes in base coordinates"
+        )
+    return R
+
+
 class Hand:
     """A hand model: Pinocchio model, joint order, limits, start configuration, reference points.
 
@@ -204,6 +215,12 @@ class Hand:
         ``{joint: [human_joint, gain]}``.
     point_pairs
         For the fingertip baseline when this hand is the robot: ``{point: human_point}``.
+    hand_frame
+        Rotation R (3 x 3) from the base frame to the common hand frame, ``v_common = R v_base``:
+        its rows are the common axes in base coordinates. The common frame is the paradigmatic
+        hand's: x from the thumb side towards the little finger, y along the extended fingers,
+        z out of the back of the hand (the palm faces -z). Default: identity. The mapping uses it
+        to impose the human object's motion in the same anatomical directions on the robot.
     """
 
     def __init__(
@@ -220,6 +237,7 @@ class Hand:
         source: str | Path | None = None,
         joint_correspondence: Mapping[str, Any] | None = None,
         point_pairs: Mapping[str, str] | None = None,
+        hand_frame: Sequence[Sequence[float]] | np.ndarray | None = None,
     ) -> None:
         self.name = name
         self.urdf_xml = urdf_xml
@@ -228,6 +246,7 @@ class Hand:
         self.mimic = mimic
         self.joint_correspondence = dict(joint_correspondence or {})
         self.point_pairs = dict(point_pairs or {})
+        self.hand_frame = _rotation(hand_frame, name)
         declared, self._mimic = _declared_joints(urdf_xml, name, keep_mimic=not mimic)
         self.mimic_joint_names: tuple[str, ...] = tuple(self._mimic)
         try:
@@ -236,6 +255,7 @@ class Hand:
             msg = " ".join(str(exc).split())
             raise HandError(f"Pinocchio cannot build {name} ({msg}); fix the URDF") from None
         self.data = self.model.createData()
+        self._neutral = pin.neutral(self.model)
         if not declared:
             raise HandError(
                 f"{name} has no movable joints; a hand needs revolute or prismatic joints"
@@ -354,12 +374,32 @@ class Hand:
         self.data = self.model.createData()
         self._ref_ids = ids
         self.reference_points = tuple(refs)
+        self._generic_rank: int | None = None
 
     # ----------------------------------------------------------------------------- properties
     @property
     def nq(self) -> int:
         """Number of joints in the hand's configuration vector (mimic joints excluded)."""
         return len(self.joint_names)
+
+    @property
+    def generic_rank(self) -> int:
+        """Rank of the reference points' Jacobian at a generic configuration.
+
+        The largest rank seen at a few seeded random configurations within the limits: a hand
+        whose fingers are planar (the modular hand) has fewer than 3n point directions by design,
+        and only a drop *below* this rank is a singular configuration.
+        """
+        if self._generic_rank is None:
+            rng = np.random.default_rng(0)
+            ranks = [
+                np.linalg.matrix_rank(
+                    self.kinematics(rng.uniform(self.lower, self.upper))[1], tol=None
+                )
+                for _ in range(5)
+            ]
+            self._generic_rank = int(max(ranks))
+        return self._generic_rank
 
     @property
     def n_points(self) -> int:
@@ -411,7 +451,7 @@ class Hand:
 
     def to_pinocchio(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Map a configuration in the hand's order to Pinocchio's configuration vector."""
-        qp = pin.neutral(self.model)
+        qp = self._neutral.copy()
         qp[self._q_index] = self.as_configuration(q)
         return qp
 
@@ -435,13 +475,18 @@ class Hand:
         return np.clip(q, self.lower, self.upper)
 
     # ------------------------------------------------------------------------- kinematics
-    def kinematics(self, q: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def kinematics(
+        self, q: Sequence[float] | np.ndarray, check: bool = True
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Positions and stacked translational Jacobian of the reference points at ``q``.
 
         Parameters
         ----------
         q
             Configuration in the hand's joint order [rad].
+        check
+            Validate ``q`` (shape, finite values). A control loop that already holds a checked
+            float array of shape (nq,) may skip it.
 
         Returns
         -------
@@ -451,16 +496,17 @@ class Hand:
             d positions / d q, rows point by point (x, y, z), columns in the hand's joint order,
             frame LOCAL_WORLD_ALIGNED; mimic joints' motion is included in their master's column.
         """
-        qp = self.to_pinocchio(q)
-        pin.computeJointJacobians(self.model, self.data, qp)  # also runs forward kinematics
+        qp = self._neutral.copy()
+        qp[self._q_index] = self.as_configuration(q) if check else q
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, qp)  # also runs forward kinematics
         n = len(self._ref_ids)
         pos = np.empty((n, 3))
-        jac = np.empty((3 * n, self.nq))
+        jac = np.empty((3 * n, model.nv))
         for i, fid in enumerate(self._ref_ids):
-            pos[i] = pin.updateFramePlacement(self.model, self.data, fid).translation
-            j6 = pin.getFrameJacobian(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
-            jac[3 * i : 3 * i + 3] = j6[:3, self._v_index]
-        return pos, jac
+            pos[i] = pin.updateFramePlacement(model, data, fid).translation
+            jac[3 * i : 3 * i + 3] = pin.getFrameJacobian(model, data, fid, _LWA)[:3]
+        return pos, jac[:, self._v_index]
 
     def positions(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Reference-point positions (n x 3) in the hand base frame at ``q`` [m]."""

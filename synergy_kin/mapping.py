@@ -87,11 +87,15 @@ def joint_correspondence_matrix(
     for r_name, spec in correspondence.items():
         h_name, gain = (spec, 1.0) if isinstance(spec, str) else (spec[0], float(spec[1]))
         if r_name not in robot.joint_names:
-            raise MappingError(f"joint correspondence names robot joint {r_name!r}, which "
-                               f"{robot.name} lacks; use one of {', '.join(robot.joint_names[:6])}, ...")
+            raise MappingError(
+                f"joint correspondence names robot joint {r_name!r}, which "
+                f"{robot.name} lacks; use one of {', '.join(robot.joint_names[:6])}, ..."
+            )
         if h_name not in human.joint_names:
-            raise MappingError(f"joint correspondence names human joint {h_name!r}, which "
-                               f"{human.name} lacks; use one of {', '.join(human.joint_names[:6])}, ...")
+            raise MappingError(
+                f"joint correspondence names human joint {h_name!r}, which "
+                f"{human.name} lacks; use one of {', '.join(human.joint_names[:6])}, ..."
+            )
         C[robot.joint_names.index(r_name), human.joint_names.index(h_name)] = gain
     return C
 
@@ -107,8 +111,10 @@ def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray
         if S.ndim == 1:
             S = S[:, None]
     if S.ndim != 2 or S.shape[0] != human.nq or S.shape[1] < 1:
-        raise SynergyError(f"synergy matrix has shape {S.shape}, expected ({human.nq}, nz): one row "
-                           f"per joint of {human.name}")
+        raise SynergyError(
+            f"synergy matrix has shape {S.shape}, expected ({human.nq}, nz): one row "
+            f"per joint of {human.name}"
+        )
     if not np.all(np.isfinite(S)):
         raise SynergyError("synergy matrix contains NaN or inf; give finite values")
     return S, mean
@@ -143,6 +149,10 @@ class Mapper:
     point_pairs
         For ``fingertip``: the human point index for each robot point; default: the robot
         config's ``point_pairs``, else the human point of the same name, else human point i.
+    align_frames
+        Express the human object's translation and rotation in the robot's base frame through
+        both hands' ``hand_frame`` (default). ``False`` imposes them in the robot's base frame
+        coordinates as they are, as SynGrasp does.
     solver_options
         Passed to :func:`synergy_kin.solvers.make_solver` (e.g. ``damping``, ``backend``).
     """
@@ -161,10 +171,13 @@ class Mapper:
         k_sc: float | None = None,
         correspondence: Mapping[str, Any] | None = None,
         point_pairs: Sequence[int] | None = None,
+        align_frames: bool = True,
         **solver_options: Any,
     ) -> None:
         if method not in MAPPING_METHODS:
-            raise MappingError(f"unknown method {method!r}; choose one of {', '.join(MAPPING_METHODS)}")
+            raise MappingError(
+                f"unknown method {method!r}; choose one of {', '.join(MAPPING_METHODS)}"
+            )
         self.human, self.robot, self.method = human, robot, method
         self.solver = make_solver(solver, **solver_options)
         if synergies is None:
@@ -175,14 +188,18 @@ class Mapper:
         if synergy_indices is not None:
             idx = list(synergy_indices)
             if not idx or min(idx) < 0 or max(idx) >= S.shape[1]:
-                raise SynergyError(f"synergy indices {idx} out of range 0..{S.shape[1] - 1}; "
-                                   "give 0-based column numbers of the basis")
+                raise SynergyError(
+                    f"synergy indices {idx} out of range 0..{S.shape[1] - 1}; "
+                    "give 0-based column numbers of the basis"
+                )
             S = S[:, idx]
         self.S_h = S
         for hand in (human, robot):
             if method != "joint_to_joint" and hand.n_points < 2:
-                raise MappingError(f"{hand.name} has {hand.n_points} reference point; the virtual "
-                                   "object needs at least 2: add reference frames")
+                raise MappingError(
+                    f"{hand.name} has {hand.n_points} reference point; the virtual "
+                    "object needs at least 2: add reference frames"
+                )
         q_h0 = human_q0 if human_q0 is not None else (mean if mean is not None else human.start)
         q_r0 = robot_q0 if robot_q0 is not None else robot.start
         self.human_q0 = human.as_configuration(q_h0, check_limits=True, what="human start")
@@ -196,10 +213,15 @@ class Mapper:
         if method == "joint_to_joint":
             table = correspondence if correspondence is not None else robot.joint_correspondence
             if not table:
-                raise MappingError(f"no joint correspondence for {robot.name}; give "
-                                   "correspondence={robot_joint: human_joint} or a config table")
+                raise MappingError(
+                    f"no joint correspondence for {robot.name}; give "
+                    "correspondence={robot_joint: human_joint} or a config table"
+                )
             self.C = joint_correspondence_matrix(human, robot, table)
         self.point_pairs = self._pairs(point_pairs) if method == "fingertip" else None
+        #: robot_from_human rotation of directions (identity without frame alignment)
+        self.R_rh = robot.hand_frame.T @ human.hand_frame if align_frames else np.eye(3)
+        self._rank_r = robot.generic_rank
         self.reset()
 
     # --------------------------------------------------------------------------------- state
@@ -214,8 +236,10 @@ class Mapper:
                 pairs.append(names.index(h) if h in names else i)
         out = np.asarray(pairs, dtype=int)
         if out.shape != (n_r,) or out.min() < 0 or out.max() >= n_h:
-            raise MappingError(f"fingertip mapping needs one human point (0..{n_h - 1}) for each of "
-                               f"the robot's {n_r} points; give point_pairs of length {n_r}")
+            raise MappingError(
+                f"fingertip mapping needs one human point (0..{n_h - 1}) for each of "
+                f"the robot's {n_r} points; give point_pairs of length {n_r}"
+            )
         return out
 
     def reset(self) -> None:
@@ -240,26 +264,34 @@ class Mapper:
         return self._state
 
     def _evaluate(self) -> MappingState:
-        p_h, J_h = self.human.kinematics(self.q_h)
-        p_r, J_r = self.robot.kinematics(self.q_r)
+        p_h, J_h = self.human.kinematics(self.q_h, check=False)  # q_h, q_r are checked arrays
+        p_r, J_r = self.robot.kinematics(self.q_r, check=False)
         obj_h = fit_virtual_object(self._object_kind, p_h, self._prev_h)
         obj_r = fit_virtual_object(self._object_kind, p_r, self._prev_r)
         if obj_h.radius <= 0.0:
-            raise MappingError(f"the reference points of {self.human.name} coincide; choose "
-                               "distinct reference frames")
+            raise MappingError(
+                f"the reference points of {self.human.name} coincide; choose "
+                "distinct reference frames"
+            )
         k_sc = self.fixed_k_sc if self.fixed_k_sc is not None else obj_r.radius / obj_h.radius
         if self.method in ("ellipsoid", "sphere"):
             A_h = object_matrix(obj_h, p_h)
             A_r = object_matrix(obj_r, p_r)
-            K = scale_matrix(k_sc, self.method)
-            M = A_r @ K @ object_pinv(A_h, obj_h.param_mask) @ J_h
+            M = A_r @ self._object_map(k_sc, A_h, obj_h) @ J_h
         elif self.method == "fingertip":
             rows = (3 * self.point_pairs[:, None] + np.arange(3)).reshape(-1)
-            M = k_sc * J_h[rows]
+            M = k_sc * np.kron(np.eye(len(self.point_pairs)), self.R_rh) @ J_h[rows]
         else:
             M = None
-        return MappingState(self.q_h.copy(), self.q_r.copy(), p_h, p_r, J_h, J_r, obj_h, obj_r,
-                            float(k_sc), M)
+        return MappingState(
+            self.q_h.copy(), self.q_r.copy(), p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc), M
+        )
+
+    def _object_map(self, k_sc: float, A_h: np.ndarray, obj_h: VirtualObject) -> np.ndarray:
+        """Human point velocities -> the robot object's parameter rates: R K_c A_h^#."""
+        R = np.eye(A_h.shape[1])
+        R[0:3, 0:3] = R[3:6, 3:6] = self.R_rh
+        return R @ scale_matrix(k_sc, self.method) @ object_pinv(A_h, obj_h.param_mask)
 
     # ------------------------------------------------------------------------------- the map
     def synergy_matrix(self) -> np.ndarray:
@@ -270,16 +302,18 @@ class Mapper:
         st = self.state()
         if self.C is not None:
             return self.C @ self.S_h
-        return self.solver.matrix(st.J_r) @ st.M @ self.S_h
+        return self.solver.matrix(st.J_r, self.robot.generic_rank) @ st.M @ self.S_h
 
     def object_velocity_matrix(self) -> np.ndarray:
-        """``K_c A_h^# J_h S_h``: the robot object's commanded parameter rates per unit ż."""
+        """``R K_c A_h^# J_h S_h``: the robot object's commanded parameter rates per unit ż.
+
+        R turns the translation and rotation from the human's into the robot's base frame.
+        """
         st = self.state()
         if self.method not in ("ellipsoid", "sphere"):
             raise MappingError("object velocities are defined for the ellipsoid and sphere methods")
         A_h = object_matrix(st.object_h, st.p_h)
-        K = scale_matrix(st.k_sc, self.method)
-        return K @ object_pinv(A_h, st.object_h.param_mask) @ st.J_h @ self.S_h
+        return self._object_map(st.k_sc, A_h, st.object_h) @ st.J_h @ self.S_h
 
     def robot_velocity(self, zdot: Sequence[float] | np.ndarray, dt: float) -> np.ndarray:
         """Robot joint velocity [rad/s] for ``zdot`` at the current configurations."""
@@ -292,13 +326,15 @@ class Mapper:
                 qdot = np.clip(qdot, lb, ub)
             return qdot
         target = st.M @ (self.S_h @ zdot)
-        return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt)
+        return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
 
     def _check_zdot(self, zdot: Sequence[float] | np.ndarray) -> np.ndarray:
         arr = np.asarray(zdot, dtype=float).reshape(-1) if np.ndim(zdot) <= 1 else None
         if arr is None or arr.shape != (self.nz,):
-            raise MappingError(f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
-                               "per mapped synergy")
+            raise MappingError(
+                f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
+                "per mapped synergy"
+            )
         if not np.all(np.isfinite(arr)):
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
         return arr
@@ -333,8 +369,10 @@ class Mapper:
         self._prev_h, self._prev_r = st.object_h, st.object_r
         self._state = None
         if not (np.all(np.isfinite(self.q_r)) and np.all(np.isfinite(self.q_h))):
-            raise ConfigurationError("the mapped motion became non-finite (a singular "
-                                     "configuration?); use the dls or qp solver")
+            raise ConfigurationError(
+                "the mapped motion became non-finite (a singular "
+                "configuration?); use the dls or qp solver"
+            )
 
     def run(
         self,
@@ -377,8 +415,10 @@ class Mapper:
         if series is not None:
             n_steps = series.shape[0] if duration is None else int(round(duration / dt))
             if n_steps > series.shape[0]:
-                raise MappingError(f"the zdot series has {series.shape[0]} rows, fewer than the "
-                                   f"{n_steps} steps of duration/dt; give more rows or a shorter run")
+                raise MappingError(
+                    f"the zdot series has {series.shape[0]} rows, fewer than the "
+                    f"{n_steps} steps of duration/dt; give more rows or a shorter run"
+                )
         else:
             if duration is None:
                 raise MappingError("give a duration [s] for a constant or function zdot")
@@ -432,6 +472,10 @@ class _Recorder:
             robot_joints=m.robot.joint_names,
             human_points=m.human.point_names,
             robot_points=m.robot.point_names,
-            meta={"method": m.method, "solver": m.solver.name, "human": m.human.name,
-                  "robot": m.robot.name},
+            meta={
+                "method": m.method,
+                "solver": m.solver.name,
+                "human": m.human.name,
+                "robot": m.robot.name,
+            },
         )

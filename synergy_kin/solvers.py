@@ -5,7 +5,8 @@ One small interface, three solvers:
 - ``pinv``: the paper's Moore-Penrose pseudo-inverse, ``q̇ = J^# ṗ*``;
 - ``dls``: damped least squares, ``q̇ = J^T (J J^T + λ² I)^-1 ṗ*``, with the damping λ [m] raised
   near singular configurations (Nakamura-Hanafusa style: when the smallest singular value σ_min of
-  J falls below ``singular_threshold`` ε, ``λ² = damping² + max_damping² (1 - (σ_min/ε)²)``);
+  J falls below ``singular_threshold`` ε, ``λ² = damping² + max_damping² (1 - (σ_min/ε)²)``;
+  σ_min is taken at J's generic rank, so a Jacobian rank-deficient by design is not damped);
 - ``qp``: ``min ||J q̇ - ṗ*||² + λ² ||q̇||²`` subject to the position limits reachable in one step
   ``dt`` and the velocity limits, through qpsolvers (``daqp`` by default, ``proxqp`` available). The
   objective is the DLS one, so with no limit active the QP returns the DLS solution.
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import qpsolvers
+from scipy.linalg.lapack import dposv as _posv
 
 from synergy_kin.errors import SolverError
 
@@ -50,9 +52,6 @@ DEFAULT_SINGULAR_THRESHOLD = 1e-2
 DEFAULT_MAX_DAMPING = 2e-2
 #: Relative singular-value cut-off of the plain pseudo-inverse.
 PINV_RCOND = 1e-12
-#: Singular values below this fraction of the largest are structural zeros (see
-#: :func:`smallest_singular_value`).
-RANK_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -72,15 +71,18 @@ def step_bounds(q: np.ndarray, limits: JointLimits, dt: float) -> tuple[np.ndarr
     return np.minimum(lb, ub), ub
 
 
-def smallest_singular_value(s: np.ndarray) -> float:
-    """The smallest singular value that is not a structural zero.
+def smallest_singular_value(J: np.ndarray, rank: int | None = None) -> float:
+    """σ_rank(J): the smallest singular value among the first ``rank`` (default: all).
 
-    A rank-deficient J by design (a planar finger's tip cannot leave its plane) has exact zeros
-    that no motion approaches; damping must react to the smallest *nonzero* singular value, which
-    is the one that shrinks as a finger straightens. Exact zeros are harmless: DLS maps them to 0.
+    A Jacobian that is rank-deficient by design (a planar finger's tip cannot leave its plane)
+    has exact zeros that no motion approaches; damping must react to the smallest singular value
+    of its *generic* rank (:attr:`synergy_kin.Hand.generic_rank`), the one that shrinks as a
+    finger straightens. Computed from the eigenvalues of the smaller Gram matrix.
     """
-    nonzero = s[s > RANK_RTOL * s[0]] if s.size and s[0] > 0 else s[:0]
-    return float(nonzero[-1]) if nonzero.size else 0.0
+    gram = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
+    eig = np.linalg.eigvalsh(gram)  # ascending
+    r = gram.shape[0] if rank is None else max(1, min(int(rank), gram.shape[0]))
+    return float(np.sqrt(max(eig[-r], 0.0)))
 
 
 class Solver:
@@ -92,8 +94,8 @@ class Solver:
 
     name = "solver"
 
-    def matrix(self, J: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
-        """The inverse used for ``S_r``, shape (nq, 3n)."""
+    def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:  # pragma: no cover
+        """The inverse used for ``S_r``, shape (nq, 3n); ``rank`` is J's generic rank."""
         raise NotImplementedError
 
     def solve(
@@ -103,9 +105,14 @@ class Solver:
         q: np.ndarray | None = None,
         limits: JointLimits | None = None,
         dt: float | None = None,
+        rank: int | None = None,
     ) -> np.ndarray:
-        """Joint velocity [rad/s] for the reference-point velocity ``target`` [m/s]."""
-        return self.matrix(J) @ target
+        """Joint velocity [rad/s] for the reference-point velocity ``target`` [m/s].
+
+        ``q`` [rad], ``limits`` and ``dt`` [s] are used by the QP only; ``rank`` is J's generic
+        rank (for the damping near singularities).
+        """
+        return self.matrix(J, rank) @ target
 
 
 class PinvSolver(Solver):
@@ -113,7 +120,7 @@ class PinvSolver(Solver):
 
     name = "pinv"
 
-    def matrix(self, J: np.ndarray) -> np.ndarray:
+    def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
         return np.linalg.pinv(J, rcond=PINV_RCOND)
 
 
@@ -138,8 +145,11 @@ class DlsSolver(Solver):
         singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
         max_damping: float = DEFAULT_MAX_DAMPING,
     ) -> None:
-        for label, value in (("damping", damping), ("singular_threshold", singular_threshold),
-                             ("max_damping", max_damping)):
+        for label, value in (
+            ("damping", damping),
+            ("singular_threshold", singular_threshold),
+            ("max_damping", max_damping),
+        ):
             if not (np.isfinite(value) and value >= 0):
                 raise SolverError(f"{label} must be a finite number >= 0 [m], got {value!r}")
         self.damping = float(damping)
@@ -154,10 +164,41 @@ class DlsSolver(Solver):
             lam2 += self.max_damping**2 * (1.0 - (sigma_min / eps) ** 2)
         return lam2
 
-    def matrix(self, J: np.ndarray) -> np.ndarray:
-        U, s, Vt = np.linalg.svd(J, full_matrices=False)
-        lam2 = self.damping_squared(smallest_singular_value(s))
-        return (Vt.T * (s / (s**2 + lam2))) @ U.T
+    def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
+        """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky)."""
+        lam2 = self.damping_squared(smallest_singular_value(J, rank))
+        if lam2 == 0.0:
+            return np.linalg.pinv(J, rcond=PINV_RCOND) @ rhs
+        m, n = J.shape
+        if m <= n:
+            gram = J @ J.T
+            gram[np.diag_indices(m)] += lam2
+            return J.T @ _spd_solve(gram, rhs)
+        gram = J.T @ J
+        gram[np.diag_indices(n)] += lam2
+        return _spd_solve(gram, J.T @ rhs)
+
+    def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
+        return self._gram_solve(J, np.eye(J.shape[0]), rank)
+
+    def solve(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        return self._gram_solve(J, target, rank)
+
+
+def _spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Solve ``A x = b`` for a symmetric positive definite A (LAPACK posv; A is overwritten)."""
+    c, x, info = _posv(A, b, lower=0, overwrite_a=1, overwrite_b=0)
+    if info != 0:
+        raise SolverError("damped least-squares system is not positive definite; raise damping")
+    return x
 
 
 class QpSolver(DlsSolver):
@@ -182,7 +223,9 @@ class QpSolver(DlsSolver):
     ) -> None:
         super().__init__(damping, singular_threshold, max_damping)
         if backend not in QP_BACKENDS:
-            raise SolverError(f"unknown QP backend {backend!r}; choose one of {', '.join(QP_BACKENDS)}")
+            raise SolverError(
+                f"unknown QP backend {backend!r}; choose one of {', '.join(QP_BACKENDS)}"
+            )
         if backend not in qpsolvers.available_solvers:
             raise SolverError(f"QP backend {backend!r} is not installed; pip install {backend}")
         self.backend = backend
@@ -197,11 +240,13 @@ class QpSolver(DlsSolver):
         q: np.ndarray | None = None,
         limits: JointLimits | None = None,
         dt: float | None = None,
+        rank: int | None = None,
     ) -> np.ndarray:
         if q is None or limits is None or dt is None:
             raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
-        lam2 = self.damping_squared(smallest_singular_value(np.linalg.svd(J, compute_uv=False)))
-        P = J.T @ J + lam2 * np.eye(J.shape[1])
+        lam2 = self.damping_squared(smallest_singular_value(J, rank))
+        P = J.T @ J
+        P[np.diag_indices(J.shape[1])] += lam2
         c = -J.T @ target
         lb, ub = step_bounds(q, limits, dt)
         x = qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)

@@ -77,14 +77,21 @@ class Trajectory:
         """Read a trajectory written by :meth:`save_npz`."""
         with np.load(path) as data:
             arrays = {k: data[k] for k in ARRAY_KEYS if k in data}
-            names = {k: tuple(str(v) for v in data[k]) for k in
-                     ("human_joints", "robot_joints", "human_points", "robot_points") if k in data}
+            names = {
+                k: tuple(str(v) for v in data[k])
+                for k in ("human_joints", "robot_joints", "human_points", "robot_points")
+                if k in data
+            }
         return cls(arrays, **names)
 
     def save_csv(self, path: str | Path) -> None:
         """Write one row per sample: time, robot joints, both object centres [SI units]."""
-        header = (["t"] + [f"q_r:{n}" for n in self.robot_joints]
-                  + [f"center_h_{a}" for a in "xyz"] + [f"center_r_{a}" for a in "xyz"])
+        header = (
+            ["t"]
+            + [f"q_r:{n}" for n in self.robot_joints]
+            + [f"center_h_{a}" for a in "xyz"]
+            + [f"center_r_{a}" for a in "xyz"]
+        )
         rows = np.column_stack([self.t, self.q_r, self.center_h, self.center_r])
         with open(path, "w", newline="") as fh:
             writer = csv.writer(fh)

@@ -152,8 +152,10 @@ def fit_ellipsoid(
     axes = np.asarray(fit.axes, dtype=float)
     # A strain is observable when the points spread along its axis: the norm of its column of A.
     spread = np.linalg.norm((pts - fit.center) @ axes, axis=0)
-    observable = spread > MIN_AXIS_RATIO * float(np.max(spread)) if np.max(spread) > 0 else (
-        np.zeros(3, dtype=bool)
+    observable = (
+        spread > MIN_AXIS_RATIO * float(np.max(spread))
+        if np.max(spread) > 0
+        else (np.zeros(3, dtype=bool))
     )
     return VirtualObject(
         kind="ellipsoid",
@@ -243,4 +245,3 @@ def scale_matrix(k_sc: float, kind: str) -> np.ndarray:
     """K_c of eq. (14): translation scaled by ``k_sc``, rotation and strain unscaled."""
     n_strain = 1 if kind == "sphere" else 3
     return np.diag(np.concatenate([np.full(3, float(k_sc)), np.ones(3 + n_strain)]))
-

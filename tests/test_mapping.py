@@ -30,8 +30,16 @@ def test_sphere_pinv_matches_syngrasp_mapping_example(human):
 
     S = np.loadtxt(SYNGRASP / "santello_synergies.csv", delimiter=",", comments="#")
     robot = sk.load_hand("modular")
-    mapper = Mapper(human, robot, method="sphere", solver="pinv", synergies=S,
-                    human_q0=case["q_human"], robot_q0=case["q_robot"])
+    mapper = Mapper(
+        human,
+        robot,
+        method="sphere",
+        solver="pinv",
+        synergies=S,
+        human_q0=case["q_human"],
+        robot_q0=case["q_robot"],
+        align_frames=False,
+    )
     st = mapper.state()
 
     def close(actual, expected, rtol=1e-8):
@@ -61,8 +69,7 @@ def test_robot_object_moves_as_scaled_human_object(human, robot_name, method):
     """A_r^# J_r q̇_r = K_c A_h^# J_h S_h ż (pinv, robot with enough DoF), along a motion."""
     robot = sk.load_hand(robot_name)
     S = random_synergies(human.nq, 3)
-    mapper = Mapper(human, robot, method=method, solver="pinv", synergies=S,
-                    human_q0=human.start)
+    mapper = Mapper(human, robot, method=method, solver="pinv", synergies=S, human_q0=human.start)
     rng = np.random.default_rng(3)
     for _ in range(5):
         zdot = rng.normal(size=3)
@@ -73,10 +80,16 @@ def test_robot_object_moves_as_scaled_human_object(human, robot_name, method):
         commanded = mapper.object_velocity_matrix() @ zdot
         assert mask[:6].all()
         assert np.allclose(robot_rates[mask], commanded[mask], rtol=0, atol=1e-9)
-        # and the commanded rates are K_c times the human object's own rates
+        # and the commanded rates are K_c times the human object's own rates, turned from the
+        # human's into the robot's base frame
         A_h = object_matrix(st.object_h, st.p_h)
-        human_rates = object_pinv(A_h, st.object_h.param_mask) @ st.J_h @ S @ zdot
-        assert np.allclose(commanded, scale_matrix(st.k_sc, method) @ human_rates, atol=1e-12)
+        human_rates = scale_matrix(st.k_sc, method) @ (
+            object_pinv(A_h, st.object_h.param_mask) @ st.J_h @ S @ zdot
+        )
+        R = robot.hand_frame.T @ human.hand_frame
+        assert np.allclose(commanded[:3], R @ human_rates[:3], atol=1e-12)
+        assert np.allclose(commanded[3:6], R @ human_rates[3:6], atol=1e-12)
+        assert np.allclose(commanded[6:], human_rates[6:], atol=1e-12)
         mapper.step(0.2 * zdot, dt=0.01)
 
 
@@ -131,8 +144,15 @@ def test_qp_without_active_limits_is_dls(rng):
 @pytest.mark.parametrize("backend", ["daqp", "proxqp"])
 def test_qp_run_into_limits_never_leaves_them(human, backend):
     robot = sk.load_hand("allegro_right")
-    mapper = Mapper(human, robot, "ellipsoid", "qp", random_synergies(human.nq, 2),
-                    human_q0=human.start, backend=backend)
+    mapper = Mapper(
+        human,
+        robot,
+        "ellipsoid",
+        "qp",
+        random_synergies(human.nq, 2),
+        human_q0=human.start,
+        backend=backend,
+    )
     traj = mapper.run([3.0, 1.5], duration=2.0, dt=0.01)
     q = traj.q_r
     assert np.all(q >= robot.lower) and np.all(q <= robot.upper)  # exactly, no tolerance
@@ -161,15 +181,19 @@ def test_adaptive_damping_ignores_structural_zeros():
     from synergy_kin.solvers import smallest_singular_value
 
     s = np.linalg.svd(J, compute_uv=False)
-    assert s[-1] < 1e-15 and smallest_singular_value(s) > 0.03
+    assert robot.generic_rank == 6
+    assert s[-1] < 1e-15 and smallest_singular_value(J, robot.generic_rank) > 0.03
     dls, pinv = make_solver("dls"), make_solver("pinv")
     target = J @ np.random.default_rng(1).normal(size=robot.nq) * 0.01
     # only the constant 1 mm damping acts: (1e-3 / 0.0346)^2 ~ 8e-4 relative, not the 25 % of
-    # the raised damping
-    err = np.linalg.norm(J @ dls.solve(J, target) - target)
-    assert err <= 1e-3 * np.linalg.norm(target)
-    assert np.linalg.norm(dls.solve(J, target) - pinv.solve(J, target)) <= 1e-3 * np.linalg.norm(
-        pinv.solve(J, target))
+    # the raised damping (which a rank-blind σ_min = 0 would switch on)
+    dq = dls.solve(J, target, rank=robot.generic_rank)
+    assert np.linalg.norm(J @ dq - target) <= 1e-3 * np.linalg.norm(target)
+    assert np.linalg.norm(dq - pinv.solve(J, target)) <= 1e-3 * np.linalg.norm(
+        pinv.solve(J, target)
+    )
+    blind = dls.solve(J, target)
+    assert np.linalg.norm(J @ blind - target) > 0.1 * np.linalg.norm(target)
 
 
 # ------------------------------------------------------------------------------ baselines
@@ -180,8 +204,9 @@ def test_joint_to_joint_moves_only_matched_joints(human):
     mapper = Mapper(human, robot, "joint_to_joint", "dls", S, correspondence=corr)
     Sr = mapper.synergy_matrix()
     assert np.allclose(Sr[robot.joint_names.index("f1_j1")], S[human.joint_names.index("index_j2")])
-    assert np.allclose(Sr[robot.joint_names.index("f2_j2")],
-                       -0.5 * S[human.joint_names.index("thumb_j3")])
+    assert np.allclose(
+        Sr[robot.joint_names.index("f2_j2")], -0.5 * S[human.joint_names.index("thumb_j3")]
+    )
     moved = {"f1_j1", "f2_j2"}
     for name, row in zip(robot.joint_names, Sr, strict=True):
         if name not in moved:
@@ -196,8 +221,29 @@ def test_fingertip_robot_points_follow_scaled_human_points(human):
     zdot = np.array([0.2, -0.1, 0.3])
     pdot_h = (st.J_h @ S @ zdot).reshape(-1, 3)
     pdot_r = (st.J_r @ mapper.robot_velocity(zdot, 0.01)).reshape(-1, 3)
-    # allegro's points are listed thumb, index, middle, ring: the first four human points
-    assert np.allclose(pdot_r, st.k_sc * pdot_h[:4], atol=1e-10)
+    # allegro's points are listed thumb, index, middle, ring: the first four human points; their
+    # velocities are turned from the human's base frame into the robot's
+    R = robot.hand_frame.T @ human.hand_frame
+    assert np.allclose(pdot_r, st.k_sc * pdot_h[:4] @ R.T, atol=1e-10)
+
+
+def test_hand_frames_make_closing_motions_correspond(human):
+    """Flexing the human fingers moves its object towards the palm (-z of the common frame);
+    the DLR/HIT II hand's palm faces +x of its base, and its object must move that way."""
+    robot = sk.load_hand("dlr_hit2")
+    flex = np.zeros((human.nq, 1))
+    for finger in ("index", "middle", "ring", "little"):
+        for j in (2, 3, 4):
+            flex[human.joint_names.index(f"{finger}_j{j}")] = 1.0
+    mapper = Mapper(human, robot, "sphere", "pinv", flex)
+    v_h = (
+        np.linalg.inv(robot.hand_frame.T @ human.hand_frame)
+        @ mapper.object_velocity_matrix()[:3, 0]
+    )
+    v_r = mapper.object_velocity_matrix()[:3, 0]
+    assert v_h[2] < 0  # human: towards its palm
+    assert v_r[0] > 0 and abs(v_r[0]) > abs(v_r[1])  # robot: towards its palm, +x of its base
+    assert np.allclose(robot.hand_frame @ v_r, human.hand_frame @ v_h)
 
 
 # --------------------------------------------------------------------- runs and trajectories
@@ -230,7 +276,8 @@ def test_run_with_series_and_function_inputs(human):
 def test_ellipsoid_axes_stay_continuous_along_a_run(human):
     robot = sk.load_hand("allegro_right")
     traj = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2)).run(
-        [1.0, 0.5], duration=0.5, dt=0.01)
+        [1.0, 0.5], duration=0.5, dt=0.01
+    )
     for axes in (traj.axes_h, traj.axes_r):
         dots = np.einsum("tij,tij->tj", axes[1:], axes[:-1])
         assert dots.min() > 0.9

@@ -1,0 +1,149 @@
+"""The output directory of a mapping run, written atomically.
+
+``DIR/mapping.json``
+    inputs (hands, method, solver, synergies, start configurations, dt, duration, ż), versions,
+    k_sc, both virtual objects at the start, ``S_r`` at the start as a list of rows (robot joint
+    order), and a summary of the run.
+``DIR/trajectory.npz``
+    the recorded arrays (keys in :mod:`synergy_kin.trajectory`).
+``DIR/trajectory.png``
+    the virtual-object centre, human scaled by k_sc against robot; ``DIR/joints.png`` the joints.
+
+Everything is written into a temporary sibling directory that is renamed to DIR at the end, so a
+failed run leaves no half-written output.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shutil
+import tempfile
+from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from synergy_kin.errors import SynergyKinError
+from synergy_kin.mapping import Mapper
+from synergy_kin.plots import plot_joints, plot_object_centres
+from synergy_kin.trajectory import Trajectory
+from synergy_kin.virtual_object import VirtualObject
+
+__all__ = ["OutputError", "prepare_output_dir", "map_to_directory", "versions"]
+
+
+class OutputError(SynergyKinError):
+    """The output path cannot be used."""
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and of the packages that shape the results."""
+    out = {"python": platform.python_version()}
+    for dist in ("synergy_kin", "pin", "numpy", "scipy", "qpsolvers", "daqp", "proxsuite"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "not installed"
+    return out
+
+
+def prepare_output_dir(out: str | Path) -> Path:
+    """Check that ``out`` can become an output directory; returns it as a Path.
+
+    An existing directory is replaced at the end of the run; a file is an error.
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"output path {str(out)!r} is a file; give a directory path")
+    if not out.parent.exists():
+        raise OutputError(f"parent directory of {str(out)!r} does not exist; create it first")
+    return out
+
+
+def _object_json(obj: VirtualObject) -> dict[str, Any]:
+    return {
+        "kind": obj.kind,
+        "center": obj.center.tolist(),
+        "semi_axes": obj.semi_axes.tolist(),
+        "axes": obj.axes.tolist(),
+        "enclosing_sphere_radius": obj.radius,
+        "observable_strains": obj.observable.tolist(),
+    }
+
+
+def map_to_directory(
+    mapper: Mapper,
+    zdot: np.ndarray,
+    duration: float,
+    dt: float,
+    out: str | Path,
+    inputs: dict[str, Any] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[Path, Trajectory]:
+    """Run ``mapper`` from its start and write mapping.json, trajectory.npz and the plots.
+
+    Parameters
+    ----------
+    mapper
+        The mapping, reset to its start configurations first.
+    zdot, duration, dt
+        As :meth:`synergy_kin.Mapper.run`.
+    out
+        The output directory (replaced if it exists, written atomically).
+    inputs
+        The run's inputs as the caller names them, stored as they are in mapping.json.
+    progress
+        Passed to :meth:`synergy_kin.Mapper.run`.
+
+    Returns
+    -------
+    (Path, Trajectory)
+    """
+    out = prepare_output_dir(out)
+    mapper.reset()
+    start = mapper.state()
+    S_r = mapper.synergy_matrix()
+    traj = mapper.run(zdot, duration, dt, progress=progress)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        human, robot = mapper.human, mapper.robot
+        record = {
+            "inputs": inputs or {},
+            "versions": versions(),
+            "human": {
+                "name": human.name,
+                "joints": list(human.joint_names),
+                "points": list(human.point_names),
+                "q0": start.q_h.tolist(),
+            },
+            "robot": {
+                "name": robot.name,
+                "joints": list(robot.joint_names),
+                "points": list(robot.point_names),
+                "q0": start.q_r.tolist(),
+            },
+            "method": mapper.method,
+            "solver": mapper.solver.name,
+            "k_sc": start.k_sc,
+            "virtual_object_human": _object_json(start.object_h),
+            "virtual_object_robot": _object_json(start.object_r),
+            "S_r": S_r.tolist(),
+            "S_r_rows": list(robot.joint_names),
+            "summary": traj.summary(),
+        }
+        (tmp / "mapping.json").write_text(json.dumps(record, indent=2))
+        traj.save_npz(tmp / "trajectory.npz")
+        title = f"{human.name} -> {robot.name}, {mapper.method} + {mapper.solver.name}"
+        plot_object_centres(traj, tmp / "trajectory.png", title=title + ": virtual-object centre")
+        plot_joints(traj, tmp / "joints.png", title=title)
+        if out.exists():
+            shutil.rmtree(out)
+        os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out, traj
