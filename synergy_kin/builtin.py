@@ -73,4 +73,5 @@ def resolve_source(source: str, base: Path) -> tuple[Path, list[Path]]:
             "example-robot-data:"
         ), [share]
     path = Path(source).expanduser()
-    return (path if path.is_absolute() else base / path), [base]
+    path = path if path.is_absolute() else base / path
+    return path, [base, *path.resolve().parents]

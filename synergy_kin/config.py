@@ -10,6 +10,7 @@ A config file names a hand's description and the choices made for it::
     start = [0.1, 0.2, ...]              # optional, hand joint order [rad]; default: mid-limits
     mimic = true                         # optional; false loads mimic joints as independent joints
     hand_frame = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # optional: rows = common x, y, z in base
+    root_link = "right_hand_palm_link"   # optional: cut the hand out of a bigger model here
     [joint_to_joint]                     # optional: robot joint <- human joint (or [joint, gain])
     f1_j1 = "index_j2"
     [point_pairs]                        # optional: robot point <- human point (fingertip baseline)
@@ -24,7 +25,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from synergy_kin.builtin import BUILTIN_HANDS, builtin_config_path, resolve_source
+from synergy_kin.builtin import (
+    BUILTIN_HANDS,
+    builtin_config_path,
+    example_robot_data_dir,
+    resolve_source,
+)
 from synergy_kin.errors import HandError
 from synergy_kin.hand import Hand, ReferencePoint, read_description
 
@@ -47,6 +53,7 @@ _KEYS = {
     "joint_to_joint",
     "point_pairs",
     "hand_frame",
+    "root_link",
 }
 
 
@@ -66,6 +73,7 @@ class HandConfig:
     joint_to_joint: dict[str, Any] = field(default_factory=dict)
     point_pairs: dict[str, str] = field(default_factory=dict)
     hand_frame: list[list[float]] | None = None
+    root_link: str | None = None
 
 
 def _point(entry: Any, path: Path) -> ReferencePoint:
@@ -114,7 +122,19 @@ def read_config(path: str | Path) -> HandConfig:
         joint_to_joint=dict(raw.get("joint_to_joint", {})),
         point_pairs={str(k): str(v) for k, v in raw.get("point_pairs", {}).items()},
         hand_frame=raw.get("hand_frame"),
+        root_link=str(raw["root_link"]) if "root_link" in raw else None,
     )
+
+
+def package_dirs_for(path: Path) -> list[Path]:
+    """Where ``package://NAME/...`` URIs of a URDF file may resolve: every directory above it
+    (a package tree holds its URDFs below the package directory), then example-robot-data's."""
+    dirs = list(path.resolve().parents)
+    try:
+        dirs.append(example_robot_data_dir())
+    except HandError:
+        pass
+    return dirs
 
 
 def load_hand(
@@ -125,6 +145,7 @@ def load_hand(
     start: Sequence[float] | None = None,
     mimic: bool | None = None,
     name: str | None = None,
+    root_link: str | None = None,
 ) -> Hand:
     """Load a hand from a built-in name, a URDF or xacro file, or a hand config file (``.toml``).
 
@@ -143,6 +164,9 @@ def load_hand(
         ``False`` loads ``<mimic>`` joints as independent joints; default: the config's (True).
     name
         Label of the hand; default: the config's name or the file's stem.
+    root_link
+        Cut the hand out of a larger model at this link (see :class:`Hand`); default: the
+        config's, else the whole model.
 
     Returns
     -------
@@ -160,7 +184,9 @@ def load_hand(
                 f"unknown hand {text!r}: not a built-in name ({', '.join(BUILTIN_HANDS)}) "
                 "and no such file; give a built-in name or a URDF/xacro path"
             )
-        cfg = HandConfig(name=path.name.split(".")[0], urdf=path, package_dirs=[path.parent])
+        cfg = HandConfig(
+            name=path.name.split(".")[0], urdf=path, package_dirs=package_dirs_for(path)
+        )
     args = {**cfg.xacro_args, **{str(k): str(v) for k, v in (xacro_args or {}).items()}}
     xml = read_description(cfg.urdf, args)
     return Hand(
@@ -175,4 +201,5 @@ def load_hand(
         joint_correspondence=cfg.joint_to_joint,
         point_pairs=cfg.point_pairs,
         hand_frame=cfg.hand_frame,
+        root_link=root_link if root_link is not None else cfg.root_link,
     )

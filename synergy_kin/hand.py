@@ -144,13 +144,10 @@ def read_description(source: str | Path, xacro_args: Mapping[str, str] | None = 
     return text
 
 
-def _declared_joints(
-    urdf_xml: str, name: str, keep_mimic: bool
-) -> tuple[list[str], dict[str, tuple[str, float, float]]]:
-    """Movable joints in declaration order, and the mimic joints (name -> master, multiplier,
-    offset), as yourdfpy reads the file."""
+def _load_structure(urdf_xml: str, name: str) -> yourdfpy.URDF:
+    """The URDF's links and joints as yourdfpy reads them (no meshes loaded)."""
     try:
-        robot = yourdfpy.URDF.load(
+        return yourdfpy.URDF.load(
             io.BytesIO(urdf_xml.encode()),
             build_scene_graph=False,
             build_collision_scene_graph=False,
@@ -160,15 +157,19 @@ def _declared_joints(
     except Exception as exc:  # yourdfpy raises assorted errors on schema violations
         msg = " ".join(str(exc).split()) or type(exc).__name__
         raise HandError(f"{name} is not a valid URDF ({msg}); fix the file") from None
-    movable = [j.name for j in robot.joint_map.values() if j.type not in ("fixed",)]
-    mimic = {
-        j.name: (j.mimic.joint, float(j.mimic.multiplier or 1.0), float(j.mimic.offset or 0.0))
-        for j in robot.joint_map.values()
-        if j.mimic is not None
-    }
-    if not keep_mimic:
-        movable = [j for j in movable if j not in mimic]
-    return movable, mimic
+
+
+def _subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:
+    """Names of the joints below ``root_link`` in the kinematic tree."""
+    children: dict[str, list[yourdfpy.Joint]] = {}
+    for joint in robot.joint_map.values():
+        children.setdefault(joint.parent, []).append(joint)
+    found, stack = set(), [root_link]
+    while stack:
+        for joint in children.get(stack.pop(), []):
+            found.add(joint.name)
+            stack.append(joint.child)
+    return found
 
 
 def _rotation(matrix: Sequence[Sequence[float]] | np.ndarray | None, name: str) -> np.ndarray:
@@ -215,6 +216,10 @@ class Hand:
         ``{joint: [human_joint, gain]}``.
     point_pairs
         For the fingertip baseline when this hand is the robot: ``{point: human_point}``.
+    root_link
+        Cut the hand out of a larger model (an arm, a humanoid): only the joints below this link
+        move; every other joint is fixed at its neutral value (zero) and the link's frame becomes
+        the hand's base frame.
     hand_frame
         Rotation R (3 x 3) from the base frame to the common hand frame, ``v_common = R v_base``:
         its rows are the common axes in base coordinates. The common frame is the paradigmatic
@@ -238,6 +243,7 @@ class Hand:
         joint_correspondence: Mapping[str, Any] | None = None,
         point_pairs: Mapping[str, str] | None = None,
         hand_frame: Sequence[Sequence[float]] | np.ndarray | None = None,
+        root_link: str | None = None,
     ) -> None:
         self.name = name
         self.urdf_xml = urdf_xml
@@ -247,18 +253,59 @@ class Hand:
         self.joint_correspondence = dict(joint_correspondence or {})
         self.point_pairs = dict(point_pairs or {})
         self.hand_frame = _rotation(hand_frame, name)
-        declared, self._mimic = _declared_joints(urdf_xml, name, keep_mimic=not mimic)
+        #: the choices made for the user (tip frames, start configuration, ...), for messages
+        self.notes: list[str] = []
+        structure = _load_structure(urdf_xml, name)
+        keep = set(structure.joint_map)
+        if root_link is not None:
+            if root_link not in structure.link_map:
+                links = ", ".join(list(structure.link_map)[:8])
+                raise FrameError(
+                    f"{name} has no link {root_link!r} to use as root; links include {links}, ..."
+                )
+            keep = _subtree_joints(structure, root_link)
+        self.root_link = root_link
+        joints = [j for j in structure.joint_map.values() if j.name in keep]
+        self._mimic = {
+            j.name: (j.mimic.joint, float(j.mimic.multiplier or 1.0), float(j.mimic.offset or 0.0))
+            for j in joints
+            if j.mimic is not None
+        }
+        declared = [j.name for j in joints if j.type != "fixed" and (not mimic or j.mimic is None)]
         self.mimic_joint_names: tuple[str, ...] = tuple(self._mimic)
         try:
-            self.model = pin.buildModelFromXML(urdf_xml, mimic=mimic)
+            full = pin.buildModelFromXML(urdf_xml, mimic=mimic)
         except Exception as exc:  # Pinocchio raises RuntimeError/ValueError with its own text
             msg = " ".join(str(exc).split())
             raise HandError(f"Pinocchio cannot build {name} ({msg}); fix the URDF") from None
+        self._full_model = full
+        self._locked = [
+            full.getJointId(j.name)
+            for j in structure.joint_map.values()
+            if j.type != "fixed"
+            and j.name not in keep
+            and j.mimic is None
+            and full.existJointName(j.name)
+        ]
+        self.model = (
+            pin.buildReducedModel(full, self._locked, pin.neutral(full)) if self._locked else full
+        )
         self.data = self.model.createData()
         self._neutral = pin.neutral(self.model)
+        self._base_rot: np.ndarray | None = None
+        self._base_pos = np.zeros(3)
+        if root_link is not None:
+            pin.framesForwardKinematics(self.model, self.data, self._neutral)
+            base = self.data.oMf[self.model.getFrameId(root_link)]
+            self._base_rot, self._base_pos = base.rotation.copy(), base.translation.copy()
+            self.notes.append(
+                f"root link {root_link}: {len(declared)} joints below it move, "
+                f"{len(self._locked)} others are fixed at 0"
+            )
         if not declared:
+            where = f" below link {root_link!r}" if root_link else ""
             raise HandError(
-                f"{name} has no movable joints; a hand needs revolute or prismatic joints"
+                f"{name} has no movable joints{where}; a hand needs revolute or prismatic joints"
             )
 
         idx_q, idx_v = [], []
@@ -285,19 +332,44 @@ class Hand:
         self.velocity_limit = self.model.velocityLimit[self._v_index].copy()
         self._check_limits()
 
-        self.tip_frames: tuple[str, ...] = tuple(tip_frames) if tip_frames else self._leaf_frames()
+        if tip_frames:
+            self.tip_frames: tuple[str, ...] = tuple(tip_frames)
+        else:
+            self.tip_frames = self._leaf_frames(structure, keep)
+            self.notes.append(f"tip frames: the leaf links {', '.join(self.tip_frames)}")
         for f in self.tip_frames:
             self._frame_id(f)
         if start is not None and not mimic and len(start) == self.nq - len(self._mimic):
             start = self._expand_mimic(start)
-        self.start = (
-            self.as_configuration(start, check_limits=True, what="start configuration")
-            if start is not None
-            else 0.5 * (self.lower + self.upper)
-        )
+        if start is not None:
+            self.start = self.as_configuration(start, check_limits=True, what="start configuration")
         self._ref_ids: list[int] = []
         self.reference_points: tuple[ReferencePoint, ...] = ()
         self.set_reference_points(reference_points if reference_points else self.tip_frames)
+        if start is None:
+            self.start = self._choose_start()
+
+    def _choose_start(self) -> np.ndarray:
+        """A start configuration away from the limits and from singular configurations.
+
+        Tries fractions of each joint's range, the middle first, and takes the first where the
+        reference points' Jacobian keeps its generic rank with σ_min >= 1e-2 σ_max (a straight
+        finger drops rank); else the best-conditioned one tried.
+        """
+        best, best_ratio, best_frac = None, -1.0, 0.5
+        for frac in (0.5, 0.35, 0.65, 0.2, 0.8):
+            q = self.lower + frac * (self.upper - self.lower)
+            s = np.linalg.svd(self.kinematics(q)[1], compute_uv=False)
+            ratio = float(s[self.generic_rank - 1] / s[0]) if s[0] > 0 else 0.0
+            if ratio > best_ratio:
+                best, best_ratio, best_frac = q, ratio, frac
+            if ratio >= 1e-2:
+                break
+        self.notes.append(
+            f"start configuration: {best_frac:.0%} of each joint's range (no start given); "
+            f"point Jacobian sigma_min/sigma_max = {best_ratio:.2g} at rank {self.generic_rank}"
+        )
+        return best
 
     # ----------------------------------------------------------------------------------- set-up
     def _check_limits(self) -> None:
@@ -320,14 +392,30 @@ class Hand:
             by_name[jname] = mult * by_name[master] + off
         return [by_name[n] for n in self.joint_names]
 
-    def _leaf_frames(self) -> tuple[str, ...]:
-        """Links that no joint hangs from, in declaration order: the ends of the finger chains."""
-        root = ET.fromstring(self.urdf_xml)
-        parents = {
-            j.find("parent").get("link") for j in root.iter("joint") if j.find("parent") is not None
-        }
-        leaves = [link.get("name") for link in root.iter("link") if link.get("name") not in parents]
-        return tuple(leaf for leaf in leaves if self.model.existFrame(leaf))
+    def _leaf_frames(self, structure: yourdfpy.URDF, keep: set[str]) -> tuple[str, ...]:
+        """Links that no joint hangs from, in declaration order: the ends of the finger chains.
+
+        Only chains with a movable joint count (a fixed sensor link on the palm is no fingertip).
+        """
+        joints = [j for j in structure.joint_map.values() if j.name in keep]
+        parents = {j.parent for j in joints}
+        by_child = {j.child: j for j in joints}
+        leaves = []
+        for joint in joints:
+            if joint.child in parents:
+                continue
+            link, movable = joint.child, False
+            while link in by_child and not movable:
+                movable = by_child[link].type != "fixed"
+                link = by_child[link].parent
+            if movable and self.model.existFrame(joint.child):
+                leaves.append(joint.child)
+        if not leaves:
+            raise FrameError(
+                f"{self.name} has no fingertip candidates (no leaf link below a "
+                "movable joint); name the reference frames"
+            )
+        return tuple(leaves)
 
     def _frame_id(self, frame: str) -> int:
         if not self.model.existFrame(frame):
@@ -505,19 +593,39 @@ class Hand:
         jac = np.empty((3 * n, model.nv))
         for i, fid in enumerate(self._ref_ids):
             pos[i] = pin.updateFramePlacement(model, data, fid).translation
-            jac[3 * i : 3 * i + 3] = pin.getFrameJacobian(model, data, fid, _LWA)[:3]
-        return pos, jac[:, self._v_index]
+            # reshape: eigenpy returns a 6 x 1 Jacobian as a flat vector
+            jac[3 * i : 3 * i + 3] = pin.getFrameJacobian(model, data, fid, _LWA).reshape(6, -1)[:3]
+        jac = jac[:, self._v_index]
+        if self._base_rot is not None:  # express in the root link's frame
+            R = self._base_rot
+            pos = (pos - self._base_pos) @ R
+            jac = np.einsum("ji,njk->nik", R, jac.reshape(n, 3, -1)).reshape(3 * n, -1)
+        return pos, jac
 
     def positions(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Reference-point positions (n x 3) in the hand base frame at ``q`` [m]."""
         qp = self.to_pinocchio(q)
         pin.forwardKinematics(self.model, self.data, qp)
-        return np.array(
+        pos = np.array(
             [
                 pin.updateFramePlacement(self.model, self.data, fid).translation
                 for fid in self._ref_ids
             ]
         )
+        return self._to_base(pos)
+
+    def _to_base(self, points: np.ndarray) -> np.ndarray:
+        """Model-world points (n, 3) into the hand base frame (the root link's, when cut)."""
+        if self._base_rot is None:
+            return points
+        return (points - self._base_pos) @ self._base_rot
+
+    @property
+    def base_placement(self) -> pin.SE3:
+        """Placement of the hand base frame in the Pinocchio model's world frame."""
+        if self._base_rot is None:
+            return pin.SE3.Identity()
+        return pin.SE3(self._base_rot, self._base_pos)
 
     def jacobian(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Stacked translational Jacobian (3n x nq) of the reference points at ``q``."""
@@ -527,7 +635,8 @@ class Hand:
         """Position of any frame of the hand at ``q`` [m]."""
         fid = self._frame_id(frame)
         pin.forwardKinematics(self.model, self.data, self.to_pinocchio(q))
-        return pin.updateFramePlacement(self.model, self.data, fid).translation.copy()
+        p = pin.updateFramePlacement(self.model, self.data, fid).translation.copy()
+        return self._to_base(p[None, :])[0]
 
     def geometry_model(self, kind: str = "visual") -> pin.GeometryModel:
         """The hand's visual or collision geometry, meshes resolved through ``package_dirs``.
@@ -536,9 +645,14 @@ class Hand:
         """
         gtype = {"visual": pin.GeometryType.VISUAL, "collision": pin.GeometryType.COLLISION}[kind]
         try:
-            return pin.buildGeomFromUrdfString(
-                self.model, self.urdf_xml, gtype, package_dirs=list(self.package_dirs)
+            geom = pin.buildGeomFromUrdfString(
+                self._full_model, self.urdf_xml, gtype, package_dirs=list(self.package_dirs)
             )
+            if self._locked:  # re-attach the geometry to the reduced model's joints
+                _, geom = pin.buildReducedModel(
+                    self._full_model, geom, self._locked, pin.neutral(self._full_model)
+                )
+            return geom
         except (RuntimeError, ValueError, OSError) as exc:
             msg = " ".join(str(exc).split())
             raise HandError(

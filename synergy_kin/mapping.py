@@ -34,7 +34,7 @@ from synergy_kin.virtual_object import (
     fit_virtual_object,
     object_matrix,
     object_pinv,
-    scale_matrix,
+    object_rates,
 )
 
 __all__ = ["MAPPING_METHODS", "Mapper", "MappingState", "joint_correspondence_matrix"]
@@ -59,9 +59,8 @@ class MappingState:
         Virtual objects (the ellipsoid for the baselines, for comparison).
     k_sc
         Scaling factor used.
-    M
-        Human joint velocity -> robot target point velocity (3 n_r, nq_h); None for
-        joint_to_joint.
+    A_h, A_r
+        The virtual objects' A matrices (eq. 11) for the object methods, else None.
     """
 
     q_h: np.ndarray
@@ -73,7 +72,8 @@ class MappingState:
     object_h: VirtualObject
     object_r: VirtualObject
     k_sc: float
-    M: np.ndarray | None
+    A_h: np.ndarray | None
+    A_r: np.ndarray | None
 
 
 def joint_correspondence_matrix(
@@ -274,24 +274,46 @@ class Mapper:
                 "distinct reference frames"
             )
         k_sc = self.fixed_k_sc if self.fixed_k_sc is not None else obj_r.radius / obj_h.radius
+        A_h = A_r = None
         if self.method in ("ellipsoid", "sphere"):
-            A_h = object_matrix(obj_h, p_h)
-            A_r = object_matrix(obj_r, p_r)
-            M = A_r @ self._object_map(k_sc, A_h, obj_h) @ J_h
-        elif self.method == "fingertip":
-            rows = (3 * self.point_pairs[:, None] + np.arange(3)).reshape(-1)
-            M = k_sc * np.kron(np.eye(len(self.point_pairs)), self.R_rh) @ J_h[rows]
-        else:
-            M = None
-        return MappingState(
-            self.q_h.copy(), self.q_r.copy(), p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc), M
-        )
+            A_h, A_r = object_matrix(obj_h, p_h), object_matrix(obj_r, p_r)
+        q_h, q_r = self.q_h.copy(), self.q_r.copy()
+        return MappingState(q_h, q_r, p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc), A_h, A_r)
 
     def _object_map(self, k_sc: float, A_h: np.ndarray, obj_h: VirtualObject) -> np.ndarray:
         """Human point velocities -> the robot object's parameter rates: R K_c A_h^#."""
-        R = np.eye(A_h.shape[1])
-        R[0:3, 0:3] = R[3:6, 3:6] = self.R_rh
-        return R @ scale_matrix(k_sc, self.method) @ object_pinv(A_h, obj_h.param_mask)
+        return self._rotate_scale(k_sc, object_pinv(A_h, obj_h.param_mask))
+
+    def _rotate_scale(self, k_sc: float, rates: np.ndarray) -> np.ndarray:
+        """R K_c applied to parameter rates (a vector, or the rows of a matrix)."""
+        out = np.array(rates, dtype=float)
+        out[0:3] *= k_sc
+        out[0:3] = self.R_rh @ out[0:3]
+        out[3:6] = self.R_rh @ out[3:6]
+        return out
+
+    def point_velocity_map(self) -> np.ndarray | None:
+        """M (3 n_r x nq_h): human joint velocity -> robot target point velocity.
+
+        ``A_r R K_c A_h^# J_h`` for the object methods, ``k_sc R J_h`` on the paired points for
+        fingertip; None for joint_to_joint.
+        """
+        st = self.state()
+        if self.method in ("ellipsoid", "sphere"):
+            return st.A_r @ self._object_map(st.k_sc, st.A_h, st.object_h) @ st.J_h
+        if self.method == "fingertip":
+            rows = (3 * self.point_pairs[:, None] + np.arange(3)).reshape(-1)
+            return st.k_sc * np.kron(np.eye(len(self.point_pairs)), self.R_rh) @ st.J_h[rows]
+        return None
+
+    def _target(self, st: MappingState, qdot_h: np.ndarray) -> np.ndarray:
+        """The robot's reference-point velocity [m/s] for a human joint velocity (vectors only:
+        the per-step path builds no matrix product beyond the Jacobians)."""
+        pdot_h = st.J_h @ qdot_h
+        if self.method == "fingertip":
+            return st.k_sc * (pdot_h.reshape(-1, 3)[self.point_pairs] @ self.R_rh.T).reshape(-1)
+        rates = object_rates(st.A_h, st.object_h.param_mask, pdot_h)
+        return st.A_r @ self._rotate_scale(st.k_sc, rates)
 
     # ------------------------------------------------------------------------------- the map
     def synergy_matrix(self) -> np.ndarray:
@@ -302,7 +324,7 @@ class Mapper:
         st = self.state()
         if self.C is not None:
             return self.C @ self.S_h
-        return self.solver.matrix(st.J_r, self.robot.generic_rank) @ st.M @ self.S_h
+        return self.solver.matrix(st.J_r, self._rank_r) @ self.point_velocity_map() @ self.S_h
 
     def object_velocity_matrix(self) -> np.ndarray:
         """``R K_c A_h^# J_h S_h``: the robot object's commanded parameter rates per unit ż.
@@ -312,8 +334,7 @@ class Mapper:
         st = self.state()
         if self.method not in ("ellipsoid", "sphere"):
             raise MappingError("object velocities are defined for the ellipsoid and sphere methods")
-        A_h = object_matrix(st.object_h, st.p_h)
-        return self._object_map(st.k_sc, A_h, st.object_h) @ st.J_h @ self.S_h
+        return self._object_map(st.k_sc, st.A_h, st.object_h) @ st.J_h @ self.S_h
 
     def robot_velocity(self, zdot: Sequence[float] | np.ndarray, dt: float) -> np.ndarray:
         """Robot joint velocity [rad/s] for ``zdot`` at the current configurations."""
@@ -325,7 +346,7 @@ class Mapper:
                 lb, ub = step_bounds(self.q_r, self.limits, dt)
                 qdot = np.clip(qdot, lb, ub)
             return qdot
-        target = st.M @ (self.S_h @ zdot)
+        target = self._target(st, self.S_h @ zdot)
         return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
 
     def _check_zdot(self, zdot: Sequence[float] | np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg.lapack import dposv as _posv
 
 from synergy_kin.errors import GeometryError, MappingError
 from synergy_kin.geometry import EllipsoidFit, min_enclosing_sphere, mvee
@@ -38,6 +39,7 @@ __all__ = [
     "sphere_matrix",
     "ellipsoid_matrix",
     "object_matrix",
+    "object_rates",
     "scale_matrix",
     "skew",
     "object_pinv",
@@ -179,17 +181,25 @@ def fit_virtual_object(
     raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(METHODS)}")
 
 
+def _rigid_block(rel: np.ndarray, n_params: int) -> np.ndarray:
+    """(n, 3, n_params) with the ``[I, -skew(p - o)]`` columns filled, strain columns zero."""
+    n = rel.shape[0]
+    A = np.zeros((n, 3, n_params))
+    A[:, 0, 0] = A[:, 1, 1] = A[:, 2, 2] = 1.0
+    x, y, z = rel[:, 0], rel[:, 1], rel[:, 2]
+    # -skew(r) = [[0, z, -y], [-z, 0, x], [y, -x, 0]]
+    A[:, 0, 4], A[:, 0, 5] = z, -y
+    A[:, 1, 3], A[:, 1, 5] = -z, x
+    A[:, 2, 3], A[:, 2, 4] = y, -x
+    return A
+
+
 def sphere_matrix(points: np.ndarray, center: np.ndarray) -> np.ndarray:
     """A of the virtual sphere: rows ``[I, -skew(p_i - o), (p_i - o)]``, shape (3n, 7)."""
     rel = np.asarray(points, dtype=float) - np.asarray(center, dtype=float)
-    n = rel.shape[0]
-    A = np.zeros((3 * n, 7))
-    for i, r in enumerate(rel):
-        rows = slice(3 * i, 3 * i + 3)
-        A[rows, 0:3] = np.eye(3)
-        A[rows, 3:6] = -skew(r)
-        A[rows, 6] = r
-    return A
+    A = _rigid_block(rel, 7)
+    A[:, :, 6] = rel
+    return A.reshape(-1, 7)
 
 
 def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -> np.ndarray:
@@ -210,15 +220,9 @@ def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -
     """
     rel = np.asarray(points, dtype=float) - np.asarray(center, dtype=float)
     axes = np.asarray(axes, dtype=float)
-    n = rel.shape[0]
-    coords = rel @ axes  # (n, 3): coordinate of each point along each axis
-    A = np.zeros((3 * n, 9))
-    for i, r in enumerate(rel):
-        rows = slice(3 * i, 3 * i + 3)
-        A[rows, 0:3] = np.eye(3)
-        A[rows, 3:6] = -skew(r)
-        A[rows, 6:9] = axes * coords[i]
-    return A
+    A = _rigid_block(rel, 9)
+    A[:, :, 6:9] = axes[None, :, :] * (rel @ axes)[:, None, :]
+    return A.reshape(-1, 9)
 
 
 def object_matrix(obj: VirtualObject, points: np.ndarray) -> np.ndarray:
@@ -238,6 +242,28 @@ def object_pinv(A: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """
     out = np.zeros((A.shape[1], A.shape[0]))
     out[mask] = np.linalg.pinv(A[:, mask], rcond=PINV_RCOND)
+    return out
+
+
+def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarray:
+    """``A^# ṗ`` over the observable columns: the object's parameter rates for point velocities.
+
+    The same as ``object_pinv(A, mask) @ pdot``, computed from the normal equations of the
+    observable columns (a Cholesky solve) when they have full rank, which is the usual case and
+    much cheaper than a pseudo-inverse; otherwise through the pseudo-inverse.
+    """
+    Am = A[:, mask] if not mask.all() else A
+    # Unit column scaling: translation columns are unitless, rotation and strain ones lengths;
+    # scaling keeps the normal equations' conditioning that of the geometry, not of the units.
+    scale = 1.0 / np.sqrt(np.einsum("ij,ij->j", Am, Am))
+    As = Am * scale
+    c, x, info = _posv(As.T @ As, As.T @ pdot, lower=0, overwrite_a=1, overwrite_b=1)
+    if info == 0 and np.all(np.isfinite(x)):
+        x = x * scale
+    else:
+        x = np.linalg.pinv(Am, rcond=PINV_RCOND) @ pdot
+    out = np.zeros(A.shape[1])
+    out[mask] = x
     return out
 
 

@@ -261,3 +261,57 @@ def test_allegro_meshes_resolve_from_package_uris(name):
 def test_own_hands_have_primitive_geometry():
     geom = sk.load_hand("paradigmatic").geometry_model("collision")
     assert geom.ngeoms >= 5 * 4 * 2 + 1
+
+
+def _g1_urdf():
+    from synergy_kin.builtin import example_robot_data_dir
+
+    return (
+        example_robot_data_dir()
+        / "example-robot-data"
+        / "robots"
+        / "g1_description"
+        / "urdf"
+        / "g1_29dof_with_hand_rev_1_0.urdf"
+    )
+
+
+def test_root_link_cuts_a_hand_out_of_a_humanoid(rng):
+    hand = sk.load_hand(_g1_urdf(), root_link="right_hand_palm_link")
+    assert hand.nq == 7 and all(n.startswith("right_hand_") for n in hand.joint_names)
+    assert set(hand.tip_frames) == {
+        "right_hand_thumb_2_link",
+        "right_hand_middle_1_link",
+        "right_hand_index_1_link",
+    }
+    assert any("root link right_hand_palm_link" in n for n in hand.notes)
+    # positions are in the palm link's frame: compare with the whole humanoid at zero elsewhere
+    import pinocchio as pin
+
+    whole = pin.buildModelFromUrdf(str(_g1_urdf()))
+    data = whole.createData()
+    q = rng.uniform(hand.lower, hand.upper)
+    q_whole = pin.neutral(whole)
+    for name, v in zip(hand.joint_names, q, strict=True):
+        q_whole[whole.joints[whole.getJointId(name)].idx_q] = v
+    pin.framesForwardKinematics(whole, data, q_whole)
+    palm = data.oMf[whole.getFrameId("right_hand_palm_link")]
+    expected = [palm.actInv(data.oMf[whole.getFrameId(f)].translation) for f in hand.point_names]
+    assert np.allclose(hand.positions(q), expected, atol=1e-12)
+    fd = _fd_jacobian(hand, q)
+    assert np.linalg.norm(hand.jacobian(q) - fd) <= 1e-6 * np.linalg.norm(fd)
+    assert hand.geometry_model("visual").ngeoms > 0  # package:// meshes found above the file
+
+
+def test_unknown_root_link_raises():
+    with pytest.raises(sk.FrameError, match="no link 'right_paw'"):
+        sk.load_hand(_g1_urdf(), root_link="right_paw")
+
+
+def test_plain_urdf_gets_a_documented_start_away_from_singularities():
+    hand = sk.load_hand(ROOT / "urdf" / "dlr_hit2.urdf")
+    assert any(n.startswith("start configuration:") for n in hand.notes)
+    assert any(n.startswith("tip frames:") for n in hand.notes)
+    s = np.linalg.svd(hand.jacobian(hand.start), compute_uv=False)
+    assert s[hand.generic_rank - 1] >= 1e-2 * s[0]
+    assert np.all((hand.start > hand.lower) & (hand.start < hand.upper))

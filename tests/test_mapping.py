@@ -123,7 +123,7 @@ def test_different_numbers_of_reference_points(human):
     mapper = Mapper(human, robot, "ellipsoid", "pinv", random_synergies(human.nq, 2))
     st = mapper.state()
     qdot = mapper.robot_velocity([1.0, 0.0], 0.01)
-    target = st.M @ mapper.S_h @ np.array([1.0, 0.0])
+    target = mapper.point_velocity_map() @ mapper.S_h @ np.array([1.0, 0.0])
     assert np.allclose(st.J_r @ qdot, target, atol=1e-10)
 
 

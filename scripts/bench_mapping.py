@@ -1,0 +1,82 @@
+"""Benchmark one full mapping step, paradigmatic -> Allegro (not a test: run it and read it).
+
+Usage: python scripts/bench_mapping.py [--steps N] [--robot NAME]
+
+A step is what a control loop pays per cycle: both hands' kinematics, both virtual objects (fit,
+A matrices), the map and the joint-velocity solve, and the state update. Printed beside it, measured
+in the same run: the Pinocchio kinematics alone for both hands (computeJointJacobians, the frame
+placements and frame Jacobians of the reference points), the floor any step pays. Medians over N
+steps of a real motion (a constant synergy rate), after a warm-up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+import pinocchio as pin
+
+import synergy_kin as sk
+
+
+def _median_us(fn, n: int) -> tuple[float, float]:
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter_ns()
+        fn()
+        times.append(time.perf_counter_ns() - t0)
+    times.sort()
+    return statistics.median(times) / 1e3, times[int(0.9 * len(times))] / 1e3
+
+
+def kinematics_floor(hands: list[sk.Hand], qs: list[np.ndarray]) -> None:
+    """Pinocchio's share of a step: joint Jacobians, frame placements, frame Jacobians."""
+    for hand, q in zip(hands, qs, strict=True):
+        model, data = hand.model, hand.data
+        qp = hand.to_pinocchio(q)
+        pin.computeJointJacobians(model, data, qp)
+        for fid in hand._ref_ids:
+            pin.updateFramePlacement(model, data, fid)
+            pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--robot", default="allegro_right")
+    args = parser.parse_args()
+
+    human, robot = sk.load_hand("paradigmatic"), sk.load_hand(args.robot)
+    basis = sk.default_synergies()
+    zdot = np.zeros(basis.nz)
+    zdot[:2] = [0.2, 0.1]
+    dt = 1e-3
+    floor, floor90 = _median_us(
+        lambda: kinematics_floor([human, robot], [human.start, robot.start]), args.steps
+    )
+    print(f"paradigmatic -> {robot.name}, {basis.nz} synergies, dt = {dt} s, {args.steps} steps")
+    print(f"{'case':<26s} {'median us':>10s} {'p90 us':>9s} {'x floor':>8s}")
+    print(f"{'kinematics only (floor)':<26s} {floor:>10.1f} {floor90:>9.1f} {1.0:>8.2f}")
+    cases = [
+        ("ellipsoid", "dls", {}),
+        ("ellipsoid", "qp", {"backend": "daqp"}),
+        ("ellipsoid", "qp", {"backend": "proxqp"}),
+        ("sphere", "dls", {}),
+        ("ellipsoid", "pinv", {}),
+        ("fingertip", "dls", {}),
+        ("joint_to_joint", "dls", {}),
+    ]
+    for method, solver, opts in cases:
+        mapper = sk.Mapper(human, robot, method, solver, basis, **opts)
+        for _ in range(50):  # warm-up, and get the ellipsoid warm starts going
+            mapper.step(zdot, dt)
+        mapper.reset()
+        med, p90 = _median_us(lambda m=mapper: m.step(zdot, dt), args.steps)
+        label = f"{method} + {solver}" + (f" ({opts['backend']})" if opts else "")
+        print(f"{label:<26s} {med:>10.1f} {p90:>9.1f} {med / floor:>8.2f}")
+
+
+if __name__ == "__main__":
+    main()
