@@ -35,6 +35,13 @@ from synergy_kin.grasp import (
 from synergy_kin.hand import Hand, ReferencePoint
 from synergy_kin.mapping import MAPPING_METHODS, Mapper, MappingState
 from synergy_kin.solvers import SOLVERS, make_solver
+from synergy_kin.synergies import (
+    SynergyBasis,
+    SynergyWarning,
+    default_synergies,
+    learn_synergies,
+    read_postures,
+)
 from synergy_kin.trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -71,6 +78,11 @@ __all__ = [
     "Mapper",
     "MappingState",
     "SOLVERS",
+    "SynergyBasis",
+    "SynergyWarning",
+    "default_synergies",
+    "learn_synergies",
+    "read_postures",
     "Trajectory",
     "read_config",
     "__version__",
