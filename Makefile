@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 DEMO_OUT ?= out
 
-.PHONY: demo test lint urdf clean
+.PHONY: demo test urdf clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -14,8 +14,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+# The main job: the default synergies of the paradigmatic hand mapped onto the modular hand and the
+# Allegro hand (virtual ellipsoid, damped least squares), each with its browser view.
 demo: $(STAMP)
-	$(BIN)/synergy-kin hands
+	$(BIN)/synergy-kin map --robot modular --zdot 1.0,0.5 --duration 1 --out $(DEMO_OUT)/modular \
+		--html $(DEMO_OUT)/modular.html
+	$(BIN)/synergy-kin map --robot allegro_right --zdot 1.0,0.5 --duration 1 \
+		--out $(DEMO_OUT)/allegro_right --html $(DEMO_OUT)/allegro_right.html
 
 test: $(STAMP)
 	$(BIN)/ruff check .

@@ -14,6 +14,8 @@ __all__ = [
     "GeometryError",
     "MappingError",
     "SolverError",
+    "SynergyKinWarning",
+    "HandWarning",
 ]
 
 
@@ -47,3 +49,11 @@ class MappingError(SynergyKinError):
 
 class SolverError(SynergyKinError):
     """A joint-velocity solve failed or was asked for an unknown solver or backend."""
+
+
+class SynergyKinWarning(UserWarning):
+    """Base class of synergy_kin's warnings: something was changed or left out, work goes on."""
+
+
+class HandWarning(SynergyKinWarning):
+    """A hand loads for kinematics, but something (e.g. a mesh) is missing."""

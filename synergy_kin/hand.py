@@ -12,6 +12,7 @@ from Pinocchio's order by joint name; ``Hand.joint_names`` is the hand's order a
 from __future__ import annotations
 
 import io
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -22,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from synergy_kin.errors import ConfigurationError, FrameError, HandError
+from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 
 __all__ = [
     "ReferencePoint",
@@ -157,6 +158,30 @@ def _load_structure(urdf_xml: str, name: str) -> yourdfpy.URDF:
     except Exception as exc:  # yourdfpy raises assorted errors on schema violations
         msg = " ".join(str(exc).split()) or type(exc).__name__
         raise HandError(f"{name} is not a valid URDF ({msg}); fix the file") from None
+
+
+def _resolve_mesh(uri: str, package_dirs: Sequence[str], base: Path | None) -> Path | None:
+    """The file a URDF mesh URI names, or None when it cannot be found."""
+    if uri.startswith("package://"):
+        rest = uri.removeprefix("package://")
+        hits = (Path(d) / rest for d in package_dirs)
+        return next((p for p in hits if p.is_file()), None)
+    path = Path(uri.removeprefix("file://"))
+    if not path.is_absolute() and base is not None:
+        path = base.parent / path
+    return path if path.is_file() else None
+
+
+def _missing_meshes(
+    structure: yourdfpy.URDF, package_dirs: Sequence[str], source: Path | None
+) -> list[str]:
+    missing = []
+    for link in structure.link_map.values():
+        for item in [*link.visuals, *link.collisions]:
+            mesh = item.geometry.mesh if item.geometry is not None else None
+            if mesh is not None and _resolve_mesh(mesh.filename, package_dirs, source) is None:
+                missing.append(mesh.filename)
+    return sorted(set(missing))
 
 
 def _subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:
@@ -348,6 +373,15 @@ class Hand:
         self.set_reference_points(reference_points if reference_points else self.tip_frames)
         if start is None:
             self.start = self._choose_start()
+        self.missing_meshes = _missing_meshes(structure, self.package_dirs, self.source)
+        if self.missing_meshes:
+            warnings.warn(
+                f"{name}: {len(self.missing_meshes)} meshes not found (first: "
+                f"{self.missing_meshes[0]}); kinematics work, a view needs them: give their "
+                "package directory in package_dirs",
+                HandWarning,
+                stacklevel=2,
+            )
 
     def _choose_start(self) -> np.ndarray:
         """A start configuration away from the limits and from singular configurations.
@@ -469,6 +503,11 @@ class Hand:
     def nq(self) -> int:
         """Number of joints in the hand's configuration vector (mimic joints excluded)."""
         return len(self.joint_names)
+
+    @property
+    def mimic_joints(self) -> dict[str, tuple[str, float, float]]:
+        """Mimic joints: name -> (master joint, multiplier, offset)."""
+        return dict(self._mimic)
 
     @property
     def generic_rank(self) -> int:
@@ -644,6 +683,12 @@ class Hand:
         Raises :class:`HandError` when a mesh cannot be found.
         """
         gtype = {"visual": pin.GeometryType.VISUAL, "collision": pin.GeometryType.COLLISION}[kind]
+        if self.missing_meshes:
+            raise HandError(
+                f"{self.name}: mesh {self.missing_meshes[0]} not found "
+                f"({len(self.missing_meshes)} missing); install its package or give its "
+                "directory in package_dirs"
+            )
         try:
             geom = pin.buildGeomFromUrdfString(
                 self._full_model, self.urdf_xml, gtype, package_dirs=list(self.package_dirs)

@@ -33,7 +33,13 @@ from synergy_kin.plots import plot_joints, plot_object_centres
 from synergy_kin.trajectory import Trajectory
 from synergy_kin.virtual_object import VirtualObject
 
-__all__ = ["OutputError", "prepare_output_dir", "map_to_directory", "versions"]
+__all__ = [
+    "OutputError",
+    "prepare_output_dir",
+    "prepare_output_file",
+    "map_to_directory",
+    "versions",
+]
 
 
 class OutputError(SynergyKinError):
@@ -52,16 +58,34 @@ def versions() -> dict[str, str]:
 
 
 def prepare_output_dir(out: str | Path) -> Path:
-    """Check that ``out`` can become an output directory; returns it as a Path.
+    """Check that ``out`` can become an output directory (creating its parents); returns it.
 
     An existing directory is replaced at the end of the run; a file is an error.
     """
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise OutputError(f"output path {str(out)!r} is a file; give a directory path")
-    if not out.parent.exists():
-        raise OutputError(f"parent directory of {str(out)!r} does not exist; create it first")
+    _make_parent(out)
     return out
+
+
+def prepare_output_file(path: str | Path, what: str = "output file") -> Path:
+    """Check that ``path`` can become an output file (creating its parents); returns it."""
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{what} {str(path)!r} is a directory; give a file path")
+    _make_parent(path)
+    return path
+
+
+def _make_parent(path: Path) -> None:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(
+            f"cannot create the directory of {str(path)!r} ({exc.strerror or exc}); "
+            "choose a writable path"
+        ) from None
 
 
 def _object_json(obj: VirtualObject) -> dict[str, Any]:

@@ -62,7 +62,7 @@ from typing import Any
 
 import numpy as np
 
-from synergy_kin.errors import SynergyError
+from synergy_kin.errors import SynergyError, SynergyKinWarning
 
 __all__ = [
     "SynergyBasis",
@@ -81,7 +81,7 @@ _FORMATS = (".csv", ".txt", ".npy", ".npz", ".mat")
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 
-class SynergyWarning(UserWarning):
+class SynergyWarning(SynergyKinWarning):
     """Something was changed while reading a basis (e.g. SynGrasp's virtual wrist dropped)."""
 
 

@@ -54,7 +54,7 @@ from meshcat.animation import Animation
 
 from synergy_kin.errors import ConfigurationError, HandError, SynergyKinError
 from synergy_kin.hand import Hand
-from synergy_kin.report import OutputError
+from synergy_kin.report import OutputError, prepare_output_file
 from synergy_kin.trajectory import Trajectory
 
 __all__ = [
@@ -728,17 +728,11 @@ def export_html(
     Raises
     ------
     OutputError
-        ``path`` is a directory or its directory does not exist or is not writable.
+        ``path`` is a directory or its directory cannot be created or written.
     HandError, ConfigurationError
         As :func:`build_scene`.
     """
-    path = Path(path)
-    if path.is_dir():
-        raise OutputError(f"HTML output {str(path)!r} is a directory; give a file path")
-    if not path.parent.is_dir():
-        raise OutputError(
-            f"directory of the HTML output {str(path)!r} does not exist; create it first"
-        )
+    path = prepare_output_file(path, "HTML output")
     _check_trajectory(traj, human, robot)  # before a server is started for nothing
     vis = _start_server()
     try:

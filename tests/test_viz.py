@@ -242,8 +242,11 @@ def test_export_html_replaces_and_checks_its_path(traj, hands, tmp_path):
     viz.export_html(traj, human, robot, out, max_frames=10)
     assert out.read_text(encoding="utf-8") != "old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["view.html"]
-    with pytest.raises(OutputError, match="does not exist"):
-        viz.export_html(traj, human, robot, tmp_path / "missing" / "view.html")
+    viz.export_html(traj, human, robot, tmp_path / "new" / "view.html", max_frames=10)
+    assert (tmp_path / "new" / "view.html").is_file()  # missing parents are created
+    (tmp_path / "plain").write_text("a file, not a directory")
+    with pytest.raises(OutputError, match="cannot create the directory"):
+        viz.export_html(traj, human, robot, tmp_path / "plain" / "view.html")
     with pytest.raises(OutputError, match="is a directory"):
         viz.export_html(traj, human, robot, tmp_path)
 

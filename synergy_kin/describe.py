@@ -1,0 +1,114 @@
+"""What a hand is: its kinematic tree, tips, DoF and enclosing sphere, and a config file for it.
+
+Used by ``synergy-kin inspect``; the text is for people, :func:`write_config` for editing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from synergy_kin.geometry import min_enclosing_sphere
+from synergy_kin.hand import Hand
+from synergy_kin.report import prepare_output_file
+
+__all__ = ["finger_chains", "describe_hand", "config_text", "write_config"]
+
+
+def finger_chains(hand: Hand) -> dict[str, list[str]]:
+    """For each tip frame, the movable joints from the root to it (the hand's joint names)."""
+    model = hand.model
+    movable = set(hand.joint_names) | set(hand.mimic_joint_names)
+    chains = {}
+    for tip in hand.tip_frames:
+        joint = model.frames[model.getFrameId(tip)].parentJoint
+        chain = [model.names[j] for j in model.supports[joint] if j > 0]
+        chains[tip] = [n for n in chain if n in movable]
+    return chains
+
+
+def describe_hand(hand: Hand) -> str:
+    """A readable report: chains from the root with joint types and limits, tips, DoF, sphere."""
+    mimic = hand.mimic_joints
+    lines = [f"{hand.name}: {hand.nq} DoF" + (f" + {len(mimic)} mimic" if mimic else "")]
+    if hand.source is not None:
+        lines.append(f"  source: {hand.source}")
+    if hand.root_link:
+        lines.append(f"  root link: {hand.root_link}")
+    lines.append("  kinematic chains (root to tip):")
+    index = {n: i for i, n in enumerate(hand.joint_names)}
+    for tip, chain in finger_chains(hand).items():
+        lines.append(f"    {tip}:")
+        for name in chain:
+            jtype = hand.model.joints[hand.model.getJointId(name)].shortname()
+            if name in index:
+                k = index[name]
+                lims = f"[{hand.lower[k]: .3f}, {hand.upper[k]: .3f}] rad"
+                extra = f", start {hand.start[k]: .3f}"
+            else:
+                master, mult, off = mimic[name]
+                lims, extra = f"mimic of {master} (x{mult:g} {off:+g})", ""
+            lines.append(f"      {name:<28s} {jtype:<22s} {lims}{extra}")
+    lines.append(f"  candidate tip frames: {', '.join(hand.tip_frames)}")
+    lines.append(f"  reference points: {', '.join(hand.point_names)}")
+    pos = hand.positions(hand.start)
+    center, radius = min_enclosing_sphere(pos)
+    lines.append(
+        f"  minimum enclosing sphere of the reference points at the start: radius "
+        f"{radius * 1e3:.1f} mm, centre ({', '.join(f'{c * 1e3:.1f}' for c in center)}) mm"
+    )
+    lines.append(f"  Jacobian generic rank: {hand.generic_rank} of {3 * hand.n_points} point rows")
+    for note in hand.notes:
+        lines.append(f"  note: {note}")
+    return "\n".join(lines)
+
+
+def _toml_list(values: list) -> str:
+    return json.dumps(values)
+
+
+def config_text(hand: Hand) -> str:
+    """A hand config (TOML) reproducing ``hand``'s choices, with comments to edit them."""
+    urdf = str(hand.source.resolve()) if hand.source is not None else "EDIT: path of the URDF"
+    out = [
+        f"# Hand config written by synergy-kin inspect for {hand.name}; edit and pass it with",
+        "# --config (or load_hand). Vectors are in the hand's joint order, [rad].",
+        f"name = {json.dumps(hand.name)}",
+        f"urdf = {json.dumps(urdf)}",
+    ]
+    if hand.root_link:
+        out.append(f"root_link = {json.dumps(hand.root_link)}")
+    out.append(f"tip_frames = {_toml_list(list(hand.tip_frames))}")
+    if tuple(r.frame for r in hand.reference_points) != hand.tip_frames:
+        out.append(f"reference_points = {_toml_list(list(hand.point_names))}")
+    out.append("# joint order: " + ", ".join(hand.joint_names))
+    out.append(f"start = {_toml_list([round(float(v), 6) for v in hand.start])}")
+    out.append(
+        "# rows: the common hand frame's x (thumb side to little finger), y (along the fingers)"
+    )
+    out.append("# and z (out of the back of the hand) in this hand's base frame")
+    out.append(f"hand_frame = {_toml_list(np.round(hand.hand_frame, 12).tolist())}")
+    out.append("")
+    out.append("# joint-to-joint baseline: robot joint = human joint, or [human joint, gain]")
+    out.append("[joint_to_joint]")
+    for name in hand.joint_names:
+        out.append(f'# "{name}" = "index_j2"')
+    return "\n".join(out) + "\n"
+
+
+def write_config(hand: Hand, path: str | Path) -> Path:
+    """Write :func:`config_text` to ``path`` atomically; returns the path."""
+    path = prepare_output_file(path, "config file")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(config_text(hand))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,243 @@
+"""The command line as a user runs it: the main job, inspect, quality, and every bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from synergy_kin.cli import main
+
+GOOD_URDF = ROOT / "urdf" / "modular.urdf"
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def error_lines(err: str) -> list[str]:
+    return [ln for ln in err.splitlines() if "error:" in ln]
+
+
+def test_map_writes_the_documented_outputs(capsys, tmp_path):
+    out = tmp_path / "run"
+    code, stdout, err = run(
+        capsys,
+        "map",
+        "--robot",
+        "modular",
+        "--zdot",
+        "1.0,0.5",
+        "--duration",
+        "0.2",
+        "--dt",
+        "0.01",
+        "--out",
+        out,
+    )
+    assert code == 0, err
+    assert sorted(p.name for p in out.iterdir()) == [
+        "joints.png",
+        "mapping.json",
+        "trajectory.npz",
+        "trajectory.png",
+    ]
+    record = json.loads((out / "mapping.json").read_text())
+    assert record["method"] == "ellipsoid" and record["solver"] == "dls"
+    S_r = np.array(record["S_r"])
+    assert S_r.shape == (9, 2) and record["S_r_rows"][0] == "f1_j1"
+    assert record["k_sc"] > 0 and "versions" in record and "pin" in record["versions"]
+    assert record["virtual_object_robot"]["kind"] == "ellipsoid"
+    with np.load(out / "trajectory.npz") as data:
+        assert data["q_r"].shape == (21, 9) and data["t"][-1] == pytest.approx(0.2)
+    assert str(out) in stdout
+    assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary left behind
+
+
+def test_map_single_synergy_and_time_series(capsys, tmp_path):
+    code, _, err = run(
+        capsys,
+        "map",
+        "--robot",
+        "dlr_hit2",
+        "--synergy",
+        "2",
+        "--rate",
+        "0.5",
+        "--method",
+        "sphere",
+        "--solver",
+        "qp",
+        "--duration",
+        "0.1",
+        "--out",
+        tmp_path / "a",
+    )
+    assert code == 0, err
+    series = tmp_path / "zdot.csv"
+    np.savetxt(series, np.tile([0.5, 0.2, 0.1], (7, 1)), delimiter=",")
+    code, _, err = run(
+        capsys,
+        "map",
+        "--robot",
+        "allegro_right",
+        "--zdot",
+        series,
+        "--method",
+        "fingertip",
+        "--out",
+        tmp_path / "b",
+    )
+    assert code == 0, err
+    with np.load(tmp_path / "b" / "trajectory.npz") as data:
+        assert data["q_r"].shape == (8, 16)
+
+
+def test_inspect_and_write_config_round_trip(capsys, tmp_path):
+    cfg = tmp_path / "hand.toml"
+    code, stdout, err = run(capsys, "inspect", GOOD_URDF, "--write-config", cfg)
+    assert code == 0, err
+    assert "f1_tip" in stdout and "9 DoF" in stdout and "minimum enclosing sphere" in stdout
+    assert "f1_j1" in stdout and "[-1.571,  1.571]" in stdout
+    code, _, err = run(
+        capsys, "map", "--config", cfg, "--out", tmp_path / "m", "--duration", "0.05"
+    )
+    assert code == 0, err
+
+
+def test_quality_command_writes_the_report(capsys, tmp_path):
+    code, stdout, err = run(capsys, "quality", "--out", tmp_path / "q", "--no-fig4")
+    assert code == 0, err
+    text = (tmp_path / "q" / "quality_report.md").read_text()
+    assert "Syn [1-3]" in text and "mu" in text
+
+
+def test_errors_have_no_traceback_in_a_real_process(tmp_path):
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot><link name='a'>")
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "synergy_kin.cli",
+            "map",
+            "--robot",
+            str(bad),
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert len(error_lines(proc.stderr)) == 1 and "not well-formed XML" in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+# ---------------------------------------------------------------------------- bad inputs
+def _files(tmp_path):
+    f = {}
+    f["not_xml"] = tmp_path / "hello.urdf"
+    f["not_xml"].write_text("hello, I am not XML")
+    f["html"] = tmp_path / "page.urdf"
+    f["html"].write_text("<html><body>no robot</body></html>")
+    f["fixed"] = tmp_path / "fixed.urdf"
+    f["fixed"].write_text(
+        "<robot name='f'><link name='a'/><link name='b'/><joint name='j' "
+        "type='fixed'><parent link='a'/><child link='b'/></joint></robot>"
+    )
+    f["xacro"] = tmp_path / "needs_arg.urdf.xacro"
+    f["xacro"].write_text(
+        '<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+        '<link name="$(arg side)_palm"/></robot>'
+    )
+    f["file_out"] = tmp_path / "taken"
+    f["file_out"].write_text("a file")
+    S = np.random.default_rng(0).normal(size=(19, 3))
+    f["short_S"] = tmp_path / "short.csv"
+    np.savetxt(f["short_S"], S, delimiter=",")
+    S = np.random.default_rng(0).normal(size=(20, 3))
+    S[4, 1] = np.nan
+    f["nan_S"] = tmp_path / "nan.csv"
+    np.savetxt(f["nan_S"], S, delimiter=",")
+    return f
+
+
+BAD = {  # name: (extra argv, a fragment of the one-line message)
+    "missing file": (["--robot", "{tmp}/nope.urdf"], "not found"),
+    "not XML": (["--robot", "{not_xml}"], "not well-formed XML"),
+    "XML not URDF": (["--robot", "{html}"], "not a URDF"),
+    "no movable joints": (["--robot", "{fixed}"], "no movable joints"),
+    "xacro missing arg": (["--robot", "{xacro}"], "side"),
+    "unknown frame": (["--robot", "modular", "--robot-points", "f1_tip,f9_tip"], "no frame"),
+    "duplicate frame": (["--robot", "modular", "--robot-points", "f1_tip,f1_tip"], "duplicate"),
+    "one point": (["--robot", "modular", "--robot-points", "f1_tip"], "at least 2"),
+    "q0 length": (["--robot", "modular", "--robot-q0", "0.1,0.2"], "expected (9,)"),
+    "q0 nan": (["--robot", "modular", "--robot-q0", ",".join(["nan"] * 9)], "NaN"),
+    "q0 limits": (["--robot", "modular", "--robot-q0", ",".join(["3"] * 9)], "outside"),
+    "synergies shape": (["--robot", "modular", "--synergies", "{short_S}"], "19"),
+    "synergies nan": (["--robot", "modular", "--synergies", "{nan_S}"], "NaN"),
+    "dt zero": (["--robot", "modular", "--dt", "0"], "dt"),
+    "duration negative": (["--robot", "modular", "--duration", "-1"], "duration"),
+    "unknown method": (["--robot", "modular", "--method", "cartesian"], "invalid choice"),
+    "unknown solver": (["--robot", "modular", "--solver", "lsq"], "invalid choice"),
+    "unknown hand": (["--robot", "shadow"], "not a built-in name"),
+    "zdot not numbers": (["--robot", "modular", "--zdot", "fast,slow"], "comma list"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_input_gives_one_line_and_exit_2(capsys, tmp_path, case):
+    files = _files(tmp_path)
+    extra, fragment = BAD[case]
+    argv = ["map", *[a.format(tmp=tmp_path, **files) for a in extra], "--out", tmp_path / "out"]
+    code, _, err = run(capsys, *argv)
+    assert code == 2
+    lines = error_lines(err)
+    assert len(lines) == 1 and fragment in lines[0], err
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+    leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert leftovers == []
+
+
+def test_output_path_that_is_a_file(capsys, tmp_path):
+    files = _files(tmp_path)
+    code, _, err = run(capsys, "map", "--robot", "modular", "--out", files["file_out"])
+    assert code == 2 and "is a file" in err
+    assert files["file_out"].read_text() == "a file"
+
+
+def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_path):
+    text = GOOD_URDF.read_text().replace(
+        '<sphere radius="0.008"/>', '<mesh filename="package://no_such_pkg/meshes/f.stl"/>', 1
+    )
+    urdf = tmp_path / "meshy.urdf"
+    urdf.write_text(text)
+    code, _, err = run(
+        capsys, "map", "--robot", urdf, "--out", tmp_path / "ok", "--duration", "0.05"
+    )
+    assert code == 0
+    assert "warning" in err and "meshes not found" in err
+    code, _, err = run(
+        capsys,
+        "view",
+        "--robot",
+        urdf,
+        "--out",
+        tmp_path / "v",
+        "--html",
+        tmp_path / "v.html",
+        "--duration",
+        "0.05",
+    )
+    assert code == 2 and len(error_lines(err)) == 1 and "package" in error_lines(err)[0]
+    assert not (tmp_path / "v.html").exists() and not (tmp_path / "v").exists()
