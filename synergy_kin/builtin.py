@@ -14,7 +14,13 @@ from pathlib import Path
 
 from synergy_kin.errors import HandError
 
-__all__ = ["BUILTIN_HANDS", "builtin_config_path", "resolve_source", "example_robot_data_dir"]
+__all__ = [
+    "BUILTIN_HANDS",
+    "builtin_config_path",
+    "resolve_source",
+    "example_robot_data_dir",
+    "package_dirs_for",
+]
 
 _DATA = Path(__file__).resolve().parent / "data" / "hands"
 _PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -74,4 +80,15 @@ def resolve_source(source: str, base: Path) -> tuple[Path, list[Path]]:
         ), [share]
     path = Path(source).expanduser()
     path = path if path.is_absolute() else base / path
-    return path, [base, *path.resolve().parents]
+    return path, package_dirs_for(path)
+
+
+def package_dirs_for(path: Path) -> list[Path]:
+    """Where ``package://NAME/...`` URIs of a URDF file may resolve: every directory above it
+    (a package tree holds its URDFs below the package directory), then example-robot-data's."""
+    dirs = list(path.resolve().parents)
+    try:
+        dirs.append(example_robot_data_dir())
+    except HandError:
+        pass
+    return dirs

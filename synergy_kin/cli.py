@@ -468,6 +468,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SynergyKinError as exc:
         print(f"synergy-kin: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into head & co.: stop quietly
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ from typing import Any
 from synergy_kin.builtin import (
     BUILTIN_HANDS,
     builtin_config_path,
-    example_robot_data_dir,
+    package_dirs_for,
     resolve_source,
 )
 from synergy_kin.errors import HandError
@@ -124,17 +124,6 @@ def read_config(path: str | Path) -> HandConfig:
         hand_frame=raw.get("hand_frame"),
         root_link=str(raw["root_link"]) if "root_link" in raw else None,
     )
-
-
-def package_dirs_for(path: Path) -> list[Path]:
-    """Where ``package://NAME/...`` URIs of a URDF file may resolve: every directory above it
-    (a package tree holds its URDFs below the package directory), then example-robot-data's."""
-    dirs = list(path.resolve().parents)
-    try:
-        dirs.append(example_robot_data_dir())
-    except HandError:
-        pass
-    return dirs
 
 
 def load_hand(

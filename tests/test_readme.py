@@ -25,3 +25,62 @@ def test_readme_python_examples_run(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     for block in blocks:
         exec(compile(block, "README.md", "exec"), {})
+
+
+def shell_blocks() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    return re.findall(r"```sh\n(.*?)```", text, flags=re.S)
+
+
+def _run_commands(block: str, cwd) -> None:
+    import shlex
+    import subprocess
+    import sys
+
+    for line in block.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        argv = shlex.split(line)
+        assert argv[0] == "synergy-kin", line
+        if argv[1] == "view" and "--html" not in argv:
+            continue  # a live server runs until stopped; tests/test_viz.py covers it
+        proc = subprocess.run(
+            [sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
+            cwd=cwd,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert proc.returncode == 0, f"{line}\n{proc.stderr}"
+
+
+def test_readme_command_line_examples_run(tmp_path):
+    blocks = shell_blocks()
+    assert len(blocks) >= 3
+    _run_commands(blocks[1], tmp_path)
+    assert (tmp_path / "run" / "mapping.json").is_file()
+    assert (tmp_path / "run2.html").is_file()
+    assert (tmp_path / "quality" / "quality_report.md").is_file()
+
+
+def test_readme_own_hand_commands_run_on_a_third_party_urdf(tmp_path):
+    """The three commands of "Your own hand", on a URDF that is not the project's."""
+    import shutil
+
+    from synergy_kin.builtin import example_robot_data_dir
+
+    allegro = (
+        example_robot_data_dir()
+        / "example-robot-data"
+        / "robots"
+        / "allegro_hand_description"
+        / "urdf"
+        / "allegro_right_hand.urdf"
+    )
+    shutil.copy(allegro, tmp_path / "my_hand.urdf")
+    block = next(b for b in shell_blocks() if "my_hand.urdf" in b)
+    _run_commands(block, tmp_path)
+    assert (tmp_path / "my_hand.toml").is_file()
+    assert (tmp_path / "my_hand_run" / "trajectory.npz").is_file()
+    assert (tmp_path / "my_hand.html").is_file()
