@@ -309,3 +309,25 @@ def test_bad_inputs_raise(human):
     one = sk.load_hand("modular", reference_points=["f1_tip"])
     with pytest.raises(sk.MappingError, match="at least 2"):
         Mapper(human, one, "ellipsoid", "dls", S)
+
+
+def test_streaming_step_allocates_nothing_large(human):
+    """After set-up a control-loop step keeps no memory and allocates only small temporaries."""
+    import tracemalloc
+
+    robot = sk.load_hand("allegro_right")
+    mapper = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 3))
+    zdot = np.array([0.2, 0.1, 0.0])
+    for _ in range(20):
+        mapper.step(zdot, 1e-3)
+    tracemalloc.start()
+    before = tracemalloc.take_snapshot()
+    tracemalloc.reset_peak()
+    for _ in range(200):
+        mapper.step(zdot, 1e-3)
+    _, peak = tracemalloc.get_traced_memory()
+    after = tracemalloc.take_snapshot()
+    tracemalloc.stop()
+    grown = sum(s.size_diff for s in after.compare_to(before, "filename"))
+    assert peak < 64 * 1024, f"a step's temporaries peaked at {peak} bytes"
+    assert grown < 16 * 1024, f"200 steps kept {grown} bytes"
