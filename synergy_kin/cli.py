@@ -234,7 +234,8 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
 
 def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajectory]:
     """Build the mapping, check every output path and (for a view) the meshes, run, write."""
-    from synergy_kin.report import map_to_directory, prepare_output_dir, prepare_output_file
+    from synergy_kin.outputs import prepare_output_dir, prepare_output_file
+    from synergy_kin.report import map_to_directory
 
     prepare_output_dir(args.out)
     if args.html:

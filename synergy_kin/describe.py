@@ -6,15 +6,13 @@ Used by ``synergy-kin inspect``; the text is for people, :func:`write_config` fo
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from synergy_kin.geometry import min_enclosing_sphere
 from synergy_kin.hand import Hand
-from synergy_kin.report import prepare_output_file
+from synergy_kin.outputs import write_atomic
 
 __all__ = ["finger_chains", "describe_hand", "config_text", "write_config"]
 
@@ -102,13 +100,4 @@ def config_text(hand: Hand) -> str:
 
 def write_config(hand: Hand, path: str | Path) -> Path:
     """Write :func:`config_text` to ``path`` atomically; returns the path."""
-    path = prepare_output_file(path, "config file")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(config_text(hand))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomic(path, config_text(hand), "config file")

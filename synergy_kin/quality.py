@@ -61,9 +61,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import shutil
-import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
@@ -79,6 +76,7 @@ from synergy_kin.geometry import min_enclosing_sphere
 from synergy_kin.grasp import GraspAnalysis, analyse_grasp, contact_jacobian, rigid_body_motions
 from synergy_kin.hand import Hand
 from synergy_kin.mapping import Mapper
+from synergy_kin.outputs import atomic_directory, prepare_output_dir
 from synergy_kin.solvers import SOLVERS, Solver, make_solver
 from synergy_kin.virtual_object import fit_ellipsoid
 
@@ -1928,9 +1926,9 @@ def write_quality_report(
     Path
         The output directory.
     """
-    from synergy_kin.report import prepare_output_dir, versions
+    from synergy_kin.report import versions
 
-    out = prepare_output_dir(out_dir)
+    out = prepare_output_dir(out_dir)  # fail before the computation, not after it
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
     if results is None:
@@ -1953,8 +1951,7 @@ def write_quality_report(
             **dict(rigid_options or {}),
         )
     say(f"writing {out}")
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with atomic_directory(out) as tmp:
         files = _write_tables_csv(results, tmp)
         md = [
             "# Grasp quality of the mapped synergies (Gioioso et al., section IV)",
@@ -1984,10 +1981,4 @@ def write_quality_report(
         )
         md.append("")
         (tmp / "quality_report.md").write_text("\n".join(md))
-        if out.exists():
-            shutil.rmtree(out)
-        os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out

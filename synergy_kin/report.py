@@ -9,17 +9,14 @@
 ``DIR/trajectory.png``
     the virtual-object centre, human scaled by k_sc against robot; ``DIR/joints.png`` the joints.
 
-Everything is written into a temporary sibling directory that is renamed to DIR at the end, so a
-failed run leaves no half-written output.
+Everything is written into a temporary sibling directory that is renamed to DIR at the end
+(:func:`synergy_kin.outputs.atomic_directory`), so a failed run leaves no half-written output.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import platform
-import shutil
-import tempfile
 from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
@@ -27,23 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from synergy_kin.errors import SynergyKinError
 from synergy_kin.mapping import Mapper
+from synergy_kin.outputs import atomic_directory, prepare_output_dir
 from synergy_kin.plots import plot_joints, plot_object_centres
 from synergy_kin.trajectory import Trajectory
 from synergy_kin.virtual_object import VirtualObject
 
-__all__ = [
-    "OutputError",
-    "prepare_output_dir",
-    "prepare_output_file",
-    "map_to_directory",
-    "versions",
-]
-
-
-class OutputError(SynergyKinError):
-    """The output path cannot be used."""
+__all__ = ["map_to_directory", "versions"]
 
 
 def versions() -> dict[str, str]:
@@ -55,37 +42,6 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[dist] = "not installed"
     return out
-
-
-def prepare_output_dir(out: str | Path) -> Path:
-    """Check that ``out`` can become an output directory (creating its parents); returns it.
-
-    An existing directory is replaced at the end of the run; a file is an error.
-    """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"output path {str(out)!r} is a file; give a directory path")
-    _make_parent(out)
-    return out
-
-
-def prepare_output_file(path: str | Path, what: str = "output file") -> Path:
-    """Check that ``path`` can become an output file (creating its parents); returns it."""
-    path = Path(path)
-    if path.is_dir():
-        raise OutputError(f"{what} {str(path)!r} is a directory; give a file path")
-    _make_parent(path)
-    return path
-
-
-def _make_parent(path: Path) -> None:
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(
-            f"cannot create the directory of {str(path)!r} ({exc.strerror or exc}); "
-            "choose a writable path"
-        ) from None
 
 
 def _object_json(obj: VirtualObject) -> dict[str, Any]:
@@ -127,13 +83,12 @@ def map_to_directory(
     -------
     (Path, Trajectory)
     """
-    out = prepare_output_dir(out)
+    prepare_output_dir(out)  # fail before the run, not after it
     mapper.reset()
     start = mapper.state()
     S_r = mapper.synergy_matrix()
     traj = mapper.run(zdot, duration, dt, progress=progress)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with atomic_directory(out) as tmp:
         human, robot = mapper.human, mapper.robot
         record = {
             "inputs": inputs or {},
@@ -164,10 +119,4 @@ def map_to_directory(
         title = f"{human.name} -> {robot.name}, {mapper.method} + {mapper.solver.name}"
         plot_object_centres(traj, tmp / "trajectory.png", title=title + ": virtual-object centre")
         plot_joints(traj, tmp / "joints.png", title=title)
-        if out.exists():
-            shutil.rmtree(out)
-        os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return out, traj
+    return Path(out), traj

@@ -52,7 +52,6 @@ import functools
 import io
 import math
 import os
-import secrets
 import warnings
 import zipfile
 from collections.abc import Mapping, Sequence
@@ -63,6 +62,7 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.errors import SynergyError, SynergyKinWarning
+from synergy_kin.outputs import write_atomic
 
 __all__ = [
     "SynergyBasis",
@@ -521,7 +521,7 @@ class SynergyBasis:
             data = npz_bytes(arrays)
         else:
             data = self._mat_bytes()
-        _write_atomic(path, data)
+        write_atomic(path, data, "synergy basis file")
         return path
 
     def _arrays(self) -> dict[str, np.ndarray]:
@@ -580,18 +580,6 @@ def _suffix(path: Path) -> str:
             f"cannot tell the format of {path.name!r} from its suffix; use {', '.join(_FORMATS)}"
         )
     return suffix
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to a temporary file next to ``path``, then rename it onto ``path``."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-    try:
-        with open(tmp, "xb") as fh:  # mode 0666 less the umask, as a plain open would give
-            fh.write(data)
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise SynergyError(f"cannot write {path}: {exc.strerror or exc}; check the path") from None
 
 
 def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:

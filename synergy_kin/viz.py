@@ -36,7 +36,6 @@ import contextlib
 import html
 import io
 import os
-import tempfile
 import time
 import warnings
 import webbrowser
@@ -54,7 +53,7 @@ from meshcat.animation import Animation
 
 from synergy_kin.errors import ConfigurationError, HandError, SynergyKinError
 from synergy_kin.hand import Hand
-from synergy_kin.report import OutputError, prepare_output_file
+from synergy_kin.outputs import prepare_output_file, write_atomic
 from synergy_kin.trajectory import Trajectory
 
 __all__ = [
@@ -743,24 +742,7 @@ def export_html(
     page = page.replace(
         "<title>MeshCat</title>", f"<title>{html.escape(_title(traj, human, robot))}</title>", 1
     )
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(page)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as exc:
-        raise OutputError(
-            f"cannot write {str(path)!r} ({exc.strerror or exc}); choose a writable path"
-        ) from None
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    write_atomic(path, page, "HTML output")
     return path
 
 

@@ -14,6 +14,7 @@ from scipy.linalg import subspace_angles
 import synergy_kin as sk
 from synergy_kin import cli
 from synergy_kin.errors import SynergyError
+from synergy_kin.outputs import OutputError
 from synergy_kin.synergies import (
     DEFAULT_SYNERGIES_PATH,
     SynergyBasis,
@@ -120,7 +121,7 @@ def test_save_is_atomic(tmp_path, rng, hand, monkeypatch):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "replace", fail)
-    with pytest.raises(SynergyError, match="cannot write") as exc:
+    with pytest.raises(OutputError, match="cannot write") as exc:
         basis.save(target)
     assert "\n" not in str(exc.value)
     assert target.read_bytes() == b"old" and os.listdir(tmp_path) == ["basis.npz"]
