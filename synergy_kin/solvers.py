@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import qpsolvers
 from scipy.linalg.lapack import dposv as _posv
+from scipy.linalg.lapack import dsyevr as _syevr
 
 from synergy_kin.errors import SolverError
 
@@ -80,9 +81,13 @@ def smallest_singular_value(J: np.ndarray, rank: int | None = None) -> float:
     finger straightens. Computed from the eigenvalues of the smaller Gram matrix.
     """
     gram = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
-    eig = np.linalg.eigvalsh(gram)  # ascending
-    r = gram.shape[0] if rank is None else max(1, min(int(rank), gram.shape[0]))
-    return float(np.sqrt(max(eig[-r], 0.0)))
+    n = gram.shape[0]
+    r = n if rank is None else max(1, min(int(rank), n))
+    # only the one eigenvalue asked for (LAPACK syevr, 1-based ascending index)
+    w, _, _, _, info = _syevr(gram, compute_v=0, range="I", il=n - r + 1, iu=n - r + 1)
+    if info != 0:
+        raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
+    return float(np.sqrt(max(w[0], 0.0)))
 
 
 class Solver:
