@@ -27,7 +27,7 @@ import numpy as np
 from scipy.linalg.lapack import dposv as _posv
 
 from synergy_kin.errors import GeometryError, MappingError
-from synergy_kin.geometry import EllipsoidFit, min_enclosing_sphere, mvee
+from synergy_kin.geometry import EllipsoidFit, min_enclosing_sphere_warm, mvee
 
 __all__ = [
     "METHODS",
@@ -78,6 +78,8 @@ class VirtualObject:
         that the points cannot show (dropped from A's pseudo-inverse).
     fit
         The ellipsoid fit (for warm starts along a motion), None for a sphere.
+    support
+        Indices of the points on the minimum enclosing sphere (its warm start).
     """
 
     kind: str
@@ -87,6 +89,7 @@ class VirtualObject:
     radius: float
     observable: np.ndarray
     fit: EllipsoidFit | None = field(default=None, repr=False)
+    support: tuple[int, ...] = ()
 
     @property
     def n_params(self) -> int:
@@ -117,10 +120,13 @@ def _check_points(points: np.ndarray) -> np.ndarray:
     return pts
 
 
-def fit_sphere(points: np.ndarray) -> VirtualObject:
-    """The minimum enclosing sphere of ``points`` (n x 3 [m]) as a virtual object."""
+def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> VirtualObject:
+    """The minimum enclosing sphere of ``points`` (n x 3 [m]) as a virtual object.
+
+    ``previous`` (the sphere of the previous step along a motion) warm starts the exact solve.
+    """
     pts = _check_points(points)
-    center, radius = min_enclosing_sphere(pts)
+    center, radius, support = min_enclosing_sphere_warm(pts, _support(previous))
     return VirtualObject(
         kind="sphere",
         center=np.asarray(center, dtype=float),
@@ -128,6 +134,7 @@ def fit_sphere(points: np.ndarray) -> VirtualObject:
         axes=np.eye(3),
         radius=float(radius),
         observable=np.array([radius > 0.0]),
+        support=support,
     )
 
 
@@ -149,7 +156,7 @@ def fit_ellipsoid(
     pts = _check_points(points)
     prev_fit = previous.fit if previous is not None else None
     fit = mvee(pts, tol=tol, previous=prev_fit)
-    _, radius = min_enclosing_sphere(pts)
+    _, radius, support = min_enclosing_sphere_warm(pts, _support(previous))
     semi = np.asarray(fit.semi_axes, dtype=float)
     axes = np.asarray(fit.axes, dtype=float)
     # A strain is observable when the points spread along its axis: the norm of its column of A.
@@ -167,7 +174,12 @@ def fit_ellipsoid(
         radius=float(radius),
         observable=observable,
         fit=fit,
+        support=support,
     )
+
+
+def _support(previous: VirtualObject | None) -> tuple[int, ...] | None:
+    return previous.support if previous is not None and previous.support else None
 
 
 def fit_virtual_object(
@@ -175,7 +187,7 @@ def fit_virtual_object(
 ) -> VirtualObject:
     """Fit a virtual object of ``kind`` (``"sphere"`` or ``"ellipsoid"``) to ``points``."""
     if kind == "sphere":
-        return fit_sphere(points)
+        return fit_sphere(points, previous)
     if kind == "ellipsoid":
         return fit_ellipsoid(points, previous)
     raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(METHODS)}")
