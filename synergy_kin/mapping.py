@@ -220,6 +220,7 @@ class Mapper:
             self.C = joint_correspondence_matrix(human, robot, table)
         self.point_pairs = self._pairs(point_pairs) if method == "fingertip" else None
         #: robot_from_human rotation of directions (identity without frame alignment)
+        self.align_frames = align_frames
         self.R_rh = robot.hand_frame.T @ human.hand_frame if align_frames else np.eye(3)
         self._rank_r = robot.generic_rank
         self.reset()
@@ -498,5 +499,9 @@ class _Recorder:
                 "solver": m.solver.name,
                 "human": m.human.name,
                 "robot": m.robot.name,
+                # rotations base -> common hand frame that the mapping used (identity without
+                # frame alignment), so that views compare the two hands' motions
+                "hand_frame_h": (m.human.hand_frame if m.align_frames else np.eye(3)).tolist(),
+                "hand_frame_r": (m.robot.hand_frame if m.align_frames else np.eye(3)).tolist(),
             },
         )

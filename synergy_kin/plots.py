@@ -18,20 +18,24 @@ __all__ = ["plot_object_centres", "plot_joints"]
 def plot_object_centres(traj: Trajectory, path: str | Path, title: str = "") -> Path:
     """Virtual-object centre displacement: the human's scaled by k_sc against the robot's.
 
-    Both are displacements from their start [mm]; the human's is multiplied by ``k_sc`` at each
-    sample, which is what the robot's object is asked to follow.
+    Both are displacements from their start [mm] in the common hand frame the mapping used
+    (``traj.meta["hand_frame_h"]`` / ``["hand_frame_r"]``, identity when absent); the human's is
+    multiplied by ``k_sc`` at each sample, which is what the robot's object is asked to follow.
     """
     t = traj.t
     k = traj.k_sc[:, None]
-    human = np.cumsum(np.vstack([np.zeros(3), np.diff(traj.center_h, axis=0) * k[1:]]), axis=0)
-    robot = traj.center_r - traj.center_r[0]
+    R_h = np.asarray(traj.meta.get("hand_frame_h", np.eye(3)))
+    R_r = np.asarray(traj.meta.get("hand_frame_r", np.eye(3)))
+    steps = np.diff(traj.center_h, axis=0) * k[1:]
+    human = np.cumsum(np.vstack([np.zeros(3), steps]), axis=0) @ R_h.T
+    robot = (traj.center_r - traj.center_r[0]) @ R_r.T
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.6), constrained_layout=True)
     for i, label in enumerate("xyz"):
         ax = axes[i]
         ax.plot(t, 1e3 * human[:, i], color="tab:red", label="human x k_sc")
         ax.plot(t, 1e3 * robot[:, i], color="tab:blue", ls="--", label="robot")
         ax.set_xlabel("t [s]")
-        ax.set_ylabel(f"centre {label} displacement [mm]")
+        ax.set_ylabel(f"centre {label} displacement, common frame [mm]")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
     ax = axes[3]
