@@ -41,7 +41,6 @@ __all__ = [
     "object_matrix",
     "object_rates",
     "scale_matrix",
-    "skew",
     "object_pinv",
 ]
 
@@ -104,11 +103,6 @@ class VirtualObject:
     def as_vector(self) -> np.ndarray:
         """``[centre (3), semi-axes (3), axes (9, row-major)]`` for recording [m]."""
         return np.concatenate([self.center, self.semi_axes, self.axes.reshape(-1)])
-
-
-def skew(v: np.ndarray) -> np.ndarray:
-    """The cross-product matrix: ``skew(a) @ b == cross(a, b)``."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def _check_points(points: np.ndarray) -> np.ndarray:
