@@ -441,7 +441,7 @@ def _warm_ball(rel: list[_Vec], support: list[_Vec], r2_max: float) -> tuple[_Ve
     centre, r2 = ball
     limit = r2 * (1.0 + _SPHERE_SLACK)
     worst, _ = _farthest(rel, centre)
-    if worst > limit:
+    if not 0.0 <= worst <= limit:  # NaN (overflowing coordinates) included
         return None
     return centre, worst
 
@@ -493,7 +493,9 @@ def _meb(
         if not done:
             worst, _ = _farthest(rel, centre)
     centre_abs = [ox + centre[0], oy + centre[1], oz + centre[2]]
-    return centre_abs, math.sqrt(worst), tuple([p[3] for p in support])
+    # worst < 0 only if every distance is NaN (coordinates whose squares overflow).
+    radius = math.sqrt(worst) if worst >= 0.0 else math.nan
+    return centre_abs, radius, tuple([p[3] for p in support])
 
 
 def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
@@ -1257,7 +1259,7 @@ def _moments(
                 s[i][j] += a * row[j]
     low = [[0.0] * d for _ in range(d)]
     for j in range(d):
-        v = s[j][j] - c[j] * c[j] - sum(low[j][k] ** 2 for k in range(j))
+        v = s[j][j] - c[j] * c[j] - sum(low[j][k] * low[j][k] for k in range(j))
         if not v > 0.0:
             return None
         low[j][j] = math.sqrt(v)
@@ -1325,11 +1327,13 @@ def _certified_cholesky(
     if low is None:
         return None
     l00, l10, l11, l20, l21, l22 = low
-    det = (l00 * l11 * l22) ** 2
+    det = l00 * l11 * l22
+    det *= det  # not ** 2, which raises on overflow
     tr = c00 + c11 + c22
     cx, cy, cz = centroid
     floor = _ROUNDOFF_FACTOR * _EPS * (math.sqrt(cx * cx + cy * cy + cz * cz) + math.sqrt(tr))
-    if not (det > threshold * tr * tr * tr and det > 1e6 * len(w) * (tr * floor) ** 2):
+    tf = tr * floor
+    if not (det > threshold * tr * tr * tr and det > 1e6 * len(w) * tf * tf):
         return None
     return low
 
@@ -1529,7 +1533,8 @@ def _fit_five(
         return None
     centre = [centroid[0] + m0, centroid[1] + m1, centroid[2] + m2]
     tr = s00 + s11 + s22
-    if (l00 * l11 * l22) ** 2 > _CERTAIN_EIGEN * tr * tr * tr:
+    vol = l00 * l11 * l22
+    if vol * vol > _CERTAIN_EIGEN * tr * tr * tr:
         lam, vec, info = _syevd([[s00, s01, s02], [s01, s11, s12], [s02, s12, s22]])
         e0, e1, e2 = lam.tolist()  # ascending
         if info == 0 and e0 > 0.0:
