@@ -1304,6 +1304,20 @@ def _centred_twice(
     return [cx + mx, cy + my, cz + mz], w
 
 
+def _max_whitened(low: tuple[float, ...], points: list[_Vec]) -> float:
+    """max_i |L^-1 p_i|^2 for the 3x3 Cholesky factor ``low`` (l00, l10, l11, l20, l21, l22)."""
+    l00, l10, l11, l20, l21, l22 = low
+    g_max = 0.0
+    for x, y, z in points:
+        y0 = x / l00
+        y1 = (y - l10 * y0) / l11
+        y2 = (z - l20 * y0 - l21 * y1) / l22
+        g = y0 * y0 + y1 * y1 + y2 * y2
+        if g > g_max:
+            g_max = g
+    return g_max
+
+
 def _certified_cholesky(
     w: list[list[float]], centroid: list[float], threshold: float
 ) -> tuple[float, float, float, float, float, float] | None:
@@ -1387,14 +1401,7 @@ def _fit_tetrahedron(
     if chol is None:
         return None
     l00, l10, l11, l20, l21, l22 = chol
-    g_max = 0.0
-    for x, y, z in w:
-        y0 = x / l00
-        y1 = (y - l10 * y0) / l11
-        y2 = (z - l20 * y0 - l21 * y1) / l22
-        g = y0 * y0 + y1 * y1 + y2 * y2
-        if g > g_max:
-            g_max = g
+    g_max = _max_whitened(chol, w)
     g_max *= 4.0
     # C = L L^T, rebuilt from the factor (the same matrix, to rounding, as the sums were).
     c10, c20 = l10 * l00, l20 * l00
@@ -1521,14 +1528,7 @@ def _fit_five(
     if low is None:
         return None
     l00, l10, l11, l20, l21, l22 = low
-    g_max = 0.0
-    for x, y, z in d:
-        y0 = x / l00
-        y1 = (y - l10 * y0) / l11
-        y2 = (z - l20 * y0 - l21 * y1) / l22
-        g = y0 * y0 + y1 * y1 + y2 * y2
-        if g > g_max:
-            g_max = g
+    g_max = _max_whitened(low, d)
     if not g_max <= target:
         return None
     centre = [centroid[0] + m0, centroid[1] + m1, centroid[2] + m2]
