@@ -1175,6 +1175,18 @@ def quality_table(
     )
 
 
+def _prepare(
+    params: QualityParameters | None, solver: str | None, synergies: Any, synergy_name: str | None
+) -> tuple[QualityParameters, Hand, np.ndarray, np.ndarray | None, str]:
+    """The parameters (with a solver override), the human hand on its contacts, its synergies."""
+    params = params or QualityParameters()
+    if solver is not None:
+        params = _replace(params, solver=solver)
+    human = load_hand(HUMAN_HAND, reference_points=list(HUMAN_CONTACTS))
+    S_h, mean, label = resolve_synergies(synergies, human, synergy_name)
+    return params, human, S_h, mean, label
+
+
 def quality_tables(
     *,
     robots: Sequence[str | Hand] = ("modular", "dlr_hit2"),
@@ -1206,11 +1218,7 @@ def quality_tables(
     QualityResults
     """
     start = time.perf_counter()
-    params = params or QualityParameters()
-    if solver is not None:
-        params = _replace(params, solver=solver)
-    human = load_hand(HUMAN_HAND, reference_points=list(HUMAN_CONTACTS))
-    S_h, mean, label = resolve_synergies(synergies, human, synergy_name)
+    params, human, S_h, mean, label = _prepare(params, solver, synergies, synergy_name)
     basis = (S_h, mean)
     tables = []
     for robot in robots:
@@ -1423,11 +1431,7 @@ def rigid_body_experiment(
     RigidBodyResults
     """
     start = time.perf_counter()
-    params = params or QualityParameters()
-    if solver is not None:
-        params = _replace(params, solver=solver)
-    human_all = load_hand(HUMAN_HAND, reference_points=list(HUMAN_CONTACTS))
-    S_all, mean, label = resolve_synergies(synergies, human_all, synergy_name)
+    params, human_all, S_all, mean, label = _prepare(params, solver, synergies, synergy_name)
     runs = []
     for robot in robots:
         setup = grasp_setup(
