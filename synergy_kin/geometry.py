@@ -6,13 +6,13 @@ a few reference points (typically 3-5 fingertips, 0.02-0.2 m apart):
 * the minimum enclosing sphere, whose radius ratio gives the scaling factor ``k_sc = r_r / r_h``;
 * the minimum-volume enclosing ellipsoid (MVEE), whose centre, axes and semi-axes are tracked.
 
-Both run at every step of a control loop, so they are written for 3-20 points, where numpy's
-per-call cost exceeds the arithmetic: the sphere is an exact Welzl (move-to-front, pivoting) in
-plain Python floats, optionally warm started from the previous step's support
-(:func:`min_enclosing_sphere_warm`). The ellipsoid is solved on the dual log-det problem: in closed
-form for n = d + 1 points and up to one scalar equation for n = d + 2 (a hand's 3-5 fingertips;
-plain floats around one LAPACK SVD), otherwise by an active-set Newton method in numpy with warm
-starts; axes are kept continuous along a motion in every case.
+Both run at every step of a control loop, on 3-20 points, where an interpreted version pays more
+for its per-operation overhead than for the arithmetic: this module validates input and wraps
+results, the numeric work is compiled with numba in :mod:`synergy_kin.sphere_kernel` (an exact
+Welzl with move-to-front and pivoting, optionally warm started from the previous step's support,
+:func:`min_enclosing_sphere_warm`) and :mod:`synergy_kin.mvee_kernel` (the ellipsoid on the dual
+log-det problem: in closed form for n = d + 1 points, from one scalar equation for n = d + 2,
+otherwise by an active-set Newton method with warm starts; axes kept continuous along a motion).
 
 All lengths are in metres (any consistent unit works; nothing here is unit-specific except the
 documented absolute constants).
@@ -20,7 +20,6 @@ documented absolute constants).
 
 from __future__ import annotations
 
-import itertools
 import math
 import operator
 from collections.abc import Sequence
@@ -29,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from synergy_kin import mvee_kernel
+from synergy_kin import mvee_kernel, sphere_kernel
 from synergy_kin.errors import GeometryError
 
 __all__ = [
@@ -41,6 +40,8 @@ __all__ = [
     "affine_hull",
     "min_enclosing_sphere",
     "min_enclosing_sphere_warm",
+    "sphere_unchecked",
+    "fit_unchecked",
     "mvee",
     "ellipsoid_contains",
 ]
@@ -70,10 +71,6 @@ DEGENERATE_RADIUS: float = 1e-6
 MAX_ITERATIONS: int = 100
 """Iteration cap of the MVEE solver; typical fits need 0-10 (it is a safety net, not a budget)."""
 
-# Relative slack on squared distances in Welzl's in-ball test: points on the boundary (cospherical
-# sets) must not be re-inserted because of rounding, which would create degenerate supports. The
-# returned radius is recomputed from the final centre, so containment does not depend on it.
-_SPHERE_SLACK = 1e-10
 
 FloatArray = NDArray[np.float64]
 
@@ -97,7 +94,7 @@ def _as_array(points: ArrayLike) -> FloatArray:
             f"points must have shape (n, 3) with n >= 1, got shape {arr.shape}; pass one xyz row "
             "per point"
         )
-    return arr
+    return np.ascontiguousarray(arr)  # the kernels are compiled for contiguous arrays
 
 
 def _raise_not_finite() -> None:
@@ -112,23 +109,6 @@ def _as_points(points: ArrayLike) -> FloatArray:
     if not np.isfinite(arr).all():
         _raise_not_finite()
     return arr
-
-
-def _as_rows(points: ArrayLike) -> tuple[list[list[float]], tuple[float, float, float]]:
-    """:func:`_as_points` as a list of [x, y, z] rows of Python floats, for the plain-float code,
-    and the coordinate sums (in row order, as numpy sums a small array along axis 0)."""
-    arr = _as_array(points)
-    rows = arr.tolist()
-    sx = sy = sz = 0.0
-    for x, y, z in rows:
-        sx += x
-        sy += y
-        sz += z
-    # A sum is finite only if every term is (inf and NaN propagate through it), so the sums
-    # settle the common case; finite values whose sum overflows go to the exact test.
-    if not math.isfinite(sx + sy + sz) and not np.isfinite(arr).all():
-        _raise_not_finite()
-    return rows, (sx, sy, sz)
 
 
 def _positive_float(value: float, name: str, upper: float = math.inf) -> float:
@@ -180,285 +160,6 @@ def affine_hull(
 # Minimum enclosing sphere (Welzl, move-to-front, plain floats)
 # --------------------------------------------------------------------------------------------
 
-# Points are (x, y, z, index) tuples relative to the first point: the index travels with a point
-# through the move-to-front reordering, so the support of the final ball is known. The vector
-# helpers only read the first three entries.
-_Vec = tuple[float, ...]
-_Ball = tuple[_Vec, float]  # centre, squared radius
-_INDEX = operator.itemgetter(3)
-
-
-def _sub(a: _Vec, b: _Vec) -> _Vec:
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _dot(a: _Vec, b: _Vec) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a: _Vec, b: _Vec) -> _Vec:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _dist2(a: _Vec, b: _Vec) -> float:
-    dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
-    return dx * dx + dy * dy + dz * dz
-
-
-def _diametral(a: _Vec, b: _Vec) -> _Ball:
-    c = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]))
-    return c, _dist2(a, c)
-
-
-def _circumcircle(a: _Vec, b: _Vec, c: _Vec) -> _Ball | None:
-    """Smallest sphere through three points (centre in their plane); None if collinear.
-
-    With u = b - a, v = c - a and w = u x v the centre is a + (|u|^2 v x w + |v|^2 w x u) /
-    (2 |w|^2); written out in scalars (this runs in Welzl's inner loop).
-    """
-    ax, ay, az = a[0], a[1], a[2]
-    ux, uy, uz = b[0] - ax, b[1] - ay, b[2] - az
-    vx, vy, vz = c[0] - ax, c[1] - ay, c[2] - az
-    wx, wy, wz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-    ww = wx * wx + wy * wy + wz * wz
-    uu = ux * ux + uy * uy + uz * uz
-    vv = vx * vx + vy * vy + vz * vz
-    # sin(angle at a) below 1e-12: the circle is numerically undefined.
-    if ww <= 1e-24 * uu * vv or ww == 0.0:
-        return None
-    k = 0.5 / ww
-    ox = (uu * (vy * wz - vz * wy) + vv * (wy * uz - wz * uy)) * k
-    oy = (uu * (vz * wx - vx * wz) + vv * (wz * ux - wx * uz)) * k
-    oz = (uu * (vx * wy - vy * wx) + vv * (wx * uy - wy * ux)) * k
-    cx, cy, cz = ax + ox, ay + oy, az + oz
-    # Radius from the farthest of the three so that rounding never leaves one outside.
-    dx, dy, dz = b[0] - cx, b[1] - cy, b[2] - cz
-    ex, ey, ez = c[0] - cx, c[1] - cy, c[2] - cz
-    r2 = max(ox * ox + oy * oy + oz * oz, dx * dx + dy * dy + dz * dz, ex * ex + ey * ey + ez * ez)
-    return (cx, cy, cz), r2
-
-
-def _circumsphere(a: _Vec, b: _Vec, c: _Vec, d: _Vec) -> _Ball | None:
-    """Sphere through four points; None if they are (numerically) coplanar.
-
-    With u, v, w = b - a, c - a, d - a the centre is a + (|u|^2 v x w + |v|^2 w x u +
-    |w|^2 u x v) / (2 u . (v x w)).
-    """
-    ax, ay, az = a[0], a[1], a[2]
-    ux, uy, uz = b[0] - ax, b[1] - ay, b[2] - az
-    vx, vy, vz = c[0] - ax, c[1] - ay, c[2] - az
-    wx, wy, wz = d[0] - ax, d[1] - ay, d[2] - az
-    p0, p1, p2 = vy * wz - vz * wy, vz * wx - vx * wz, vx * wy - vy * wx  # v x w
-    q0, q1, q2 = wy * uz - wz * uy, wz * ux - wx * uz, wx * uy - wy * ux  # w x u
-    r0, r1, r2 = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx  # u x v
-    det = ux * p0 + uy * p1 + uz * p2
-    uu = ux * ux + uy * uy + uz * uz
-    vv = vx * vx + vy * vy + vz * vz
-    ww = wx * wx + wy * wy + wz * wz
-    if abs(det) <= 1e-12 * math.sqrt(uu * vv * ww) or det == 0.0:
-        return None
-    k = 0.5 / det
-    ox = (uu * p0 + vv * q0 + ww * r0) * k
-    oy = (uu * p1 + vv * q1 + ww * r1) * k
-    oz = (uu * p2 + vv * q2 + ww * r2) * k
-    cx, cy, cz = ax + ox, ay + oy, az + oz
-    far = ox * ox + oy * oy + oz * oz
-    for p in (b, c, d):
-        dx, dy, dz = p[0] - cx, p[1] - cy, p[2] - cz
-        d2 = dx * dx + dy * dy + dz * dz
-        if d2 > far:
-            far = d2
-    return (cx, cy, cz), far
-
-
-def _small_meb(support: list[_Vec]) -> _Ball:
-    """Enclosing ball of <= 4 points from its 2- and 3-point candidates (degenerate supports).
-
-    Each candidate's radius is enlarged to reach every point, so the result always encloses the
-    support; it is the exact minimum whenever the minimum is decided by 2 or 3 of the points,
-    which is the case for the coplanar or collinear supports that end up here.
-    """
-    best: _Ball | None = None
-    candidates: list[_Ball] = [_diametral(a, b) for a, b in itertools.combinations(support, 2)]
-    for tri in itertools.combinations(support, 3):
-        ball = _circumcircle(*tri)
-        if ball is not None:
-            candidates.append(ball)
-    for centre, _ in candidates:
-        r2 = max(_dist2(p, centre) for p in support)
-        if best is None or r2 < best[1]:
-            best = (centre, r2)
-    assert best is not None
-    return best
-
-
-def _support_ball(support: list[_Vec], r2_max: float) -> _Ball:
-    k = len(support)
-    if k == 1:
-        return support[0], 0.0
-    if k == 2:
-        return _diametral(support[0], support[1])
-    ball = _circumcircle(*support) if k == 3 else _circumsphere(*support)
-    # In exact arithmetic every ball Welzl builds is the minimum ball of a subset, hence no
-    # larger than the answer (< the diameter bound r2_max); a larger one means a degenerate,
-    # rounding-induced support, for which the subset's own enclosing ball is the sensible stand-in.
-    if ball is None or ball[1] > r2_max:
-        return _small_meb(support)
-    return ball
-
-
-def _welzl_mtf(
-    pts: list[_Vec], end: int, support: list[_Vec], r2_max: float
-) -> tuple[_Vec, float, list[_Vec]]:
-    """Minimum ball of pts[:end] with ``support`` on its boundary; reorders pts (move-to-front).
-
-    Returns the centre, the squared radius and the support list the ball was built from. The
-    caller guarantees that such a ball exists (Welzl's invariant), up to rounding.
-    """
-    k = len(support)
-    if k == 2:
-        centre, r2 = _diametral(support[0], support[1])
-    else:
-        centre, r2 = _support_ball(support, r2_max)
-    basis = support
-    if k == 4:
-        return centre, r2, basis
-    limit = r2 * (1.0 + _SPHERE_SLACK)
-    cx, cy, cz = centre[0], centre[1], centre[2]
-    i = 0
-    while i < end:
-        p = pts[i]
-        dx, dy, dz = p[0] - cx, p[1] - cy, p[2] - cz
-        if dx * dx + dy * dy + dz * dz > limit:
-            grown = support + [p]
-            if p[3] < support[-1][3]:
-                grown.sort(key=_INDEX)  # supports stay in index order (see _meb)
-            centre, r2, basis = _welzl_mtf(pts, i, grown, r2_max)
-            limit = r2 * (1.0 + _SPHERE_SLACK)
-            cx, cy, cz = centre[0], centre[1], centre[2]
-            # Move-to-front: points that forced a recomputation are tested first next time,
-            # which makes the expected work linear; indices after i are unaffected.
-            if i > 0:
-                pts.insert(0, pts.pop(i))
-        i += 1
-    return centre, r2, basis
-
-
-def _farthest(rel: list[_Vec], centre: _Vec) -> tuple[float, _Vec]:
-    """Largest squared distance from ``centre`` to a point of ``rel``, and that point (first)."""
-    cx, cy, cz = centre[0], centre[1], centre[2]
-    worst, pivot = -1.0, rel[0]
-    for p in rel:
-        dx, dy, dz = p[0] - cx, p[1] - cy, p[2] - cz
-        d2 = dx * dx + dy * dy + dz * dz
-        if d2 > worst:
-            worst, pivot = d2, p
-    return worst, pivot
-
-
-def _barycentric_ok(support: list[_Vec]) -> bool:
-    """Whether the circumcentre of 1-4 affinely independent points lies in their convex hull.
-
-    Together with "every point inside", this is the optimality (KKT) condition of the minimum
-    enclosing ball: the centre is a convex combination of the boundary points.
-    """
-    k = len(support)
-    if k <= 2:
-        return True  # a point; the midpoint of a segment
-    a = support[0]
-    if k == 3:
-        # Circumcentre - a = beta_b u + beta_c v with beta_b ~ vv (uu - uv), beta_c ~ uu (vv - uv)
-        # and beta_a ~ uv |u - v|^2 (all over 2 |u x v|^2): non-negative iff no angle is obtuse.
-        u, v = _sub(support[1], a), _sub(support[2], a)
-        uv = _dot(u, v)
-        return uv >= 0.0 and _dot(u, u) >= uv and _dot(v, v) >= uv
-    u, v, w = _sub(support[1], a), _sub(support[2], a), _sub(support[3], a)
-    vw, wu, uv = _cross(v, w), _cross(w, u), _cross(u, v)
-    det = _dot(u, vw)
-    uu, vv, ww = _dot(u, u), _dot(v, v), _dot(w, w)
-    # 2 det (circumcentre - a) = uu vw + vv wu + ww uv = 2 det (beta_b u + beta_c v + beta_d w);
-    # dotting with vw, wu, uv (u . vw = v . wu = w . uv = det, the rest 0) isolates each beta.
-    off = tuple(uu * vw[i] + vv * wu[i] + ww * uv[i] for i in range(3))
-    scaled = (_dot(off, vw), _dot(off, wu), _dot(off, uv))  # 2 det^2 beta_{b, c, d}
-    total = 2.0 * det * det
-    return min(scaled) >= 0.0 and scaled[0] + scaled[1] + scaled[2] <= total
-
-
-def _warm_ball(rel: list[_Vec], support: list[_Vec], r2_max: float) -> tuple[_Vec, float] | None:
-    """Centre and largest squared distance of the ball of a hinted support, if it is the minimum.
-
-    The ball through the support points is accepted when it is well defined (affinely
-    independent support), its centre lies in their convex hull and no point is outside it by more
-    than Welzl's own in-ball slack; else None.
-    """
-    k = len(support)
-    if k >= 3:
-        ball = _circumcircle(*support) if k == 3 else _circumsphere(*support)
-        if ball is None or ball[1] > r2_max or not _barycentric_ok(support):
-            return None
-    else:
-        ball = _support_ball(support, r2_max)
-    # The same formulas on the same (index-ordered) support as in Welzl's run: the same bits.
-    centre, r2 = ball
-    limit = r2 * (1.0 + _SPHERE_SLACK)
-    worst, _ = _farthest(rel, centre)
-    if not 0.0 <= worst <= limit:  # NaN (overflowing coordinates) included
-        return None
-    return centre, worst
-
-
-def _meb(
-    rows: list[list[float]], hint: tuple[int, ...] | None
-) -> tuple[list[float], float, tuple[int, ...]]:
-    """Minimum enclosing ball: centre (absolute), radius and support indices (sorted).
-
-    Every support list is kept in index order, so a ball is a function of its support set alone
-    (its formulas see the points in one order): a warm start that finds the same support as the
-    cold run returns the same bits.
-    """
-    ox, oy, oz = rows[0]
-    # Working relative to a data point keeps circumcentre formulas free of large offsets.
-    rel: list[_Vec] = [(x - ox, y - oy, z - oz, i) for i, (x, y, z) in enumerate(rows)]
-    far2, pivot = 0.0, rel[0]
-    for p in rel:
-        d2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
-        if d2 > far2:
-            far2, pivot = d2, p
-    # (2 * max |p - p0|)^2 bounds the squared diameter, and so any legitimate ball (slack x4).
-    r2_max = 16.0 * far2 + 1e-300
-    warm = None
-    if hint is not None:
-        support = [rel[i] for i in hint]
-        warm = _warm_ball(rel, support, r2_max)
-    if warm is not None:
-        centre, worst = warm
-    elif far2 == 0.0:
-        centre, worst, support = rel[0], 0.0, [rel[0]]  # all points coincide
-    else:
-        # Pivoting (Gaertner): the farthest point outside the ball of the list L goes on the
-        # boundary of the new ball of L + {it} and to the front of L. Each pivot strictly grows
-        # the ball and L never repeats a point, so there are at most n pivots; move-to-front then
-        # only ever scans the short list L rather than all n points. The first pivot, the point
-        # farthest from p0 (found above), gives the ball on the segment from it to p0.
-        front = [pivot, rel[0]]
-        centre, r2 = _diametral(rel[0], pivot)
-        support = [rel[0], pivot]
-        done = False
-        for _ in range(len(rel) - 1):
-            worst, pivot = _farthest(rel, centre)
-            if worst <= r2 * (1.0 + _SPHERE_SLACK):
-                done = True
-                break
-            centre, r2, support = _welzl_mtf(front, len(front), [pivot], r2_max)
-            front.insert(0, pivot)
-        if not done:
-            worst, _ = _farthest(rel, centre)
-    centre_abs = [ox + centre[0], oy + centre[1], oz + centre[2]]
-    # worst < 0 only if every distance is NaN (coordinates whose squares overflow).
-    radius = math.sqrt(worst) if worst >= 0.0 else math.nan
-    return centre_abs, radius, tuple([p[3] for p in support])
-
-
 def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     """Exact minimum enclosing sphere of a point set.
 
@@ -466,8 +167,8 @@ def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     order (deterministic; the sphere itself is unique, so any order gives the same result up to
     rounding). Supports of 2, 3 and 4 points use closed-form circumcentres; collinear or coplanar
     supports, which only rounding can produce, fall back to the support's own minimum ball.
-    Coincident, collinear and coplanar inputs are all handled. Plain Python floats: about
-    5-30 microseconds for 3-20 points. :func:`min_enclosing_sphere_warm` returns the same sphere
+    Coincident, collinear and coplanar inputs are all handled. Compiled
+    (:mod:`synergy_kin.sphere_kernel`). :func:`min_enclosing_sphere_warm` returns the same sphere
     and its support, and accepts the previous step's support as a warm start.
 
     Parameters
@@ -488,8 +189,8 @@ def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     GeometryError
         If ``points`` is not an (n, 3) array with n >= 1 or holds non-finite values.
     """
-    centre, radius, _ = _meb(_as_rows(points)[0], None)
-    return np.array(centre), radius
+    centre, radius, _, _ = sphere_kernel.meb(_as_points(points), _NO_HINT)
+    return centre, float(radius)
 
 
 def min_enclosing_sphere_warm(
@@ -529,7 +230,7 @@ def min_enclosing_sphere_warm(
         If ``points`` is not an (n, 3) finite array with n >= 1, or ``previous_support`` is not
         a sequence of integers.
     """
-    rows = _as_rows(points)[0]
+    arr = _as_points(points)
     hint = None
     if previous_support is not None:
         try:
@@ -539,7 +240,7 @@ def min_enclosing_sphere_warm(
                 f"previous_support must be a sequence of point indices or None, got "
                 f"{previous_support!r}; pass the support returned by the last call"
             ) from None
-        n = len(rows)
+        n = arr.shape[0]
         if (
             1 <= len(indices) <= 4
             and indices[0] >= 0
@@ -547,8 +248,23 @@ def min_enclosing_sphere_warm(
             and all(a < b for a, b in zip(indices, indices[1:], strict=False))
         ):
             hint = tuple(indices)
-    centre, radius, support = _meb(rows, hint)
-    return np.array(centre), radius, support
+    return sphere_unchecked(arr, hint)
+
+
+def sphere_unchecked(
+    points: FloatArray, previous_support: tuple[int, ...] | None = None
+) -> tuple[FloatArray, float, tuple[int, ...]]:
+    """:func:`min_enclosing_sphere_warm` without input validation, for a control loop that
+    already holds a finite float (n, 3) array and the support the previous call returned (a hint
+    that does not fit the points is ignored, as there)."""
+    hint = _NO_HINT
+    if previous_support and len(previous_support) <= 4 and previous_support[-1] < len(points):
+        hint = np.array(previous_support, dtype=np.int64)
+    centre, radius, support, _ = sphere_kernel.meb(points, hint)
+    return centre, float(radius), tuple(support.tolist())
+
+
+_NO_HINT = np.zeros(0, dtype=np.int64)
 
 
 # --------------------------------------------------------------------------------------------

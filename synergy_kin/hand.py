@@ -627,14 +627,13 @@ class Hand:
         qp[self._q_index] = self.as_configuration(q) if check else q
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, qp)  # also runs forward kinematics
-        n = len(self._ref_ids)
-        pos = np.empty((n, 3))
-        jac = np.empty((3 * n, model.nv))
-        for i, fid in enumerate(self._ref_ids):
-            pos[i] = pin.updateFramePlacement(model, data, fid).translation
-            # reshape: eigenpy returns a 6 x 1 Jacobian as a flat vector
-            jac[3 * i : 3 * i + 3] = pin.getFrameJacobian(model, data, fid, _LWA).reshape(6, -1)[:3]
-        jac = jac[:, self._v_index]
+        ids = self._ref_ids
+        n = len(ids)
+        upd, frame_jacobian = pin.updateFramePlacement, pin.getFrameJacobian
+        pos = np.array([upd(model, data, fid).translation for fid in ids])
+        # [:3] then reshape: eigenpy returns a 6 x 1 Jacobian as a flat vector
+        jac = np.array([frame_jacobian(model, data, fid, _LWA)[:3] for fid in ids])
+        jac = jac.reshape(3 * n, model.nv)[:, self._v_index]
         if self._base_rot is not None:  # express in the root link's frame
             R = self._base_rot
             pos = (pos - self._base_pos) @ R

@@ -19,6 +19,7 @@ Baselines:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -222,6 +223,10 @@ class Mapper:
         #: robot_from_human rotation of directions (identity without frame alignment)
         self.align_frames = align_frames
         self.R_rh = robot.hand_frame.T @ human.hand_frame if align_frames else np.eye(3)
+        # R on the translation and rotation rates, strains unchanged
+        n_params = 7 if self._object_kind == "sphere" else 9
+        self._R_params = np.eye(n_params)
+        self._R_params[0:3, 0:3] = self._R_params[3:6, 3:6] = self.R_rh
         self._rank_r = robot.generic_rank
         self.reset()
 
@@ -267,8 +272,9 @@ class Mapper:
     def _evaluate(self) -> MappingState:
         p_h, J_h = self.human.kinematics(self.q_h, check=False)  # q_h, q_r are checked arrays
         p_r, J_r = self.robot.kinematics(self.q_r, check=False)
-        obj_h = fit_virtual_object(self._object_kind, p_h, self._prev_h)
-        obj_r = fit_virtual_object(self._object_kind, p_r, self._prev_r)
+        # kinematics returns finite, contiguous (n, 3) arrays for the checked q_h, q_r
+        obj_h = fit_virtual_object(self._object_kind, p_h, self._prev_h, check=False)
+        obj_r = fit_virtual_object(self._object_kind, p_r, self._prev_r, check=False)
         if obj_h.radius <= 0.0:
             raise MappingError(
                 f"the reference points of {self.human.name} coincide; choose "
@@ -289,9 +295,7 @@ class Mapper:
         """R K_c applied to parameter rates (a vector, or the rows of a matrix)."""
         out = np.array(rates, dtype=float)
         out[0:3] *= k_sc
-        out[0:3] = self.R_rh @ out[0:3]
-        out[3:6] = self.R_rh @ out[3:6]
-        return out
+        return self._R_params @ out
 
     def point_velocity_map(self) -> np.ndarray | None:
         """M (3 n_r x nq_h): human joint velocity -> robot target point velocity.
@@ -340,30 +344,36 @@ class Mapper:
     def robot_velocity(self, zdot: Sequence[float] | np.ndarray, dt: float) -> np.ndarray:
         """Robot joint velocity [rad/s] for ``zdot`` at the current configurations."""
         zdot = self._check_zdot(zdot)
-        st = self.state()
+        return self._velocity(self.state(), self.S_h @ zdot, self._check_dt(dt))
+
+    def _velocity(self, st: MappingState, qdot_h: np.ndarray, dt: float) -> np.ndarray:
+        """Robot joint velocity for the human joint velocity ``qdot_h`` (checked inputs)."""
         if self.C is not None:
-            qdot = self.C @ (self.S_h @ zdot)
+            qdot = self.C @ qdot_h
             if self.solver.name == "qp":  # the box-constrained closest velocity is the clip
                 lb, ub = step_bounds(self.q_r, self.limits, dt)
                 qdot = np.clip(qdot, lb, ub)
             return qdot
-        target = self._target(st, self.S_h @ zdot)
+        target = self._target(st, qdot_h)
         return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
 
     def _check_zdot(self, zdot: Sequence[float] | np.ndarray) -> np.ndarray:
-        arr = np.asarray(zdot, dtype=float).reshape(-1) if np.ndim(zdot) <= 1 else None
-        if arr is None or arr.shape != (self.nz,):
-            raise MappingError(
-                f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
-                "per mapped synergy"
-            )
-        if not np.all(np.isfinite(arr)):
+        if type(zdot) is np.ndarray and zdot.shape == (self.nz,) and zdot.dtype == np.float64:
+            arr = zdot  # the control loop's usual input: no conversion
+        else:
+            arr = np.asarray(zdot, dtype=float).reshape(-1) if np.ndim(zdot) <= 1 else None
+            if arr is None or arr.shape != (self.nz,):
+                raise MappingError(
+                    f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
+                    "per mapped synergy"
+                )
+        if not np.isfinite(arr).all():
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
         return arr
 
     @staticmethod
     def _check_dt(dt: float, what: str = "dt") -> float:
-        if not (np.isfinite(dt) and dt > 0):
+        if not (math.isfinite(dt) and dt > 0):
             raise MappingError(f"{what} must be a positive number of seconds, got {dt!r}")
         return float(dt)
 
@@ -375,13 +385,21 @@ class Mapper:
         """
         dt = self._check_dt(dt)
         zdot = self._check_zdot(zdot)
-        qdot_r = self.robot_velocity(zdot, dt)
         st = self.state()
-        self._advance(zdot, qdot_r, dt, st)
+        qdot_h = self.S_h @ zdot
+        qdot_r = self._velocity(st, qdot_h, dt)
+        self._advance(zdot, qdot_h, qdot_r, dt, st)
         return self.q_r.copy()
 
-    def _advance(self, zdot: np.ndarray, qdot_r: np.ndarray, dt: float, st: MappingState) -> None:
-        self.q_h = self.q_h + dt * (self.S_h @ zdot)
+    def _advance(
+        self,
+        zdot: np.ndarray,
+        qdot_h: np.ndarray,
+        qdot_r: np.ndarray,
+        dt: float,
+        st: MappingState,
+    ) -> None:
+        self.q_h = self.q_h + dt * qdot_h
         q_r = self.q_r + dt * qdot_r
         if self.solver.name == "qp":  # rounding in q + ((upper - q)/dt) dt must not cross a limit
             q_r = np.clip(q_r, self.robot.lower, self.robot.upper)
@@ -390,7 +408,7 @@ class Mapper:
         self.time += dt
         self._prev_h, self._prev_r = st.object_h, st.object_r
         self._state = None
-        if not (np.all(np.isfinite(self.q_r)) and np.all(np.isfinite(self.q_h))):
+        if not (np.isfinite(self.q_r).all() and np.isfinite(self.q_h).all()):
             raise ConfigurationError(
                 "the mapped motion became non-finite (a singular "
                 "configuration?); use the dls or qp solver"
@@ -450,9 +468,10 @@ class Mapper:
         for k in range(n_steps):
             zd = self._check_zdot(series[k] if series is not None else rate(self.time))
             st = self.state()
-            qdot = self.robot_velocity(zd, dt)
+            qdot_h = self.S_h @ zd
+            qdot = self._velocity(st, qdot_h, dt)
             rec.add(k, st, self, zd, qdot)
-            self._advance(zd, qdot, dt, st)
+            self._advance(zd, qdot_h, qdot, dt, st)
             if progress is not None:
                 progress(k + 1, n_steps)
         rec.add(n_steps, self.state(), self, np.zeros(self.nz), np.zeros(self.robot.nq))

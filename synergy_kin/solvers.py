@@ -17,12 +17,12 @@ the bounds, so solver tolerances never leak out as violations).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import qpsolvers
-from scipy.linalg.lapack import dposv as _posv
-from scipy.linalg.lapack import dsyevr as _syevr
+from numba import njit
 
 from synergy_kin.errors import SolverError
 
@@ -80,14 +80,50 @@ def smallest_singular_value(J: np.ndarray, rank: int | None = None) -> float:
     of its *generic* rank (:attr:`synergy_kin.Hand.generic_rank`), the one that shrinks as a
     finger straightens. Computed from the eigenvalues of the smaller Gram matrix.
     """
+    return _gram_sigma(np.ascontiguousarray(J, dtype=float), _rank_arg(rank))[1]
+
+
+def _rank_arg(rank: int | None) -> int:
+    return 0 if rank is None else max(1, int(rank))
+
+
+@njit(cache=True)
+def _gram_sigma(J: np.ndarray, rank: int):  # noqa: ANN202
+    """The smaller Gram matrix of J and σ_rank(J) (``rank`` 0: all)."""
     gram = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
     n = gram.shape[0]
-    r = n if rank is None else max(1, min(int(rank), n))
-    # only the one eigenvalue asked for (LAPACK syevr, 1-based ascending index)
-    w, _, _, _, info = _syevr(gram, compute_v=0, range="I", il=n - r + 1, iu=n - r + 1)
-    if info != 0:
-        raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
-    return float(np.sqrt(max(w[0], 0.0)))
+    r = n if rank == 0 else min(rank, n)
+    try:
+        w = np.linalg.eigvalsh(gram)  # ascending
+    except Exception:  # noqa: BLE001 - numba raises LinAlgError when it does not converge
+        return gram, math.nan
+    return gram, math.sqrt(max(w[n - r], 0.0))
+
+
+@njit(cache=True)
+def _damped_solve(J: np.ndarray, gram: np.ndarray, lam2: float, rhs: np.ndarray):  # noqa: ANN202
+    """``J^T (J J^T + λ² I)^-1 rhs`` from the smaller Gram matrix (Cholesky); ok flag."""
+    m, n = J.shape
+    k = gram.shape[0]
+    g = gram.copy()
+    for i in range(k):
+        g[i, i] += lam2
+    b = rhs.copy() if m <= n else J.T @ rhs
+    try:
+        low = np.linalg.cholesky(g)
+    except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
+        return b, False
+    for i in range(k):  # L y = b, then L^T x = y
+        acc = b[i]
+        for j in range(i):
+            acc -= low[i, j] * b[j]
+        b[i] = acc / low[i, i]
+    for i in range(k - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, k):
+            acc -= low[j, i] * b[j]
+        b[i] = acc / low[i, i]
+    return (J.T @ b if m <= n else b), True
 
 
 class Solver:
@@ -171,17 +207,24 @@ class DlsSolver(Solver):
 
     def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
         """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky)."""
-        lam2 = self.damping_squared(smallest_singular_value(J, rank))
+        J = np.ascontiguousarray(J, dtype=float)
+        gram, sigma = _gram_sigma(J, _rank_arg(rank))
+        if not math.isfinite(sigma):
+            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
+        lam2 = self.damping_squared(sigma)
         if lam2 == 0.0:
             return np.linalg.pinv(J, rcond=PINV_RCOND) @ rhs
-        m, n = J.shape
-        if m <= n:
-            gram = J @ J.T
-            gram[np.diag_indices(m)] += lam2
-            return J.T @ _spd_solve(gram, rhs)
-        gram = J.T @ J
-        gram[np.diag_indices(n)] += lam2
-        return _spd_solve(gram, J.T @ rhs)
+        if rhs.ndim == 2:
+            x = np.column_stack([self._solve_column(J, gram, lam2, col) for col in rhs.T])
+            return x
+        return self._solve_column(J, gram, lam2, rhs)
+
+    @staticmethod
+    def _solve_column(J: np.ndarray, gram: np.ndarray, lam2: float, rhs: np.ndarray) -> np.ndarray:
+        x, ok = _damped_solve(J, gram, lam2, np.ascontiguousarray(rhs, dtype=float))
+        if not ok:
+            raise SolverError("damped least-squares system is not positive definite; raise damping")
+        return x
 
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
         return self._gram_solve(J, np.eye(J.shape[0]), rank)
@@ -196,14 +239,6 @@ class DlsSolver(Solver):
         rank: int | None = None,
     ) -> np.ndarray:
         return self._gram_solve(J, target, rank)
-
-
-def _spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Solve ``A x = b`` for a symmetric positive definite A (LAPACK posv; A is overwritten)."""
-    c, x, info = _posv(A, b, lower=0, overwrite_a=1, overwrite_b=0)
-    if info != 0:
-        raise SolverError("damped least-squares system is not positive definite; raise damping")
-    return x
 
 
 class QpSolver(DlsSolver):

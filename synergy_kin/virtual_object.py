@@ -21,13 +21,19 @@ thickness strain too; the sphere's radial strain is dropped when all points coin
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
-from scipy.linalg.lapack import dposv as _posv
+from numba import njit
 
 from synergy_kin.errors import GeometryError, MappingError
-from synergy_kin.geometry import EllipsoidFit, min_enclosing_sphere_warm, mvee
+from synergy_kin.geometry import (
+    EllipsoidFit,
+    fit_unchecked,
+    sphere_unchecked,
+)
 
 __all__ = [
     "METHODS",
@@ -95,7 +101,7 @@ class VirtualObject:
         """Number of motion parameters: 7 for a sphere, 9 for an ellipsoid."""
         return 7 if self.kind == "sphere" else 9
 
-    @property
+    @cached_property
     def param_mask(self) -> np.ndarray:
         """Mask over all parameters: rigid motion always observable, strains per ``observable``."""
         return np.concatenate([np.ones(6, dtype=bool), self.observable])
@@ -106,7 +112,7 @@ class VirtualObject:
 
 
 def _check_points(points: np.ndarray) -> np.ndarray:
-    pts = np.asarray(points, dtype=float)
+    pts = np.ascontiguousarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 1:
         raise GeometryError(f"points have shape {pts.shape}, expected (n, 3) with n >= 1")
     if not np.all(np.isfinite(pts)):
@@ -119,14 +125,17 @@ def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> Vir
 
     ``previous`` (the sphere of the previous step along a motion) warm starts the exact solve.
     """
-    pts = _check_points(points)
-    center, radius, support = min_enclosing_sphere_warm(pts, _support(previous))
+    return _fit_sphere(_check_points(points), previous)
+
+
+def _fit_sphere(pts: np.ndarray, previous: VirtualObject | None) -> VirtualObject:
+    center, radius, support = sphere_unchecked(pts, _support(previous))
     return VirtualObject(
         kind="sphere",
-        center=np.asarray(center, dtype=float),
+        center=center,
         semi_axes=np.full(3, radius),
         axes=np.eye(3),
-        radius=float(radius),
+        radius=radius,
         observable=np.array([radius > 0.0]),
         support=support,
     )
@@ -147,29 +156,41 @@ def fit_ellipsoid(
     tol
         MVEE tolerance (see :func:`synergy_kin.geometry.mvee`).
     """
-    pts = _check_points(points)
-    prev_fit = previous.fit if previous is not None else None
-    fit = mvee(pts, tol=tol, previous=prev_fit)
-    _, radius, support = min_enclosing_sphere_warm(pts, _support(previous))
-    semi = np.asarray(fit.semi_axes, dtype=float)
-    axes = np.asarray(fit.axes, dtype=float)
-    # A strain is observable when the points spread along its axis: the norm of its column of A.
-    spread = np.linalg.norm((pts - fit.center) @ axes, axis=0)
-    observable = (
-        spread > MIN_AXIS_RATIO * float(np.max(spread))
-        if np.max(spread) > 0
-        else (np.zeros(3, dtype=bool))
-    )
+    if not (np.isfinite(tol) and tol > 0):
+        raise GeometryError(f"tol must be a finite number > 0, got {tol!r}; fix it")
+    return _fit_ellipsoid(_check_points(points), previous, float(tol))
+
+
+def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
+    fit = fit_unchecked(pts, tol, previous.fit if previous is not None else None)
+    _, radius, support = sphere_unchecked(pts, _support(previous))
     return VirtualObject(
         kind="ellipsoid",
-        center=np.asarray(fit.center, dtype=float),
-        semi_axes=semi,
-        axes=axes,
-        radius=float(radius),
-        observable=observable,
+        center=fit.center,
+        semi_axes=fit.semi_axes,
+        axes=fit.axes,
+        radius=radius,
+        observable=_observable(pts, fit.center, fit.axes),
         fit=fit,
         support=support,
     )
+
+
+@njit(cache=True)
+def _observable(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """Strains the points can show: their spread along each axis (the norm of the strain's column
+    of A) above :data:`MIN_AXIS_RATIO` times the largest spread (none if all points coincide)."""
+    spread = np.zeros(3)
+    for i in range(points.shape[0]):
+        x = points[i, 0] - center[0]
+        y = points[i, 1] - center[1]
+        z = points[i, 2] - center[2]
+        for j in range(3):
+            c = x * axes[0, j] + y * axes[1, j] + z * axes[2, j]
+            spread[j] += c * c
+    top = spread.max()
+    # squared spreads, so the ratio is squared too
+    return spread > (MIN_AXIS_RATIO * MIN_AXIS_RATIO) * top if top > 0.0 else spread > 1.0
 
 
 def _support(previous: VirtualObject | None) -> tuple[int, ...] | None:
@@ -177,35 +198,52 @@ def _support(previous: VirtualObject | None) -> tuple[int, ...] | None:
 
 
 def fit_virtual_object(
-    kind: str, points: np.ndarray, previous: VirtualObject | None = None
+    kind: str, points: np.ndarray, previous: VirtualObject | None = None, check: bool = True
 ) -> VirtualObject:
-    """Fit a virtual object of ``kind`` (``"sphere"`` or ``"ellipsoid"``) to ``points``."""
+    """Fit a virtual object of ``kind`` (``"sphere"`` or ``"ellipsoid"``) to ``points``.
+
+    ``check=False`` skips the validation of ``points``, for a control loop that holds a finite
+    C-contiguous float (n, 3) array (a hand's kinematics returns one).
+    """
+    pts = _check_points(points) if check else points
     if kind == "sphere":
-        return fit_sphere(points, previous)
+        return _fit_sphere(pts, previous)
     if kind == "ellipsoid":
-        return fit_ellipsoid(points, previous)
+        return _fit_ellipsoid(pts, previous, 1e-6)
     raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(METHODS)}")
 
 
-def _rigid_block(rel: np.ndarray, n_params: int) -> np.ndarray:
-    """(n, 3, n_params) with the ``[I, -skew(p - o)]`` columns filled, strain columns zero."""
-    n = rel.shape[0]
-    A = np.zeros((n, 3, n_params))
-    A[:, 0, 0] = A[:, 1, 1] = A[:, 2, 2] = 1.0
-    x, y, z = rel[:, 0], rel[:, 1], rel[:, 2]
-    # -skew(r) = [[0, z, -y], [-z, 0, x], [y, -x, 0]]
-    A[:, 0, 4], A[:, 0, 5] = z, -y
-    A[:, 1, 3], A[:, 1, 5] = -z, x
-    A[:, 2, 3], A[:, 2, 4] = y, -x
+@njit(cache=True)
+def _matrix(
+    points: np.ndarray, center: np.ndarray, axes: np.ndarray, ellipsoid: bool
+) -> np.ndarray:
+    """A (3n, 9) of the ellipsoid with unit ``axes`` (columns), or (3n, 7) of the sphere."""
+    n = points.shape[0]
+    A = np.zeros((3 * n, 9 if ellipsoid else 7))
+    for i in range(n):
+        x = points[i, 0] - center[0]
+        y = points[i, 1] - center[1]
+        z = points[i, 2] - center[2]
+        r = 3 * i
+        A[r, 0] = A[r + 1, 1] = A[r + 2, 2] = 1.0
+        # -skew(p - o) = [[0, z, -y], [-z, 0, x], [y, -x, 0]]
+        A[r, 4], A[r, 5] = z, -y
+        A[r + 1, 3], A[r + 1, 5] = -z, x
+        A[r + 2, 3], A[r + 2, 4] = y, -x
+        if ellipsoid:
+            for j in range(3):
+                c = x * axes[0, j] + y * axes[1, j] + z * axes[2, j]
+                for k in range(3):
+                    A[r + k, 6 + j] = axes[k, j] * c
+        else:
+            A[r, 6], A[r + 1, 6], A[r + 2, 6] = x, y, z
     return A
 
 
 def sphere_matrix(points: np.ndarray, center: np.ndarray) -> np.ndarray:
     """A of the virtual sphere: rows ``[I, -skew(p_i - o), (p_i - o)]``, shape (3n, 7)."""
-    rel = np.asarray(points, dtype=float) - np.asarray(center, dtype=float)
-    A = _rigid_block(rel, 7)
-    A[:, :, 6] = rel
-    return A.reshape(-1, 7)
+    pts = np.ascontiguousarray(points, dtype=float)
+    return _matrix(pts, np.ascontiguousarray(center, dtype=float), _NO_AXES, False)
 
 
 def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -> np.ndarray:
@@ -224,18 +262,22 @@ def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -
     -------
     ndarray, shape (3n, 9)
     """
-    rel = np.asarray(points, dtype=float) - np.asarray(center, dtype=float)
-    axes = np.asarray(axes, dtype=float)
-    A = _rigid_block(rel, 9)
-    A[:, :, 6:9] = axes[None, :, :] * (rel @ axes)[:, None, :]
-    return A.reshape(-1, 9)
+    pts = np.ascontiguousarray(points, dtype=float)
+    c = np.ascontiguousarray(center, dtype=float)
+    return _matrix(pts, c, np.ascontiguousarray(axes, dtype=float), True)
+
+
+# Axes argument of the sphere's matrix, which has none (read-only like a fit's, one compilation).
+_NO_AXES = np.eye(3)
+_NO_AXES.flags.writeable = False
 
 
 def object_matrix(obj: VirtualObject, points: np.ndarray) -> np.ndarray:
     """A of ``obj`` at ``points`` (the points it was fitted to, or moved ones)."""
+    pts = np.ascontiguousarray(points, dtype=float)
     if obj.kind == "sphere":
-        return sphere_matrix(points, obj.center)
-    return ellipsoid_matrix(points, obj.center, obj.axes)
+        return _matrix(pts, obj.center, _NO_AXES, False)
+    return _matrix(pts, obj.center, obj.axes, True)
 
 
 def object_pinv(A: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -258,19 +300,50 @@ def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarra
     observable columns (a Cholesky solve) when they have full rank, which is the usual case and
     much cheaper than a pseudo-inverse; otherwise through the pseudo-inverse.
     """
-    Am = A[:, mask] if not mask.all() else A
+    out, ok = _normal_rates(A, mask, pdot)
+    if not ok:
+        out = np.zeros(A.shape[1])
+        out[mask] = np.linalg.pinv(A[:, mask], rcond=PINV_RCOND) @ pdot
+    return out
+
+
+@njit(cache=True)
+def _normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: ANN202
+    """:func:`object_rates` by Cholesky on the column-scaled normal equations; ok flag (False
+    when they are not positive definite or the result is not finite)."""
+    cols = np.nonzero(mask)[0]
+    k = cols.shape[0]
+    out = np.zeros(A.shape[1])
     # Unit column scaling: translation columns are unitless, rotation and strain ones lengths;
     # scaling keeps the normal equations' conditioning that of the geometry, not of the units.
-    scale = 1.0 / np.sqrt(np.einsum("ij,ij->j", Am, Am))
-    As = Am * scale
-    c, x, info = _posv(As.T @ As, As.T @ pdot, lower=0, overwrite_a=1, overwrite_b=1)
-    if info == 0 and np.all(np.isfinite(x)):
-        x = x * scale
-    else:
-        x = np.linalg.pinv(Am, rcond=PINV_RCOND) @ pdot
-    out = np.zeros(A.shape[1])
-    out[mask] = x
-    return out
+    rows = A.shape[0]
+    scale = np.zeros(k)
+    As = np.empty((rows, k))
+    for j in range(k):
+        acc = 0.0
+        for i in range(rows):
+            acc += A[i, cols[j]] * A[i, cols[j]]
+        scale[j] = 1.0 / math.sqrt(acc)
+        for i in range(rows):
+            As[i, j] = A[i, cols[j]] * scale[j]
+    try:
+        low = np.linalg.cholesky(As.T @ As)
+    except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
+        return out, False
+    y = As.T @ pdot
+    for i in range(k):  # L y' = y, then L^T x = y'
+        acc = y[i]
+        for m in range(i):
+            acc -= low[i, m] * y[m]
+        y[i] = acc / low[i, i]
+    for i in range(k - 1, -1, -1):
+        acc = y[i]
+        for m in range(i + 1, k):
+            acc -= low[m, i] * y[m]
+        y[i] = acc / low[i, i]
+    for j in range(k):
+        out[cols[j]] = y[j] * scale[j]
+    return out, bool(np.all(np.isfinite(out)))
 
 
 def scale_matrix(k_sc: float, kind: str) -> np.ndarray:

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.optimize import minimize
 
-from synergy_kin import geometry
+from synergy_kin import geometry, sphere_kernel
 from synergy_kin.errors import GeometryError
 from synergy_kin.geometry import (
     DEGENERATE_RADIUS,
@@ -333,24 +333,14 @@ def sphere_motion(n: int, steps: int, seed: int) -> list[np.ndarray]:
 
 
 @pytest.mark.parametrize(("n", "seed"), [(3, 30), (4, 31), (5, 32), (5, 33), (8, 34), (20, 35)])
-def test_sphere_warm_start_gives_the_cold_sphere_bit_for_bit(
-    n: int, seed: int, monkeypatch
-) -> None:
-    welzl_runs = 0
-    welzl = geometry._welzl_mtf
-
-    def counted(pts, end, support, r2_max):
-        nonlocal welzl_runs
-        welzl_runs += len(support) == 1  # the top-level calls of one cold solve
-        return welzl(pts, end, support, r2_max)
-
+def test_sphere_warm_start_gives_the_cold_sphere_bit_for_bit(n: int, seed: int) -> None:
     support = None
     changes = 0
     for pts in sphere_motion(n, 150, seed):
-        before = welzl_runs
-        monkeypatch.setattr(geometry, "_welzl_mtf", counted)
         centre, radius, new_support = min_enclosing_sphere_warm(pts, support)
-        monkeypatch.setattr(geometry, "_welzl_mtf", welzl)
+        # the kernel reports whether it accepted the hinted support without running Welzl
+        hint = np.array(support if support is not None else (), dtype=np.int64)
+        accepted = sphere_kernel.meb(np.ascontiguousarray(pts), hint)[3]
         cold_centre, cold_radius, cold_support = min_enclosing_sphere_warm(pts)
         plain_centre, plain_radius = min_enclosing_sphere(pts)
         np.testing.assert_array_equal(centre, cold_centre)
@@ -363,7 +353,7 @@ def test_sphere_warm_start_gives_the_cold_sphere_bit_for_bit(
         np.testing.assert_allclose(dist[list(new_support)], radius, rtol=1e-9)
         assert np.all(dist <= radius * (1 + 1e-12))
         if support is not None and new_support == support:
-            assert welzl_runs == before  # a still-valid support is accepted without Welzl
+            assert accepted  # a still-valid support is accepted without Welzl
         changes += support is not None and new_support != support
         support = new_support
     assert changes <= 15  # the support mostly carries over along a motion
