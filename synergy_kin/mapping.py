@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from synergy_kin.errors import ConfigurationError, MappingError, SynergyError
 from synergy_kin.hand import Hand
@@ -33,6 +34,7 @@ from synergy_kin.trajectory import Trajectory
 from synergy_kin.virtual_object import (
     VirtualObject,
     fit_virtual_object,
+    normal_rates,
     object_matrix,
     object_pinv,
     object_rates,
@@ -119,6 +121,15 @@ def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray
     if not np.all(np.isfinite(S)):
         raise SynergyError("synergy matrix contains NaN or inf; give finite values")
     return S, mean
+
+
+@njit(cache=True)
+def _object_target(pdot_h, A_h, mask, k_sc, R_params, A_r):  # noqa: ANN001, ANN202
+    """``A_r R K_c A_h^# ṗ_h`` by the normal equations of A_h (see :func:`object_rates`); ok
+    flag False when they are singular (the caller then takes the pseudo-inverse)."""
+    rates, ok = normal_rates(A_h, mask, pdot_h)
+    rates[0:3] *= k_sc
+    return A_r @ (R_params @ rates), ok
 
 
 class Mapper:
@@ -317,7 +328,12 @@ class Mapper:
         pdot_h = st.J_h @ qdot_h
         if self.method == "fingertip":
             return st.k_sc * (pdot_h.reshape(-1, 3)[self.point_pairs] @ self.R_rh.T).reshape(-1)
-        rates = object_rates(st.A_h, st.object_h.param_mask, pdot_h)
+        target, ok = _object_target(
+            pdot_h, st.A_h, st.object_h.param_mask, st.k_sc, self._R_params, st.A_r
+        )
+        if ok:
+            return target
+        rates = object_rates(st.A_h, st.object_h.param_mask, pdot_h)  # by the pseudo-inverse
         return st.A_r @ self._rotate_scale(st.k_sc, rates)
 
     # ------------------------------------------------------------------------------- the map

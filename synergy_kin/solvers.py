@@ -100,19 +100,37 @@ def _gram_sigma(J: np.ndarray, rank: int):  # noqa: ANN202
     return gram, math.sqrt(max(w[n - r], 0.0))
 
 
+_DLS_OK, _DLS_UNDAMPED, _DLS_NOT_DEFINITE, _DLS_NO_EIGENVALUES = 0, 1, 2, 3
+
+
 @njit(cache=True)
-def _damped_solve(J: np.ndarray, gram: np.ndarray, lam2: float, rhs: np.ndarray):  # noqa: ANN202
-    """``J^T (J J^T + λ² I)^-1 rhs`` from the smaller Gram matrix (Cholesky); ok flag."""
+def _damping_squared(sigma: float, damping: float, threshold: float, max_damping: float) -> float:
+    """λ² = damping², raised by max_damping² (1 - (σ/ε)²) when σ < ε (see the module)."""
+    lam2 = damping * damping
+    if threshold > 0 and sigma < threshold:
+        lam2 += max_damping * max_damping * (1.0 - (sigma / threshold) ** 2)
+    return lam2
+
+
+@njit(cache=True)
+def _dls(J, rhs, rank, damping, threshold, max_damping):  # noqa: ANN001, ANN202
+    """``J^T (J J^T + λ² I)^-1 rhs`` with λ² from σ_rank(J), by Cholesky on the smaller Gram
+    matrix; returns the solution and a status (``_DLS_*``)."""
     m, n = J.shape
-    k = gram.shape[0]
-    g = gram.copy()
-    for i in range(k):
-        g[i, i] += lam2
+    gram, sigma = _gram_sigma(J, rank)
     b = rhs.copy() if m <= n else J.T @ rhs
+    if not math.isfinite(sigma):
+        return b, _DLS_NO_EIGENVALUES
+    lam2 = _damping_squared(sigma, damping, threshold, max_damping)
+    if lam2 == 0.0:
+        return b, _DLS_UNDAMPED
+    k = gram.shape[0]
+    for i in range(k):
+        gram[i, i] += lam2
     try:
-        low = np.linalg.cholesky(g)
+        low = np.linalg.cholesky(gram)
     except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
-        return b, False
+        return b, _DLS_NOT_DEFINITE
     for i in range(k):  # L y = b, then L^T x = y
         acc = b[i]
         for j in range(i):
@@ -123,7 +141,7 @@ def _damped_solve(J: np.ndarray, gram: np.ndarray, lam2: float, rhs: np.ndarray)
         for j in range(i + 1, k):
             acc -= low[j, i] * b[j]
         b[i] = acc / low[i, i]
-    return (J.T @ b if m <= n else b), True
+    return (J.T @ b if m <= n else b), _DLS_OK
 
 
 class Solver:
@@ -199,31 +217,30 @@ class DlsSolver(Solver):
 
     def damping_squared(self, sigma_min: float) -> float:
         """λ² [m²] for the smallest singular value ``sigma_min`` of J."""
-        lam2 = self.damping**2
-        eps = self.singular_threshold
-        if eps > 0 and sigma_min < eps:
-            lam2 += self.max_damping**2 * (1.0 - (sigma_min / eps) ** 2)
-        return lam2
+        return _damping_squared(
+            sigma_min, self.damping, self.singular_threshold, self.max_damping
+        )
 
     def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
-        """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky)."""
+        """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky); ``rhs`` a
+        vector, or a matrix solved column by column."""
         J = np.ascontiguousarray(J, dtype=float)
-        gram, sigma = _gram_sigma(J, _rank_arg(rank))
-        if not math.isfinite(sigma):
-            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
-        lam2 = self.damping_squared(sigma)
-        if lam2 == 0.0:
-            return np.linalg.pinv(J, rcond=PINV_RCOND) @ rhs
         if rhs.ndim == 2:
-            x = np.column_stack([self._solve_column(J, gram, lam2, col) for col in rhs.T])
-            return x
-        return self._solve_column(J, gram, lam2, rhs)
-
-    @staticmethod
-    def _solve_column(J: np.ndarray, gram: np.ndarray, lam2: float, rhs: np.ndarray) -> np.ndarray:
-        x, ok = _damped_solve(J, gram, lam2, np.ascontiguousarray(rhs, dtype=float))
-        if not ok:
+            return np.column_stack([self._gram_solve(J, col, rank) for col in rhs.T])
+        x, status = _dls(
+            J,
+            np.ascontiguousarray(rhs, dtype=float),
+            _rank_arg(rank),
+            self.damping,
+            self.singular_threshold,
+            self.max_damping,
+        )
+        if status == _DLS_UNDAMPED:
+            return np.linalg.pinv(J, rcond=PINV_RCOND) @ rhs
+        if status == _DLS_NOT_DEFINITE:
             raise SolverError("damped least-squares system is not positive definite; raise damping")
+        if status == _DLS_NO_EIGENVALUES:
+            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
         return x
 
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:

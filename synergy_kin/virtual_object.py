@@ -300,7 +300,7 @@ def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarra
     observable columns (a Cholesky solve) when they have full rank, which is the usual case and
     much cheaper than a pseudo-inverse; otherwise through the pseudo-inverse.
     """
-    out, ok = _normal_rates(A, mask, pdot)
+    out, ok = normal_rates(A, mask, pdot)
     if not ok:
         out = np.zeros(A.shape[1])
         out[mask] = np.linalg.pinv(A[:, mask], rcond=PINV_RCOND) @ pdot
@@ -308,9 +308,9 @@ def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarra
 
 
 @njit(cache=True)
-def _normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: ANN202
-    """:func:`object_rates` by Cholesky on the column-scaled normal equations; ok flag (False
-    when they are not positive definite or the result is not finite)."""
+def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: ANN201
+    """Compiled :func:`object_rates` by Cholesky on the column-scaled normal equations; ok
+    flag (False when they are not positive definite or the result is not finite)."""
     cols = np.nonzero(mask)[0]
     k = cols.shape[0]
     out = np.zeros(A.shape[1])
