@@ -26,6 +26,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from synergy_kin import mvee_kernel, sphere_kernel
@@ -42,6 +43,7 @@ __all__ = [
     "min_enclosing_sphere_warm",
     "sphere_unchecked",
     "fit_unchecked",
+    "enclosing_unchecked",
     "mvee",
     "ellipsoid_contains",
 ]
@@ -257,14 +259,18 @@ def sphere_unchecked(
     """:func:`min_enclosing_sphere_warm` without input validation, for a control loop that
     already holds a finite float (n, 3) array and the support the previous call returned (a hint
     that does not fit the points is ignored, as there)."""
-    hint = _NO_HINT
-    if previous_support and len(previous_support) <= 4 and previous_support[-1] < len(points):
-        hint = np.array(previous_support, dtype=np.int64)
-    centre, radius, support, _ = sphere_kernel.meb(points, hint)
+    centre, radius, support, _ = sphere_kernel.meb(points, _hint(previous_support, len(points)))
     return centre, float(radius), tuple(support.tolist())
 
 
 _NO_HINT = np.zeros(0, dtype=np.int64)
+
+
+def _hint(previous_support: tuple[int, ...] | None, n: int) -> np.ndarray:
+    """The kernel's warm-start support: the previous one if it fits n points, else none."""
+    if previous_support and len(previous_support) <= 4 and previous_support[-1] < n:
+        return np.array(previous_support, dtype=np.int64)
+    return _NO_HINT
 
 
 # --------------------------------------------------------------------------------------------
@@ -470,16 +476,49 @@ def fit_unchecked(
 ) -> EllipsoidFit:
     """:func:`mvee` without input validation, for a control loop that already holds a finite
     C-contiguous float64 (n, 3) array and valid options."""
-    n = points.shape[0]
-    buf = np.empty(15 + n)
-    if previous is None:
-        rank, iterations, gap, converged = mvee_kernel.fit(
-            points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
-            _NO_AXES, _NO_SEMI, _NO_WEIGHTS, -1, False, buf,
-        )  # fmt: skip
-    else:
-        rank, iterations, gap, converged = mvee_kernel.fit(
-            points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
-            previous.axes, previous.semi_axes, previous.weights, previous.rank, True, buf,
-        )  # fmt: skip
+    buf = np.empty(15 + points.shape[0])
+    rank, iterations, gap, converged = mvee_kernel.fit(
+        points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
+        *_previous_arrays(previous), buf,
+    )  # fmt: skip
     return EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
+
+
+def enclosing_unchecked(
+    points: FloatArray,
+    tol: float,
+    previous: EllipsoidFit | None,
+    previous_support: tuple[int, ...] | None,
+) -> tuple[EllipsoidFit, float, tuple[int, ...]]:
+    """The MVEE (:func:`fit_unchecked`) and the minimum enclosing sphere's radius and support
+    (:func:`sphere_unchecked`) of the same points, in one compiled call: what a virtual
+    ellipsoid needs at every step of a motion."""
+    buf = np.empty(15 + points.shape[0])
+    rank, iterations, gap, converged, radius, support = _enclosing(
+        points, tol, RANK_TOL, THICKNESS_FRACTION, DEGENERATE_RADIUS, MAX_ITERATIONS,
+        *_previous_arrays(previous), _hint(previous_support, points.shape[0]), buf,
+    )  # fmt: skip
+    fit = EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
+    return fit, radius, tuple(support.tolist())
+
+
+def _previous_arrays(
+    previous: EllipsoidFit | None,
+) -> tuple[FloatArray, FloatArray, FloatArray, int, bool]:
+    """The kernel's view of the previous fit: axes, semi-axes, weights, rank, whether given."""
+    if previous is None:
+        return _NO_AXES, _NO_SEMI, _NO_WEIGHTS, -1, False
+    return previous.axes, previous.semi_axes, previous.weights, previous.rank, True
+
+
+@njit(cache=True)
+def _enclosing(  # noqa: ANN202, PLR0913
+    points, tol, rank_tol, thickness, degenerate, max_iter,  # noqa: ANN001
+    prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,  # noqa: ANN001
+):  # fmt: skip
+    rank, iterations, gap, converged = mvee_kernel.fit(
+        points, tol, rank_tol, thickness, degenerate, max_iter,
+        prev_axes, prev_semi, prev_weights, prev_rank, has_prev, buf,
+    )  # fmt: skip
+    _, radius, support, _ = sphere_kernel.meb(points, hint)
+    return rank, iterations, gap, converged, radius, support

@@ -124,12 +124,22 @@ def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray
 
 
 @njit(cache=True)
-def _object_target(pdot_h, A_h, mask, k_sc, R_params, A_r):  # noqa: ANN001, ANN202
-    """``A_r R K_c A_h^# ṗ_h`` by the normal equations of A_h (see :func:`object_rates`); ok
-    flag False when they are singular (the caller then takes the pseudo-inverse)."""
-    rates, ok = normal_rates(A_h, mask, pdot_h)
+def _object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):  # noqa: ANN001, ANN202
+    """``A_r R K_c A_h^# J_h q̇_h`` by the normal equations of A_h (see :func:`object_rates`);
+    ok flag False when they are singular (the caller then takes the pseudo-inverse)."""
+    mask = np.ones(A_h.shape[1], dtype=np.bool_)  # VirtualObject.param_mask
+    mask[6:] = observable
+    rates, ok = normal_rates(A_h, mask, J_h @ qdot_h)
     rates[0:3] *= k_sc
     return A_r @ (R_params @ rates), ok
+
+
+@njit(cache=True)
+def _euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):  # noqa: ANN001, ANN202
+    """One explicit Euler step of both hands and of z; flag: both configurations finite."""
+    q_h = q_h + dt * qdot_h
+    q_r = q_r + dt * qdot_r
+    return q_h, q_r, z + dt * zdot, bool(np.isfinite(q_h).all() and np.isfinite(q_r).all())
 
 
 class Mapper:
@@ -325,15 +335,16 @@ class Mapper:
     def _target(self, st: MappingState, qdot_h: np.ndarray) -> np.ndarray:
         """The robot's reference-point velocity [m/s] for a human joint velocity (vectors only:
         the per-step path builds no matrix product beyond the Jacobians)."""
-        pdot_h = st.J_h @ qdot_h
         if self.method == "fingertip":
+            pdot_h = st.J_h @ qdot_h
             return st.k_sc * (pdot_h.reshape(-1, 3)[self.point_pairs] @ self.R_rh.T).reshape(-1)
+        obj = st.object_h
         target, ok = _object_target(
-            pdot_h, st.A_h, st.object_h.param_mask, st.k_sc, self._R_params, st.A_r
+            st.J_h, qdot_h, st.A_h, obj.observable, st.k_sc, self._R_params, st.A_r
         )
         if ok:
             return target
-        rates = object_rates(st.A_h, st.object_h.param_mask, pdot_h)  # by the pseudo-inverse
+        rates = object_rates(st.A_h, obj.param_mask, st.J_h @ qdot_h)  # by the pseudo-inverse
         return st.A_r @ self._rotate_scale(st.k_sc, rates)
 
     # ------------------------------------------------------------------------------- the map
@@ -415,16 +426,16 @@ class Mapper:
         dt: float,
         st: MappingState,
     ) -> None:
-        self.q_h = self.q_h + dt * qdot_h
-        q_r = self.q_r + dt * qdot_r
+        self.q_h, q_r, self.z, finite = _euler(
+            self.q_h, qdot_h, self.q_r, qdot_r, self.z, zdot, dt
+        )
         if self.solver.name == "qp":  # rounding in q + ((upper - q)/dt) dt must not cross a limit
             q_r = np.clip(q_r, self.robot.lower, self.robot.upper)
         self.q_r = q_r
-        self.z = self.z + dt * zdot
         self.time += dt
         self._prev_h, self._prev_r = st.object_h, st.object_r
         self._state = None
-        if not (np.isfinite(self.q_r).all() and np.isfinite(self.q_h).all()):
+        if not finite:
             raise ConfigurationError(
                 "the mapped motion became non-finite (a singular "
                 "configuration?); use the dls or qp solver"

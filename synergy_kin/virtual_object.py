@@ -31,7 +31,7 @@ from numba import njit
 from synergy_kin.errors import GeometryError, MappingError
 from synergy_kin.geometry import (
     EllipsoidFit,
-    fit_unchecked,
+    enclosing_unchecked,
     sphere_unchecked,
 )
 
@@ -162,8 +162,8 @@ def fit_ellipsoid(
 
 
 def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
-    fit = fit_unchecked(pts, tol, previous.fit if previous is not None else None)
-    _, radius, support = sphere_unchecked(pts, _support(previous))
+    prev_fit = previous.fit if previous is not None else None
+    fit, radius, support = enclosing_unchecked(pts, tol, prev_fit, _support(previous))
     return VirtualObject(
         kind="ellipsoid",
         center=fit.center,
