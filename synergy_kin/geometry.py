@@ -159,7 +159,7 @@ def affine_hull(
 
 
 # --------------------------------------------------------------------------------------------
-# Minimum enclosing sphere (Welzl, move-to-front, plain floats)
+# Minimum enclosing sphere (Welzl, move-to-front: synergy_kin.sphere_kernel)
 # --------------------------------------------------------------------------------------------
 
 def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
@@ -376,7 +376,7 @@ def ellipsoid_contains(fit: EllipsoidFit, points: ArrayLike) -> FloatArray:
     """
     pts = _as_points(points)
     # Elementwise, in a fixed order (no BLAS kernel with its own summation order or fused
-    # multiply-adds): mvee evaluates exactly these operations in plain floats when it enlarges a
+    # multiply-adds): the compiled mvee evaluates exactly these operations when it enlarges a
     # fit to contain its points, so the guarantee holds to the last bit.
     d = pts - fit.center
     dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
@@ -413,14 +413,14 @@ def mvee(
     (a duality bound). ``gap`` reports ``max g / d - 1``. Mapped back to metres, it is enlarged by
     the rounding of that map if needed (relative eps * sigma_max / sigma_min, at most ~2e-7 for
     the thinnest hull :data:`RANK_TOL` admits), so that ``ellipsoid_contains(fit, points) <= 1``
-    up to one rounding.
+    holds exactly, as evaluated in floating point.
 
     The 3 - d directions missing from the hull get semi-axes ``thickness_fraction`` times the
     smallest fitted semi-axis and complete the fitted axes to a right-handed frame; when all points
     coincide (d = 0) the result is a sphere of radius :data:`DEGENERATE_RADIUS` at the point.
 
     Speed: the numeric work is compiled (:mod:`synergy_kin.mvee_kernel`); a warm-started fit of
-    a hand's 4-5 fingertips costs a few microseconds, most of it two small LAPACK SVDs.
+    a hand's 4-5 fingertips costs a few microseconds, most of it two one-sided Jacobi SVDs.
 
     Parameters
     ----------

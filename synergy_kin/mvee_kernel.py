@@ -770,8 +770,11 @@ def fit(  # noqa: ANN201, PLR0913
     # a thin hull (up to ~2e-7 near the rank tolerance): re-enlarge so the points are inside as
     # evaluated by ellipsoid_contains, the representation callers actually use.
     excess = _max_mahalanobis(points, centre, axes, full)
-    if excess > 1.0:
-        full *= math.sqrt(excess)
+    while excess > 1.0:
+        # a few ulps beyond sqrt(excess): the rounding of the re-evaluation must not leave a
+        # point at 1 + eps (one pass suffices in practice; the loop makes it certain)
+        full *= math.sqrt(excess) * (1.0 + 4.0 * _EPS)
+        excess = _max_mahalanobis(points, centre, axes, full)
     out[0:3] = centre
     out[3:6] = full
     out[6:15] = axes.ravel()

@@ -323,6 +323,8 @@ def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: AN
         acc = 0.0
         for i in range(rows):
             acc += A[i, cols[j]] * A[i, cols[j]]
+        if not acc > 0.0:  # a zero column: singular, the pseudo-inverse handles it
+            return out, False
         scale[j] = 1.0 / math.sqrt(acc)
         for i in range(rows):
             As[i, j] = A[i, cols[j]] * scale[j]

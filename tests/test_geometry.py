@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.optimize import minimize
 
-from synergy_kin import geometry, sphere_kernel
+from synergy_kin import sphere_kernel
 from synergy_kin.errors import GeometryError
 from synergy_kin.geometry import (
     DEGENERATE_RADIUS,
@@ -170,7 +170,8 @@ def assert_valid_fit(fit: EllipsoidFit, points: np.ndarray) -> None:
     assert np.all(np.isfinite(fit.semi_axes)) and np.all(fit.semi_axes > 0)
     np.testing.assert_allclose(fit.axes.T @ fit.axes, np.eye(3), atol=1e-12)
     assert np.linalg.det(fit.axes) == pytest.approx(1.0, abs=1e-12)
-    assert np.all(ellipsoid_contains(fit, points) <= 1.0 + 1e-9)
+    # exactly: the fit is enlarged until its own containment test passes to the last bit
+    assert np.all(ellipsoid_contains(fit, points) <= 1.0)
     assert fit.weights.shape == (len(points),)
     assert np.all(fit.weights >= 0) and fit.weights.sum() == pytest.approx(1.0)
 
@@ -440,6 +441,34 @@ def test_affine_hull_rank(pts, rank) -> None:
     assert basis.shape == (3, rank)
     np.testing.assert_allclose(basis.T @ basis, np.eye(rank), atol=1e-12)
     np.testing.assert_allclose(centroid, np.mean(pts, axis=0), atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("m", "spread"),
+    [(3, (1.0, 1.0, 1.0)), (5, (1.0, 0.3, 1e-6)), (8, (1.0, 1e-9, 1e-12)), (4, (1.0, 1.0, 0.0))],
+)
+def test_jacobi_svd_matches_lapack(m, spread) -> None:
+    # The hull and shape SVDs of the MVEE kernel: sorted singular values as LAPACK's, an
+    # orthonormal V, U S V^T = A, and thin directions resolved relative to their own size.
+    from synergy_kin.mvee_kernel import svd_columns
+
+    gen = rng(int(m * 10))
+    for _ in range(20):
+        a = gen.normal(size=(m, 3)) * np.array(spread) @ random_rotation(gen)
+        u, s, vt = svd_columns(a)
+        assert np.all(np.diff(s) <= 0)
+        np.testing.assert_allclose(vt @ vt.T, np.eye(3), atol=1e-14)
+        np.testing.assert_allclose((u * s) @ vt, a, atol=1e-14 * s[0])
+        np.testing.assert_allclose(s, np.linalg.svd(a, compute_uv=False), atol=1e-14 * s[0])
+        # directions the hull keeps (above RANK_TOL): |A v_j| is their singular value, resolved
+        # to 1e-6 of its own size (rounding is ~eps s_1, 2e-7 of s_j at the threshold)
+        for j in range(3):
+            if s[j] > RANK_TOL * s[0]:
+                along = np.linalg.norm(a @ vt[j])
+                assert abs(s[j] - along) <= 1e-6 * along
+    zero = np.zeros((3, 3))
+    u, s, vt = svd_columns(zero)
+    assert np.all(s == 0) and np.all(u == 0) and np.allclose(vt, np.eye(3))
 
 
 def test_affine_hull_threshold_is_relative() -> None:

@@ -141,6 +141,44 @@ def test_qp_without_active_limits_is_dls(rng):
         assert np.linalg.norm(qp - dls) <= rtol * np.linalg.norm(dls)
 
 
+@pytest.mark.parametrize(("m", "n", "scale"), [(12, 16, 0.05), (9, 6, 0.05), (12, 16, 1e-4)])
+def test_dls_is_the_damped_normal_equations(rng, m, n, scale):
+    # The compiled solve against the formula in numpy: lambda^2 from sigma_min of J (raised
+    # below the threshold, as at scale 1e-4), J^T (J J^T + lambda^2 I)^-1 target.
+    solver = DlsSolver()
+    for _ in range(10):
+        J = rng.normal(scale=scale, size=(m, n))
+        target = rng.normal(scale=0.01, size=m)
+        sigma = np.linalg.svd(J, compute_uv=False)[-1]
+        lam2 = solver.damping**2
+        if sigma < solver.singular_threshold:
+            lam2 += solver.max_damping**2 * (1 - (sigma / solver.singular_threshold) ** 2)
+        ref = J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(m), target)
+        got = solver.solve(J, target)
+        assert np.linalg.norm(got - ref) <= 1e-10 * np.linalg.norm(ref)
+        np.testing.assert_allclose(solver.matrix(J) @ target, got, rtol=1e-10, atol=1e-14)
+
+
+def test_object_rates_are_the_pseudo_inverse_rates(rng):
+    from synergy_kin.virtual_object import fit_ellipsoid, object_rates
+
+    for n in (3, 4, 5):
+        pts = 0.05 * rng.normal(size=(n, 3))
+        obj = fit_ellipsoid(pts)
+        A = object_matrix(obj, pts)
+        pdot = rng.normal(scale=0.01, size=3 * n)
+        expected = object_pinv(A, obj.param_mask) @ pdot
+        np.testing.assert_allclose(object_rates(A, obj.param_mask, pdot), expected, atol=1e-10)
+    # two coincident points: the normal equations are singular, the pseudo-inverse takes over
+    pts = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.05, 0.0, 0.0]])
+    mask = np.ones(9, dtype=bool)
+    A = object_matrix(fit_ellipsoid(pts), pts)
+    pdot = rng.normal(scale=0.01, size=9)
+    rates = object_rates(A, mask, pdot)
+    assert np.all(np.isfinite(rates))
+    np.testing.assert_allclose(rates, np.linalg.pinv(A, rcond=1e-10) @ pdot, atol=1e-10)
+
+
 @pytest.mark.parametrize("backend", ["daqp", "proxqp"])
 def test_qp_run_into_limits_never_leaves_them(human, backend):
     robot = sk.load_hand("allegro_right")
@@ -331,3 +369,18 @@ def test_streaming_step_allocates_nothing_large(human):
     grown = sum(s.size_diff for s in after.compare_to(before, "filename"))
     assert peak < 64 * 1024, f"a step's temporaries peaked at {peak} bytes"
     assert grown < 16 * 1024, f"200 steps kept {grown} bytes"
+    # the compiled kernels allocate through numba's runtime, which tracemalloc does not see:
+    # every array they allocate in a step must be freed by the next
+    from numba.core.runtime import _nrt_python, rtsys
+
+    _nrt_python.memsys_enable_stats()  # what NUMBA_NRT_STATS=1 switches on at start-up
+    try:
+        start = rtsys.get_allocation_stats()
+        for _ in range(200):
+            mapper.step(zdot, 1e-3)
+        end = rtsys.get_allocation_stats()
+    finally:
+        _nrt_python.memsys_disable_stats()
+    allocated, freed = end.alloc - start.alloc, end.free - start.free
+    assert allocated > 0  # the kernels ran
+    assert allocated - freed <= 64, f"{allocated - freed} of {allocated} kernel arrays kept"
