@@ -14,6 +14,7 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
+from numba.core import event as numba_event
 
 from synergy_kin.builtin import BUILTIN_HANDS
 from synergy_kin.config import load_hand
@@ -456,6 +457,36 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _CompileNotice(numba_event.Listener):
+    """Tells a terminal once that numba is compiling: the first run after an install is otherwise
+    a silent minute (later runs load the cached machine code and never compile)."""
+
+    def __init__(self) -> None:
+        self.registered = self.said = False
+
+    def on_start(self, event: numba_event.Event) -> None:
+        if not self.said and sys.stderr.isatty():
+            self.said = True
+            print(
+                "synergy-kin: compiling the per-step kernels (first run after an install or "
+                "update, about a minute; later runs load them from numba's cache)",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    def on_end(self, event: numba_event.Event) -> None:
+        pass
+
+
+_NOTICE = _CompileNotice()
+
+
+def _announce_compilation() -> None:
+    if not _NOTICE.registered:
+        _NOTICE.registered = True
+        numba_event.register("numba:compile", _NOTICE)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``synergy-kin``; returns the exit code."""
     parser = build_parser()
@@ -464,6 +495,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help, or a usage error already printed on one line
         return int(exc.code or 0)
     np.set_printoptions(precision=4, suppress=True)
+    _announce_compilation()
     try:
         return int(args.func(args))
     except SynergyKinError as exc:

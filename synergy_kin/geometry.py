@@ -512,9 +512,9 @@ def _previous_arrays(
 
 
 @njit(cache=True)
-def _enclosing(  # noqa: ANN202, PLR0913
-    points, tol, rank_tol, thickness, degenerate, max_iter,  # noqa: ANN001
-    prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,  # noqa: ANN001
+def _enclosing(
+    points, tol, rank_tol, thickness, degenerate, max_iter,
+    prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,
 ):  # fmt: skip
     rank, iterations, gap, converged = mvee_kernel.fit(
         points, tol, rank_tol, thickness, degenerate, max_iter,

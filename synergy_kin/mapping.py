@@ -124,7 +124,7 @@ def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray
 
 
 @njit(cache=True)
-def _object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):  # noqa: ANN001, ANN202
+def _object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):
     """``A_r R K_c A_h^# J_h q̇_h`` by the normal equations of A_h (see :func:`object_rates`);
     ok flag False when they are singular (the caller then takes the pseudo-inverse)."""
     mask = np.ones(A_h.shape[1], dtype=np.bool_)  # VirtualObject.param_mask
@@ -135,7 +135,7 @@ def _object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):  # noqa: 
 
 
 @njit(cache=True)
-def _euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):  # noqa: ANN001, ANN202
+def _euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):
     """One explicit Euler step of both hands and of z; flag: both configurations finite."""
     q_h = q_h + dt * qdot_h
     q_r = q_r + dt * qdot_r

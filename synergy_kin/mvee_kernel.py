@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
+__all__ = ["svd_columns", "hull", "fit", "direct_weights", "solve_dual", "match_previous"]
 
 # Singular values below this many units of rounding of the coordinates are treated as zero even
 # when the relative rank tolerance would keep them: centring alone perturbs each coordinate by
@@ -49,7 +49,7 @@ _SINGULAR = -1
 
 
 @njit(cache=True)
-def svd_columns(a: np.ndarray):  # noqa: ANN201
+def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Thin SVD ``u, s, vt`` of a tall matrix with few columns (m x k, m >= k, k <= 3), singular
     values descending, by one-sided Jacobi rotations (Hestenes).
 
@@ -109,7 +109,9 @@ def svd_columns(a: np.ndarray):  # noqa: ANN201
 
 
 @njit(cache=True)
-def hull(points: np.ndarray, rank_tol: float):  # noqa: ANN201 - numba returns a tuple
+def hull(
+    points: np.ndarray, rank_tol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:  # numba returns a tuple
     """SVD of the centred points: centroid (3,), whitened coordinates U (n, 3), singular values
     (3,), right basis ``vt`` (3, 3; row i is the i-th direction) and the rank."""
     n = points.shape[0]
@@ -135,7 +137,7 @@ def hull(points: np.ndarray, rank_tol: float):  # noqa: ANN201 - numba returns a
 
 
 @njit(cache=True)
-def _uniform_g(z: np.ndarray, d: int):  # noqa: ANN202
+def _uniform_g(z: np.ndarray, d: int):
     """Mean c, every g_i and n |c|^2 at uniform weights, for whitened z (rows of U); ok flag.
 
     U has orthonormal columns, so sum z z^T / n = I / n and S = I / n - c c^T, whose inverse
@@ -169,7 +171,9 @@ def _uniform_g(z: np.ndarray, d: int):  # noqa: ANN202
 
 
 @njit(cache=True)
-def direct_weights(lev: np.ndarray, d: int, hint: np.ndarray, has_hint: bool):  # noqa: ANN201
+def direct_weights(
+    lev: np.ndarray, d: int, hint: np.ndarray, has_hint: bool
+) -> tuple[np.ndarray, bool]:
     """Optimal dual weights of n = d + 2 whitened points spanning d dimensions, and an ok flag.
 
     ``lev`` holds the leverages ``|z_i|^2`` (``g_i / n`` at uniform weights). The whitened
@@ -271,7 +275,7 @@ def direct_weights(lev: np.ndarray, d: int, hint: np.ndarray, has_hint: bool):  
 
 
 @njit(cache=True)
-def _moments(z: np.ndarray, u: np.ndarray, d: int):  # noqa: ANN202
+def _moments(z: np.ndarray, u: np.ndarray, d: int):
     """c = sum u z, the Cholesky factor L of S = sum u z z^T - c c^T and the largest
     g_i = (z_i - c)^T S^-1 (z_i - c), for weights summing to 1; ok flag (False unless S > 0)."""
     n = z.shape[0]
@@ -331,7 +335,7 @@ def _logdet(q: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _newton_step(x, u, q, active, uw, du, slope):  # noqa: ANN001, ANN202
+def _newton_step(x, u, q, active, uw, du, slope):
     """Step u[active] += t du, t <= 1, keeping u >= 0 and increasing log det; returns u, Q."""
     delta = math.sqrt(max(slope, 0.0))
     safe = 0.5 / delta if delta > 0.5 else 1.0
@@ -369,7 +373,9 @@ def _newton_step(x, u, q, active, uw, du, slope):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True)
-def solve_dual(x: np.ndarray, u0: np.ndarray, tol: float, max_iter: int):  # noqa: ANN201
+def solve_dual(
+    x: np.ndarray, u0: np.ndarray, tol: float, max_iter: int
+) -> tuple[np.ndarray, np.ndarray, float, int, bool]:
     """Maximise log det(X^T diag(u) X) over the simplex (the MVEE dual) by active-set Newton.
 
     ``x`` holds the lifted points [z_i, 1] (n x m, m = d + 1). With omega_i = x_i^T Q^-1 x_i, the
@@ -401,7 +407,7 @@ def solve_dual(x: np.ndarray, u0: np.ndarray, tol: float, max_iter: int):  # noq
     for it in range(max_iter + 1):
         try:
             y = x @ np.linalg.inv(q)
-        except Exception:  # noqa: BLE001 - numba raises LinAlgError for a singular Q
+        except Exception:  # numba raises LinAlgError for a singular Q
             return u, q, math.nan, _SINGULAR, False
         omega = np.sum(y * x, axis=1)
         j = int(np.argmax(omega))
@@ -422,7 +428,7 @@ def solve_dual(x: np.ndarray, u0: np.ndarray, tol: float, max_iter: int):  # noq
             h[i, i] += reg
         try:
             zz = np.linalg.solve(h, np.ones(k))
-        except Exception:  # noqa: BLE001
+        except Exception:
             return u, q, math.nan, _SINGULAR, False
         du = uw - zz / zz.sum()
         slot = 0
@@ -475,7 +481,7 @@ def _cold_start(z: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):  # noqa: ANN001, ANN202
+def _fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):
     """Solve the dual from ``start``, else the previous weights if usable, else a cold start,
     else (unconverged) uniform weights."""
     n, m = x.shape
@@ -499,7 +505,7 @@ def _fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):  # 
 
 
 @njit(cache=True)
-def _shape(centroid, sigma, vt, d, c, chol, g_max):  # noqa: ANN001, ANN202
+def _shape(centroid, sigma, vt, d, c, chol, g_max):
     """Axes (3 x 3, columns; the first d fitted, the third to be completed), d semi-axes and the
     centre of the fitted ellipsoid in metres.
 
@@ -537,7 +543,7 @@ def _shape(centroid, sigma, vt, d, c, chol, g_max):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True)
-def _rank_order(semi: np.ndarray):  # noqa: ANN202
+def _rank_order(semi: np.ndarray):
     """Rank of each entry in descending order: where axis i of a fit would sit once sorted.
 
     Fits are made with sorted semi-axes and then permuted to follow the previous fit, so a
@@ -558,7 +564,7 @@ def _dot_cols(a: np.ndarray, i: int, b: np.ndarray, k: int) -> float:
 
 
 @njit(cache=True)
-def _dominant_permutation(dots: np.ndarray):  # noqa: ANN202
+def _dominant_permutation(dots: np.ndarray):
     """The permutation taking each row's clearly largest |entry|, if those are distinct columns
     (it then beats every other permutation term by term); ok flag."""
     perm = np.zeros(3, dtype=np.int64)
@@ -584,7 +590,9 @@ def _dominant_permutation(dots: np.ndarray):  # noqa: ANN202
 
 
 @njit(cache=True)
-def match_previous(axes: np.ndarray, semi: np.ndarray, prev_axes: np.ndarray, prev_semi):  # noqa: ANN001, ANN201
+def match_previous(
+    axes: np.ndarray, semi: np.ndarray, prev_axes: np.ndarray, prev_semi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Reorder and sign-flip the columns of the rotation ``axes`` so that axis i follows
     ``prev_axes[:, i]``; returns the new axes and semi-axes.
 
@@ -645,7 +653,7 @@ def match_previous(axes: np.ndarray, semi: np.ndarray, prev_axes: np.ndarray, pr
 
 
 @njit(cache=True)
-def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, semi) -> float:  # noqa: ANN001
+def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, semi) -> float:
     """max_i |diag(semi)^-1 axes^T (p_i - centre)|^2, with the operations of
     :func:`synergy_kin.geometry.ellipsoid_contains` in the same order (so with the same
     result)."""
@@ -664,7 +672,7 @@ def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, s
 
 
 @njit(cache=True)
-def fit(  # noqa: ANN201, PLR0913
+def fit(
     points: np.ndarray,
     tol: float,
     rank_tol: float,
@@ -677,7 +685,7 @@ def fit(  # noqa: ANN201, PLR0913
     prev_rank: int,
     has_prev: bool,
     out: np.ndarray,
-):
+) -> tuple[int, int, float, bool]:
     """The MVEE of ``points`` (n, 3), finite, n >= 1; see :func:`synergy_kin.geometry.mvee`.
 
     ``prev_*`` describe the previous step's fit when ``has_prev``. Writes ``out`` (15 + n,):
@@ -745,7 +753,7 @@ def fit(  # noqa: ANN201, PLR0913
             ok = True
             try:
                 chol = np.ascontiguousarray(np.linalg.cholesky(q[:d, :d] - np.outer(c, c)))
-            except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
+            except Exception:  # numba raises LinAlgError when not definite
                 ok = False
                 chol = np.zeros((d, d))
             if not ok:

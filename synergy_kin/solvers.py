@@ -88,14 +88,14 @@ def _rank_arg(rank: int | None) -> int:
 
 
 @njit(cache=True)
-def _gram_sigma(J: np.ndarray, rank: int):  # noqa: ANN202
+def _gram_sigma(J: np.ndarray, rank: int):
     """The smaller Gram matrix of J and σ_rank(J) (``rank`` 0: all)."""
     gram = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
     n = gram.shape[0]
     r = n if rank == 0 else min(rank, n)
     try:
         w = np.linalg.eigvalsh(gram)  # ascending
-    except Exception:  # noqa: BLE001 - numba raises LinAlgError when it does not converge
+    except Exception:  # numba raises LinAlgError when it does not converge
         return gram, math.nan
     return gram, math.sqrt(max(w[n - r], 0.0))
 
@@ -113,7 +113,7 @@ def _damping_squared(sigma: float, damping: float, threshold: float, max_damping
 
 
 @njit(cache=True)
-def _dls(J, rhs, rank, damping, threshold, max_damping):  # noqa: ANN001, ANN202
+def _dls(J, rhs, rank, damping, threshold, max_damping):
     """``J^T (J J^T + λ² I)^-1 rhs`` with λ² from σ_rank(J), by Cholesky on the smaller Gram
     matrix; returns the solution and a status (``_DLS_*``)."""
     m, n = J.shape
@@ -129,7 +129,7 @@ def _dls(J, rhs, rank, damping, threshold, max_damping):  # noqa: ANN001, ANN202
         gram[i, i] += lam2
     try:
         low = np.linalg.cholesky(gram)
-    except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
+    except Exception:  # numba raises LinAlgError when not definite
         return b, _DLS_NOT_DEFINITE
     for i in range(k):  # L y = b, then L^T x = y
         acc = b[i]

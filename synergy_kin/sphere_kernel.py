@@ -27,7 +27,7 @@ SPHERE_SLACK = 1e-10
 
 
 @njit(cache=True)
-def _diametral(rel: np.ndarray, a: int, b: int):  # noqa: ANN202
+def _diametral(rel: np.ndarray, a: int, b: int):
     cx = 0.5 * (rel[a, 0] + rel[b, 0])
     cy = 0.5 * (rel[a, 1] + rel[b, 1])
     cz = 0.5 * (rel[a, 2] + rel[b, 2])
@@ -36,7 +36,7 @@ def _diametral(rel: np.ndarray, a: int, b: int):  # noqa: ANN202
 
 
 @njit(cache=True)
-def _circumcircle(rel: np.ndarray, a: int, b: int, c: int):  # noqa: ANN202
+def _circumcircle(rel: np.ndarray, a: int, b: int, c: int):
     """Smallest sphere through three points (centre in their plane); ok False if collinear.
 
     With u = b - a, v = c - a and w = u x v the centre is a + (|u|^2 v x w + |v|^2 w x u) /
@@ -65,7 +65,7 @@ def _circumcircle(rel: np.ndarray, a: int, b: int, c: int):  # noqa: ANN202
 
 
 @njit(cache=True)
-def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):  # noqa: ANN202
+def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):
     """Sphere through four points; ok False if they are (numerically) coplanar.
 
     With u, v, w = b - a, c - a, d - a the centre is a + (|u|^2 v x w + |v|^2 w x u +
@@ -99,7 +99,7 @@ def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):  # noqa: ANN
 
 
 @njit(cache=True)
-def _reach2(rel: np.ndarray, support: np.ndarray, k: int, cx: float, cy: float, cz: float):  # noqa: ANN202
+def _reach2(rel: np.ndarray, support: np.ndarray, k: int, cx: float, cy: float, cz: float):
     """Largest squared distance from the centre to the k support points."""
     r2 = 0.0
     for s in range(k):
@@ -110,7 +110,7 @@ def _reach2(rel: np.ndarray, support: np.ndarray, k: int, cx: float, cy: float, 
 
 
 @njit(cache=True)
-def _small_meb(rel: np.ndarray, support: np.ndarray, k: int):  # noqa: ANN202
+def _small_meb(rel: np.ndarray, support: np.ndarray, k: int):
     """Enclosing ball of <= 4 points from its 2- and 3-point candidates (degenerate supports).
 
     Each candidate's radius is enlarged to reach every point, so the result always encloses the
@@ -137,7 +137,7 @@ def _small_meb(rel: np.ndarray, support: np.ndarray, k: int):  # noqa: ANN202
 
 
 @njit(cache=True)
-def _support_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):  # noqa: ANN202
+def _support_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     if k == 1:
         p = support[0]
         return rel[p, 0], rel[p, 1], rel[p, 2], 0.0
@@ -156,7 +156,7 @@ def _support_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float): 
 
 
 @njit(cache=True)
-def _welzl(rel, front, end, first, r2_max):  # noqa: ANN001, ANN202
+def _welzl(rel, front, end, first, r2_max):
     """Minimum ball of the points ``front[:end]`` with point ``first`` on its boundary; reorders
     ``front`` (move-to-front).
 
@@ -222,7 +222,7 @@ def _welzl(rel, front, end, first, r2_max):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True)
-def _farthest(rel: np.ndarray, cx: float, cy: float, cz: float):  # noqa: ANN202
+def _farthest(rel: np.ndarray, cx: float, cy: float, cz: float):
     """Largest squared distance from the centre to a point, and that point (the first)."""
     worst, pivot = -1.0, 0
     for p in range(rel.shape[0]):
@@ -269,7 +269,7 @@ def _barycentric_ok(rel: np.ndarray, support: np.ndarray, k: int) -> bool:
 
 
 @njit(cache=True)
-def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):  # noqa: ANN202
+def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     """Centre and largest squared distance of the ball of a hinted support, and whether it is
     the minimum: well defined (affinely independent support), its centre in their convex hull
     and no point outside it by more than Welzl's own in-ball slack."""
@@ -290,7 +290,7 @@ def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):  # 
 
 
 @njit(cache=True)
-def meb(points: np.ndarray, hint: np.ndarray):  # noqa: ANN201
+def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, bool]:
     """Minimum enclosing ball of ``points`` (n, 3): centre (3,), radius, support (sorted indices)
     and whether the hinted support (sorted distinct indices, 1-4 of them, or empty) was accepted
     as it is."""

@@ -308,7 +308,9 @@ def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarra
 
 
 @njit(cache=True)
-def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: ANN201
+def normal_rates(
+    A: np.ndarray, mask: np.ndarray, pdot: np.ndarray
+) -> tuple[np.ndarray, bool]:
     """Compiled :func:`object_rates` by Cholesky on the column-scaled normal equations; ok
     flag (False when they are not positive definite or the result is not finite)."""
     cols = np.nonzero(mask)[0]
@@ -330,7 +332,7 @@ def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray):  # noqa: AN
             As[i, j] = A[i, cols[j]] * scale[j]
     try:
         low = np.linalg.cholesky(As.T @ As)
-    except Exception:  # noqa: BLE001 - numba raises LinAlgError when not definite
+    except Exception:  # numba raises LinAlgError when not definite
         return out, False
     y = As.T @ pdot
     for i in range(k):  # L y' = y, then L^T x = y'

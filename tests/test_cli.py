@@ -241,3 +241,22 @@ def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_
     )
     assert code == 2 and len(error_lines(err)) == 1 and "package" in error_lines(err)[0]
     assert not (tmp_path / "v.html").exists() and not (tmp_path / "v").exists()
+
+
+def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch):
+    import io
+
+    from synergy_kin import cli
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    for stream, lines in ((Terminal(), 1), (io.StringIO(), 0)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        notice = cli._CompileNotice()
+        for _ in range(3):  # numba reports every function it compiles
+            notice.on_start(None)
+            notice.on_end(None)
+        assert stream.getvalue().count("\n") == lines
+        assert lines == 0 or "compiling" in stream.getvalue()
