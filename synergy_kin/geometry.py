@@ -457,6 +457,15 @@ def mvee(
             f"previous must be an EllipsoidFit or None, got {type(previous).__name__}; pass the "
             "result of the last mvee call"
         )
+    if previous is not None and (
+        previous.axes.shape != (3, 3)
+        or previous.semi_axes.shape != (3,)
+        or previous.weights.ndim != 1
+    ):
+        raise GeometryError(
+            f"previous has axes {previous.axes.shape}, semi-axes {previous.semi_axes.shape} and "
+            f"weights {previous.weights.shape}; pass an EllipsoidFit of 3-D points"
+        )
     return fit_unchecked(arr, tol, previous, thickness_fraction)
 
 

@@ -25,7 +25,9 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["svd_columns", "hull", "fit", "direct_weights", "solve_dual", "match_previous"]
+from synergy_kin.small_linalg import svd_columns
+
+__all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
 
 # Singular values below this many units of rounding of the coordinates are treated as zero even
 # when the relative rank tolerance would keep them: centring alone perturbs each coordinate by
@@ -46,66 +48,6 @@ _PERMUTATIONS = np.array(
 
 # Status of solve_dual: the starting weights do not span the hull (Q singular).
 _SINGULAR = -1
-
-
-@njit(cache=True)
-def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Thin SVD ``u, s, vt`` of a tall matrix with few columns (m x k, m >= k, k <= 3), singular
-    values descending, by one-sided Jacobi rotations (Hestenes).
-
-    At this size LAPACK's call overhead (workspace queries, copies) costs more than the
-    decomposition; Jacobi is also accurate to rounding relative to each singular value, which
-    the thin directions of a flat point set need. Columns of ``u`` for zero singular values are
-    zero.
-    """
-    m, k = a.shape
-    u = a.copy()
-    v = np.eye(k)
-    for _ in range(60):  # converges in a few sweeps; the cap is a safety net
-        rotated = False
-        for i in range(k - 1):
-            for j in range(i + 1, k):
-                alpha = beta = gamma = 0.0
-                for r in range(m):
-                    alpha += u[r, i] * u[r, i]
-                    beta += u[r, j] * u[r, j]
-                    gamma += u[r, i] * u[r, j]
-                if gamma == 0.0 or abs(gamma) <= _EPS * math.sqrt(alpha * beta):
-                    continue
-                rotated = True
-                # the rotation that makes columns i and j orthogonal (the smaller root of
-                # t^2 + 2 zeta t - 1 = 0, |angle| <= 45 degrees)
-                zeta = (beta - alpha) / (2.0 * gamma)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                sn = c * t
-                for r in range(m):
-                    x, y = u[r, i], u[r, j]
-                    u[r, i], u[r, j] = c * x - sn * y, sn * x + c * y
-                for r in range(k):
-                    x, y = v[r, i], v[r, j]
-                    v[r, i], v[r, j] = c * x - sn * y, sn * x + c * y
-        if not rotated:
-            break
-    norms = np.zeros(k)
-    for j in range(k):
-        acc = 0.0
-        for r in range(m):
-            acc += u[r, j] * u[r, j]
-        norms[j] = math.sqrt(acc)
-    order = np.argsort(-norms, kind="mergesort")
-    left = np.zeros((m, k))
-    sv = np.zeros(k)
-    vt = np.zeros((k, k))
-    for p in range(k):
-        j = order[p]
-        sv[p] = norms[j]
-        if norms[j] > 0.0:
-            for r in range(m):
-                left[r, p] = u[r, j] / norms[j]
-        for r in range(k):
-            vt[p, r] = v[r, j]
-    return left, sv, vt
 
 
 @njit(cache=True)

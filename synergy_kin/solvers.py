@@ -25,6 +25,7 @@ import qpsolvers
 from numba import njit
 
 from synergy_kin.errors import SolverError
+from synergy_kin.small_linalg import cholesky_solve
 
 __all__ = [
     "SOLVERS",
@@ -80,7 +81,14 @@ def smallest_singular_value(J: np.ndarray, rank: int | None = None) -> float:
     of its *generic* rank (:attr:`synergy_kin.Hand.generic_rank`), the one that shrinks as a
     finger straightens. Computed from the eigenvalues of the smaller Gram matrix.
     """
-    return _gram_sigma(np.ascontiguousarray(J, dtype=float), _rank_arg(rank))[1]
+    return _gram_sigma(_check_jacobian(J), _rank_arg(rank))[1]
+
+
+def _check_jacobian(J: np.ndarray) -> np.ndarray:
+    arr = np.ascontiguousarray(J, dtype=float)
+    if arr.ndim != 2 or arr.size == 0:
+        raise SolverError(f"J has shape {arr.shape}; give a (3n, nq) Jacobian")
+    return arr
 
 
 def _rank_arg(rank: int | None) -> int:
@@ -118,29 +126,17 @@ def _dls(J, rhs, rank, damping, threshold, max_damping):
     matrix; returns the solution and a status (``_DLS_*``)."""
     m, n = J.shape
     gram, sigma = _gram_sigma(J, rank)
-    b = rhs.copy() if m <= n else J.T @ rhs
+    b = rhs if m <= n else J.T @ rhs
     if not math.isfinite(sigma):
         return b, _DLS_NO_EIGENVALUES
     lam2 = _damping_squared(sigma, damping, threshold, max_damping)
     if lam2 == 0.0:
         return b, _DLS_UNDAMPED
-    k = gram.shape[0]
-    for i in range(k):
+    for i in range(gram.shape[0]):
         gram[i, i] += lam2
-    try:
-        low = np.linalg.cholesky(gram)
-    except Exception:  # numba raises LinAlgError when not definite
+    b, ok = cholesky_solve(gram, b)
+    if not ok:
         return b, _DLS_NOT_DEFINITE
-    for i in range(k):  # L y = b, then L^T x = y
-        acc = b[i]
-        for j in range(i):
-            acc -= low[i, j] * b[j]
-        b[i] = acc / low[i, i]
-    for i in range(k - 1, -1, -1):
-        acc = b[i]
-        for j in range(i + 1, k):
-            acc -= low[j, i] * b[j]
-        b[i] = acc / low[i, i]
     return (J.T @ b if m <= n else b), _DLS_OK
 
 
@@ -224,12 +220,18 @@ class DlsSolver(Solver):
     def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
         """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky); ``rhs`` a
         vector, or a matrix solved column by column."""
-        J = np.ascontiguousarray(J, dtype=float)
+        J = _check_jacobian(J)
+        rhs = np.ascontiguousarray(rhs, dtype=float)
+        if rhs.shape[:1] != J.shape[:1]:
+            raise SolverError(
+                f"the target has shape {rhs.shape} for J of shape {J.shape}; give one velocity "
+                "per row of J"
+            )
         if rhs.ndim == 2:
             return np.column_stack([self._gram_solve(J, col, rank) for col in rhs.T])
         x, status = _dls(
             J,
-            np.ascontiguousarray(rhs, dtype=float),
+            rhs,
             _rank_arg(rank),
             self.damping,
             self.singular_threshold,

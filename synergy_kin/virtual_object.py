@@ -34,6 +34,7 @@ from synergy_kin.geometry import (
     enclosing_unchecked,
     sphere_unchecked,
 )
+from synergy_kin.small_linalg import cholesky_solve
 
 __all__ = [
     "METHODS",
@@ -112,12 +113,12 @@ class VirtualObject:
 
 
 def _check_points(points: np.ndarray) -> np.ndarray:
-    pts = np.ascontiguousarray(points, dtype=float)
+    pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 1:
         raise GeometryError(f"points have shape {pts.shape}, expected (n, 3) with n >= 1")
     if not np.all(np.isfinite(pts)):
         raise GeometryError("points contain NaN or inf; give finite positions [m]")
-    return pts
+    return np.ascontiguousarray(pts)  # the kernels are compiled for contiguous arrays
 
 
 def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> VirtualObject:
@@ -156,9 +157,13 @@ def fit_ellipsoid(
     tol
         MVEE tolerance (see :func:`synergy_kin.geometry.mvee`).
     """
-    if not (np.isfinite(tol) and tol > 0):
+    try:
+        value = float(tol)
+    except (TypeError, ValueError):
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
         raise GeometryError(f"tol must be a finite number > 0, got {tol!r}; fix it")
-    return _fit_ellipsoid(_check_points(points), previous, float(tol))
+    return _fit_ellipsoid(_check_points(points), previous, value)
 
 
 def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
@@ -242,8 +247,24 @@ def _matrix(
 
 def sphere_matrix(points: np.ndarray, center: np.ndarray) -> np.ndarray:
     """A of the virtual sphere: rows ``[I, -skew(p_i - o), (p_i - o)]``, shape (3n, 7)."""
-    pts = np.ascontiguousarray(points, dtype=float)
-    return _matrix(pts, np.ascontiguousarray(center, dtype=float), _NO_AXES, False)
+    pts, c, _ = _matrix_args(points, center, _NO_AXES)
+    return _matrix(pts, c, _NO_AXES, False)
+
+
+def _matrix_args(
+    points: np.ndarray, center: np.ndarray, axes: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Contiguous float arrays of the A matrices' inputs, shapes checked (the kernel reads by
+    index and would not)."""
+    pts = _check_points(points)
+    c = np.ascontiguousarray(center, dtype=float)
+    ax = np.ascontiguousarray(axes, dtype=float)
+    if c.shape != (3,) or ax.shape != (3, 3):
+        raise GeometryError(
+            f"centre has shape {c.shape} and axes {ax.shape}; give a centre (3,) and unit axes "
+            "as the columns of a (3, 3) array"
+        )
+    return pts, c, ax
 
 
 def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -> np.ndarray:
@@ -262,9 +283,7 @@ def ellipsoid_matrix(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -
     -------
     ndarray, shape (3n, 9)
     """
-    pts = np.ascontiguousarray(points, dtype=float)
-    c = np.ascontiguousarray(center, dtype=float)
-    return _matrix(pts, c, np.ascontiguousarray(axes, dtype=float), True)
+    return _matrix(*_matrix_args(points, center, axes), True)
 
 
 # Axes argument of the sphere's matrix, which has none (read-only like a fit's, one compilation).
@@ -274,7 +293,7 @@ _NO_AXES.flags.writeable = False
 
 def object_matrix(obj: VirtualObject, points: np.ndarray) -> np.ndarray:
     """A of ``obj`` at ``points`` (the points it was fitted to, or moved ones)."""
-    pts = np.ascontiguousarray(points, dtype=float)
+    pts = _check_points(points)
     if obj.kind == "sphere":
         return _matrix(pts, obj.center, _NO_AXES, False)
     return _matrix(pts, obj.center, obj.axes, True)
@@ -300,6 +319,14 @@ def object_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> np.ndarra
     observable columns (a Cholesky solve) when they have full rank, which is the usual case and
     much cheaper than a pseudo-inverse; otherwise through the pseudo-inverse.
     """
+    A = np.ascontiguousarray(A, dtype=float)
+    mask = np.asarray(mask, dtype=bool)
+    pdot = np.ascontiguousarray(pdot, dtype=float)
+    if A.ndim != 2 or mask.shape != (A.shape[1],) or pdot.shape != (A.shape[0],):
+        raise MappingError(
+            f"object_rates needs A (3n, p), a mask of p and 3n point velocities; got A "
+            f"{A.shape}, mask {mask.shape}, pdot {pdot.shape}"
+        )
     out, ok = normal_rates(A, mask, pdot)
     if not ok:
         out = np.zeros(A.shape[1])
@@ -330,21 +357,9 @@ def normal_rates(
         scale[j] = 1.0 / math.sqrt(acc)
         for i in range(rows):
             As[i, j] = A[i, cols[j]] * scale[j]
-    try:
-        low = np.linalg.cholesky(As.T @ As)
-    except Exception:  # numba raises LinAlgError when not definite
+    y, ok = cholesky_solve(As.T @ As, As.T @ pdot)
+    if not ok:
         return out, False
-    y = As.T @ pdot
-    for i in range(k):  # L y' = y, then L^T x = y'
-        acc = y[i]
-        for m in range(i):
-            acc -= low[i, m] * y[m]
-        y[i] = acc / low[i, i]
-    for i in range(k - 1, -1, -1):
-        acc = y[i]
-        for m in range(i + 1, k):
-            acc -= low[m, i] * y[m]
-        y[i] = acc / low[i, i]
     for j in range(k):
         out[cols[j]] = y[j] * scale[j]
     return out, bool(np.all(np.isfinite(out)))

@@ -450,7 +450,7 @@ def test_affine_hull_rank(pts, rank) -> None:
 def test_jacobi_svd_matches_lapack(m, spread) -> None:
     # The hull and shape SVDs of the MVEE kernel: sorted singular values as LAPACK's, an
     # orthonormal V, U S V^T = A, and thin directions resolved relative to their own size.
-    from synergy_kin.mvee_kernel import svd_columns
+    from synergy_kin.small_linalg import svd_columns
 
     gen = rng(int(m * 10))
     for _ in range(20):

@@ -384,3 +384,29 @@ def test_streaming_step_allocates_nothing_large(human):
     allocated, freed = end.alloc - start.alloc, end.free - start.free
     assert allocated > 0  # the kernels ran
     assert allocated - freed <= 64, f"{allocated - freed} of {allocated} kernel arrays kept"
+
+
+def test_compiled_kernels_get_checked_shapes(rng):
+    """The kernels read arrays by index without bounds checks: the public functions in front of
+    them must turn mismatched shapes into one-line errors (not a crash)."""
+    from synergy_kin.geometry import EllipsoidFit, mvee
+    from synergy_kin.solvers import smallest_singular_value
+    from synergy_kin.virtual_object import ellipsoid_matrix, object_rates, sphere_matrix
+
+    pts = 0.05 * rng.normal(size=(4, 3))
+    A = ellipsoid_matrix(pts, pts.mean(axis=0), np.eye(3))
+    cases = [
+        (sk.MappingError, lambda: object_rates(A, np.ones(7, dtype=bool), np.zeros(12))),
+        (sk.MappingError, lambda: object_rates(A, np.ones(9, dtype=bool), np.zeros(9))),
+        (sk.GeometryError, lambda: ellipsoid_matrix(pts, np.zeros(2), np.eye(3))),
+        (sk.GeometryError, lambda: ellipsoid_matrix(pts, np.zeros(3), np.eye(2))),
+        (sk.GeometryError, lambda: sphere_matrix(pts[:, :2], np.zeros(3))),
+        (sk.SolverError, lambda: DlsSolver().solve(rng.normal(size=(12, 16)), np.zeros(9))),
+        (sk.SolverError, lambda: smallest_singular_value(np.zeros(3))),
+    ]
+    bad_prev = EllipsoidFit(np.zeros(3), np.ones(2), np.eye(2), 3, 0, np.ones(4) / 4, 0.0, True)
+    cases.append((sk.GeometryError, lambda: mvee(pts, previous=bad_prev)))
+    for error, call in cases:
+        with pytest.raises(error) as info:
+            call()
+        assert "\n" not in str(info.value)

@@ -1,0 +1,102 @@
+"""Compiled dense linear algebra for the per-step kernels: matrices of 3-20 rows and 3-20 columns.
+
+At this size LAPACK's call overhead through numba (finiteness checks, copies, workspace queries)
+costs more than the arithmetic, so the two factorizations the kernels need most often are here:
+a one-sided Jacobi SVD of tall matrices with at most three columns (the point sets of
+:mod:`synergy_kin.mvee_kernel`) and the triangular solves after a Cholesky factor (LAPACK's,
+through ``np.linalg.cholesky``) for the normal equations of :mod:`synergy_kin.virtual_object` and
+:mod:`synergy_kin.solvers`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["svd_columns", "cholesky_solve"]
+
+_EPS = 2.220446049250313e-16
+
+
+@njit(cache=True)
+def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Thin SVD ``u, s, vt`` of a tall matrix with few columns (m x k, m >= k, k <= 3), singular
+    values descending, by one-sided Jacobi rotations (Hestenes).
+
+    Jacobi resolves small singular values relative to their own size when the matrix is graded
+    (a thin point set), which the thin directions of the MVEE's hull need. Columns of ``u`` for
+    zero singular values are zero.
+    """
+    m, k = a.shape
+    u = a.copy()
+    v = np.eye(k)
+    for _ in range(60):  # converges in a few sweeps; the cap is a safety net
+        rotated = False
+        for i in range(k - 1):
+            for j in range(i + 1, k):
+                alpha = beta = gamma = 0.0
+                for r in range(m):
+                    alpha += u[r, i] * u[r, i]
+                    beta += u[r, j] * u[r, j]
+                    gamma += u[r, i] * u[r, j]
+                if gamma == 0.0 or abs(gamma) <= _EPS * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                # the rotation that makes columns i and j orthogonal (the smaller root of
+                # t^2 + 2 zeta t - 1 = 0, |angle| <= 45 degrees)
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                sn = c * t
+                for r in range(m):
+                    x, y = u[r, i], u[r, j]
+                    u[r, i], u[r, j] = c * x - sn * y, sn * x + c * y
+                for r in range(k):
+                    x, y = v[r, i], v[r, j]
+                    v[r, i], v[r, j] = c * x - sn * y, sn * x + c * y
+        if not rotated:
+            break
+    norms = np.zeros(k)
+    for j in range(k):
+        acc = 0.0
+        for r in range(m):
+            acc += u[r, j] * u[r, j]
+        norms[j] = math.sqrt(acc)
+    order = np.argsort(-norms, kind="mergesort")
+    left = np.zeros((m, k))
+    sv = np.zeros(k)
+    vt = np.zeros((k, k))
+    for p in range(k):
+        j = order[p]
+        sv[p] = norms[j]
+        if norms[j] > 0.0:
+            for r in range(m):
+                left[r, p] = u[r, j] / norms[j]
+        for r in range(k):
+            vt[p, r] = v[r, j]
+    return left, sv, vt
+
+
+@njit(cache=True)
+def cholesky_solve(gram: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Solve ``gram x = b`` for a symmetric positive definite ``gram`` (k x k, b of length k);
+    ok flag False, and ``b`` returned, when the Cholesky factorization fails (not definite)."""
+    k = gram.shape[0]
+    try:
+        low = np.linalg.cholesky(gram)
+    except Exception:  # numba raises LinAlgError when not definite
+        return b, False
+    x = b.copy()
+    for i in range(k):  # L y = b, then L^T x = y
+        acc = x[i]
+        for j in range(i):
+            acc -= low[i, j] * x[j]
+        x[i] = acc / low[i, i]
+    for i in range(k - 1, -1, -1):
+        acc = x[i]
+        for j in range(i + 1, k):
+            acc -= low[j, i] * x[j]
+        x[i] = acc / low[i, i]
+    return x, True
