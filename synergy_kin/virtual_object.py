@@ -291,9 +291,12 @@ _NO_AXES = np.eye(3)
 _NO_AXES.flags.writeable = False
 
 
-def object_matrix(obj: VirtualObject, points: np.ndarray) -> np.ndarray:
-    """A of ``obj`` at ``points`` (the points it was fitted to, or moved ones)."""
-    pts = _check_points(points)
+def object_matrix(obj: VirtualObject, points: np.ndarray, check: bool = True) -> np.ndarray:
+    """A of ``obj`` at ``points`` (the points it was fitted to, or moved ones).
+
+    ``check=False`` skips the validation of ``points`` (see :func:`fit_virtual_object`).
+    """
+    pts = _check_points(points) if check else points
     if obj.kind == "sphere":
         return _matrix(pts, obj.center, _NO_AXES, False)
     return _matrix(pts, obj.center, obj.axes, True)
