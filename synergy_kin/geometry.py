@@ -82,8 +82,8 @@ FloatArray = NDArray[np.float64]
 # --------------------------------------------------------------------------------------------
 
 
-def _as_array(points: ArrayLike) -> FloatArray:
-    """``points`` as a float64 array of shape (n, 3), n >= 1, or raise (finiteness not checked)."""
+def _as_points(points: ArrayLike) -> FloatArray:
+    """``points`` as a finite, contiguous float64 array of shape (n, 3), n >= 1, or raise."""
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -96,21 +96,11 @@ def _as_array(points: ArrayLike) -> FloatArray:
             f"points must have shape (n, 3) with n >= 1, got shape {arr.shape}; pass one xyz row "
             "per point"
         )
-    return np.ascontiguousarray(arr)  # the kernels are compiled for contiguous arrays
-
-
-def _raise_not_finite() -> None:
-    raise GeometryError(
-        "points contain NaN or infinite values; remove or repair the non-finite rows first"
-    )
-
-
-def _as_points(points: ArrayLike) -> FloatArray:
-    """Return ``points`` as a finite float64 array of shape (n, 3), n >= 1, or raise."""
-    arr = _as_array(points)
     if not np.isfinite(arr).all():
-        _raise_not_finite()
-    return arr
+        raise GeometryError(
+            "points contain NaN or infinite values; remove or repair the non-finite rows first"
+        )
+    return np.ascontiguousarray(arr)  # the kernels are compiled for contiguous arrays
 
 
 def _positive_float(value: float, name: str, upper: float = math.inf) -> float:
@@ -162,6 +152,7 @@ def affine_hull(
 # Minimum enclosing sphere (Welzl, move-to-front: synergy_kin.sphere_kernel)
 # --------------------------------------------------------------------------------------------
 
+
 def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     """Exact minimum enclosing sphere of a point set.
 
@@ -191,8 +182,8 @@ def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     GeometryError
         If ``points`` is not an (n, 3) array with n >= 1 or holds non-finite values.
     """
-    centre, radius, _, _ = sphere_kernel.meb(_as_points(points), _NO_HINT)
-    return centre, float(radius)
+    centre, radius, _ = sphere_unchecked(_as_points(points))
+    return centre, radius
 
 
 def min_enclosing_sphere_warm(
@@ -525,6 +516,7 @@ def _enclosing(
     points, tol, rank_tol, thickness, degenerate, max_iter,
     prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,
 ):  # fmt: skip
+    """:func:`mvee_kernel.fit` and :func:`sphere_kernel.meb` of the same points, one call."""
     rank, iterations, gap, converged = mvee_kernel.fit(
         points, tol, rank_tol, thickness, degenerate, max_iter,
         prev_axes, prev_semi, prev_weights, prev_rank, has_prev, buf,

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from synergy_kin.small_linalg import svd_columns
+from synergy_kin.small_linalg import EPS, svd_columns
 
 __all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
 
@@ -33,7 +33,6 @@ __all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
 # when the relative rank tolerance would keep them: centring alone perturbs each coordinate by
 # ~eps * |p|.
 _ROUNDOFF_FACTOR = 100.0
-_EPS = 2.220446049250313e-16
 # Relative Tikhonov term on the Newton Hessian: it is singular when the support holds duplicate or
 # symmetric points (e.g. a cube's vertices), where log det is flat along the null space anyway.
 _HESSIAN_REG = 1e-12
@@ -70,7 +69,7 @@ def hull(
     u, s, vt = svd_columns(centred)
     # |p| <= |centroid| + s[0] bounds the coordinates whose rounding sets the noise floor.
     scale = math.sqrt(centroid[0] ** 2 + centroid[1] ** 2 + centroid[2] ** 2) + s[0]
-    threshold = max(rank_tol * s[0], _ROUNDOFF_FACTOR * _EPS * scale * math.sqrt(n))
+    threshold = max(rank_tol * s[0], _ROUNDOFF_FACTOR * EPS * scale * math.sqrt(n))
     rank = 0
     for k in range(3):
         if s[k] > threshold:
@@ -723,7 +722,7 @@ def fit(
     while excess > 1.0:
         # a few ulps beyond sqrt(excess): the rounding of the re-evaluation must not leave a
         # point at 1 + eps (one pass suffices in practice; the loop makes it certain)
-        full *= math.sqrt(excess) * (1.0 + 4.0 * _EPS)
+        full *= math.sqrt(excess) * (1.0 + 4.0 * EPS)
         excess = _max_mahalanobis(points, centre, axes, full)
     out[0:3] = centre
     out[3:6] = full

@@ -15,9 +15,10 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["svd_columns", "cholesky_solve"]
+__all__ = ["EPS", "svd_columns", "cholesky_solve"]
 
-_EPS = 2.220446049250313e-16
+#: Machine epsilon of float64 (a literal: numba folds module constants into the kernels).
+EPS = 2.220446049250313e-16
 
 
 @njit(cache=True)
@@ -41,7 +42,7 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                     alpha += u[r, i] * u[r, i]
                     beta += u[r, j] * u[r, j]
                     gamma += u[r, i] * u[r, j]
-                if gamma == 0.0 or abs(gamma) <= _EPS * math.sqrt(alpha * beta):
+                if gamma == 0.0 or abs(gamma) <= EPS * math.sqrt(alpha * beta):
                     continue
                 rotated = True
                 # the rotation that makes columns i and j orthogonal (the smaller root of
