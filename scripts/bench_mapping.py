@@ -1,12 +1,13 @@
 """Benchmark one full mapping step, paradigmatic -> Allegro (not a test: run it and read it).
 
-Usage: python scripts/bench_mapping.py [--steps N] [--robot NAME]
+Usage: python scripts/bench_mapping.py [--steps N] [--rounds R] [--robot NAME]
 
 A step is what a control loop pays per cycle: both hands' kinematics, both virtual objects (fit,
 A matrices), the map and the joint-velocity solve, and the state update. Printed beside it, measured
 in the same run: the Pinocchio kinematics alone for both hands (computeJointJacobians, the frame
 placements and frame Jacobians of the reference points), the floor any step pays. Medians over N
-steps of a real motion (a constant synergy rate), after a warm-up.
+steps of a real motion (a constant synergy rate), after a warm-up, taken in R rounds that
+interleave the cases.
 """
 
 from __future__ import annotations
@@ -21,13 +22,15 @@ import pinocchio as pin
 import synergy_kin as sk
 
 
-def _median_us(fn, n: int) -> tuple[float, float]:
-    times = []
+def _time_ns(fn, n: int, out: list[int]) -> None:
     for _ in range(n):
         t0 = time.perf_counter_ns()
         fn()
-        times.append(time.perf_counter_ns() - t0)
-    times.sort()
+        out.append(time.perf_counter_ns() - t0)
+
+
+def _median_p90_us(times: list[int]) -> tuple[float, float]:
+    times = sorted(times)
     return statistics.median(times) / 1e3, times[int(0.9 * len(times))] / 1e3
 
 
@@ -45,6 +48,7 @@ def kinematics_floor(hands: list[sk.Hand], qs: list[np.ndarray]) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--rounds", type=int, default=10)
     parser.add_argument("--robot", default="allegro_right")
     args = parser.parse_args()
 
@@ -53,12 +57,6 @@ def main() -> None:
     zdot = np.zeros(basis.nz)
     zdot[:2] = [0.2, 0.1]
     dt = 1e-3
-    floor, floor90 = _median_us(
-        lambda: kinematics_floor([human, robot], [human.start, robot.start]), args.steps
-    )
-    print(f"paradigmatic -> {robot.name}, {basis.nz} synergies, dt = {dt} s, {args.steps} steps")
-    print(f"{'case':<26s} {'median us':>10s} {'p90 us':>9s} {'x floor':>8s}")
-    print(f"{'kinematics only (floor)':<26s} {floor:>10.1f} {floor90:>9.1f} {1.0:>8.2f}")
     cases = [
         ("ellipsoid", "dls", {}),
         ("ellipsoid", "qp", {"backend": "daqp"}),
@@ -68,13 +66,30 @@ def main() -> None:
         ("fingertip", "dls", {}),
         ("joint_to_joint", "dls", {}),
     ]
+    floor_label = "kinematics only (floor)"
+    timed = {floor_label: lambda: kinematics_floor([human, robot], [human.start, robot.start])}
     for method, solver, opts in cases:
         mapper = sk.Mapper(human, robot, method, solver, basis, **opts)
         for _ in range(50):  # warm-up, and get the ellipsoid warm starts going
             mapper.step(zdot, dt)
         mapper.reset()
-        med, p90 = _median_us(lambda m=mapper: m.step(zdot, dt), args.steps)
         label = f"{method} + {solver}" + (f" ({opts['backend']})" if opts else "")
+        timed[label] = lambda m=mapper: m.step(zdot, dt)
+    # Interleaved rounds: a burst of load on the shared machine then falls on every case alike,
+    # not on whichever case happened to be running, and the ratios to the floor stay fair.
+    times: dict[str, list[int]] = {label: [] for label in timed}
+    per_round = max(1, args.steps // args.rounds)
+    for _ in range(args.rounds):
+        for label, fn in timed.items():
+            _time_ns(fn, per_round, times[label])
+    print(
+        f"paradigmatic -> {robot.name}, {basis.nz} synergies, dt = {dt} s, "
+        f"{per_round * args.rounds} steps per case in {args.rounds} interleaved rounds"
+    )
+    print(f"{'case':<26s} {'median us':>10s} {'p90 us':>9s} {'x floor':>8s}")
+    floor = _median_p90_us(times[floor_label])[0]
+    for label, samples in times.items():
+        med, p90 = _median_p90_us(samples)
         print(f"{label:<26s} {med:>10.1f} {p90:>9.1f} {med / floor:>8.2f}")
 
 
