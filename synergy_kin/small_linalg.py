@@ -65,19 +65,23 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         for r in range(m):
             acc += u[r, j] * u[r, j]
         norms[j] = math.sqrt(acc)
-    order = np.argsort(-norms, kind="mergesort")
-    left = np.zeros((m, k))
-    sv = np.zeros(k)
-    vt = np.zeros((k, k))
-    for p in range(k):
-        j = order[p]
-        sv[p] = norms[j]
-        if norms[j] > 0.0:
+    for i in range(1, k):  # stable insertion sort, descending, moving columns of u and v along
+        j = i
+        while j > 0 and norms[j - 1] < norms[j]:
+            norms[j - 1], norms[j] = norms[j], norms[j - 1]
             for r in range(m):
-                left[r, p] = u[r, j] / norms[j]
+                u[r, j - 1], u[r, j] = u[r, j], u[r, j - 1]
+            for r in range(k):
+                v[r, j - 1], v[r, j] = v[r, j], v[r, j - 1]
+            j -= 1
+    vt = np.empty((k, k))
+    for p in range(k):
+        scale = 1.0 / norms[p] if norms[p] > 0.0 else 0.0
+        for r in range(m):
+            u[r, p] *= scale
         for r in range(k):
-            vt[p, r] = v[r, j]
-    return left, sv, vt
+            vt[p, r] = v[r, p]
+    return u, norms, vt
 
 
 @njit(cache=True)
