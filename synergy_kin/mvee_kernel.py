@@ -474,13 +474,19 @@ def _shape(centroid, sigma, vt, d, c, chol, g_max):
                 axes[r, i] = acc
             else:
                 axes[r, i] = vt[i, r]
+    return axes, semi, _centre_in_metres(centroid, sigma, vt, d, c)
+
+
+@njit(cache=True)
+def _centre_in_metres(centroid, sigma, vt, d, c):
+    """The whitened centre c back in metres: centroid + V_d diag(sigma) c."""
     centre = centroid.copy()
     for r in range(3):
         acc = 0.0
         for j in range(d):
             acc += vt[j, r] * (sigma[j] * c[j])
         centre[r] = centroid[r] + acc
-    return axes, semi, centre
+    return centre
 
 
 @njit(cache=True)
@@ -657,12 +663,7 @@ def fit(
         root = math.sqrt(g_max / n)
         semi = sigma[:d] * root
         axes = np.ascontiguousarray(vt.T)
-        centre = centroid.copy()
-        for r in range(3):
-            acc = 0.0
-            for j in range(d):
-                acc += vt[j, r] * (sigma[j] * uc[j])
-            centre[r] = centroid[r] + acc
+        centre = _centre_in_metres(centroid, sigma, vt, d, uc)
         converged = g_max <= target
     else:
         start = np.zeros(n)
