@@ -446,6 +446,18 @@ def _fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):
 
 
 @njit(cache=True)
+def _centre_and_cholesky(q: np.ndarray, d: int) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Whitened centre c and Cholesky factor of S = Q_zz - c c^T (the Schur complement of
+    Q = [[sum u z z^T, c], [c^T, 1]], so max g = max omega - 1); ok False unless S > 0."""
+    c = q[:d, d].copy()
+    try:
+        chol = np.ascontiguousarray(np.linalg.cholesky(q[:d, :d] - np.outer(c, c)))
+    except Exception:  # numba raises LinAlgError when not definite
+        return c, np.zeros((d, d)), False
+    return c, chol, True
+
+
+@njit(cache=True)
 def _shape(centroid, sigma, vt, d, c, chol, g_max):
     """Axes (3 x 3, columns; the first d fitted, the third to be completed), d semi-axes and the
     centre of the fitted ellipsoid in metres.
@@ -689,22 +701,15 @@ def fit(
             weights, q, w_max, iterations, converged = _fit_weights(
                 x, tol, max_iter, start, has_start, prev_weights, prev_ok
             )
-            # Q = [[sum u z z^T, c], [c^T, 1]], so S is its Schur complement and
-            # max g = max omega - 1.
-            c = q[:d, d].copy()
-            ok = True
-            try:
-                chol = np.ascontiguousarray(np.linalg.cholesky(q[:d, :d] - np.outer(c, c)))
-            except Exception:  # numba raises LinAlgError when not definite
-                ok = False
-                chol = np.zeros((d, d))
+            c, chol, ok = _centre_and_cholesky(q, d)
             if not ok:
+                # Whitened coordinates are orthonormal and centred: uniform weights always give
+                # a definite S (their Q is diag(1/n, ..., 1/n, 1) but for rounding).
                 weights, q, w_max, iterations, converged = solve_dual(
                     x, np.full(n, 1.0 / n), tol, 0
                 )
                 iterations, converged = 0, False
-                c = q[:d, d].copy()
-                chol = np.ascontiguousarray(np.linalg.cholesky(q[:d, :d] - np.outer(c, c)))
+                c, chol, ok = _centre_and_cholesky(q, d)
             g_max = w_max - 1.0
         axes, semi, centre = _shape(centroid, sigma, vt, d, c, chol, g_max)
     # Right-handed frame: the third axis is the cross product of the first two.
