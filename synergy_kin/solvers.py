@@ -64,11 +64,30 @@ class JointLimits:
     upper: np.ndarray
     velocity: np.ndarray
 
+    def __post_init__(self) -> None:
+        limits = (self.lower, self.upper, self.velocity)
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in limits]
+        if arrays[0].ndim != 1 or any(a.shape != arrays[0].shape for a in arrays):
+            raise SolverError(
+                f"joint limits have shapes {[a.shape for a in arrays]}; give lower, upper and "
+                "velocity limits as vectors of one value per joint"
+            )
+        for name, arr in zip(("lower", "upper", "velocity"), arrays, strict=True):
+            object.__setattr__(self, name, arr)
+
 
 def step_bounds(q: np.ndarray, limits: JointLimits, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Joint-velocity bounds that keep ``q + q̇ dt`` within the limits and ``|q̇|`` within speed."""
-    lb = np.maximum(-limits.velocity, (limits.lower - q) / dt)
-    ub = np.minimum(limits.velocity, (limits.upper - q) / dt)
+    q = np.ascontiguousarray(q, dtype=float)
+    if q.shape != limits.lower.shape:
+        raise SolverError(f"q has shape {q.shape}; give one angle per joint {limits.lower.shape}")
+    return _step_bounds(q, limits.lower, limits.upper, limits.velocity, float(dt))
+
+
+@njit(cache=True)
+def _step_bounds(q, lower, upper, velocity, dt):
+    lb = np.maximum(-velocity, (lower - q) / dt)
+    ub = np.minimum(velocity, (upper - q) / dt)
     # A configuration already past a limit may only move back: keep the box non-empty.
     return np.minimum(lb, ub), ub
 
@@ -138,6 +157,18 @@ def _dls(J, rhs, rank, damping, threshold, max_damping):
     if not ok:
         return b, _DLS_NOT_DEFINITE
     return (J.T @ b if m <= n else b), _DLS_OK
+
+
+@njit(cache=True)
+def _qp_objective(J, target, rank, damping, threshold, max_damping):
+    """The DLS objective as a QP: ``P = J^T J + λ² I``, ``c = -J^T target`` with the damping of
+    :func:`_dls`; ok flag False when σ_rank(J) could not be computed."""
+    _, sigma = _gram_sigma(J, rank)
+    P = J.T @ J
+    lam2 = _damping_squared(sigma, damping, threshold, max_damping)
+    for i in range(P.shape[0]):
+        P[i, i] += lam2
+    return P, -(J.T @ target), math.isfinite(sigma)
 
 
 class Solver:
@@ -303,10 +334,18 @@ class QpSolver(DlsSolver):
     ) -> np.ndarray:
         if q is None or limits is None or dt is None:
             raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
-        lam2 = self.damping_squared(smallest_singular_value(J, rank))
-        P = J.T @ J
-        P[np.diag_indices(J.shape[1])] += lam2
-        c = -J.T @ target
+        J = _check_jacobian(J)
+        target = np.ascontiguousarray(target, dtype=float)
+        if target.shape != J.shape[:1]:
+            raise SolverError(
+                f"the target has shape {target.shape} for J of shape {J.shape}; give one "
+                "velocity per row of J"
+            )
+        P, c, ok = _qp_objective(
+            J, target, _rank_arg(rank), self.damping, self.singular_threshold, self.max_damping
+        )
+        if not ok:
+            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
         lb, ub = step_bounds(q, limits, dt)
         x = qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
         if x is None or not np.all(np.isfinite(x)):

@@ -390,8 +390,10 @@ def test_compiled_kernels_get_checked_shapes(rng):
     """The kernels read arrays by index without bounds checks: the public functions in front of
     them must turn mismatched shapes into one-line errors (not a crash)."""
     from synergy_kin.geometry import EllipsoidFit, mvee
-    from synergy_kin.solvers import smallest_singular_value
+    from synergy_kin.solvers import JointLimits, smallest_singular_value, step_bounds
     from synergy_kin.virtual_object import ellipsoid_matrix, object_rates, sphere_matrix
+
+    wide = JointLimits([-1.0, -1.0, -1.0], [1.0, 1.0, 1.0], [5.0, 5.0, 5.0])  # lists are fine
 
     pts = 0.05 * rng.normal(size=(4, 3))
     A = ellipsoid_matrix(pts, pts.mean(axis=0), np.eye(3))
@@ -403,6 +405,9 @@ def test_compiled_kernels_get_checked_shapes(rng):
         (sk.GeometryError, lambda: sphere_matrix(pts[:, :2], np.zeros(3))),
         (sk.SolverError, lambda: DlsSolver().solve(rng.normal(size=(12, 16)), np.zeros(9))),
         (sk.SolverError, lambda: smallest_singular_value(np.zeros(3))),
+        (sk.SolverError, lambda: JointLimits(np.zeros(3), np.ones(3), np.ones(2))),
+        (sk.SolverError, lambda: step_bounds(np.zeros(2), wide, 0.01)),
+        (sk.SolverError, lambda: QpSolver().solve(np.eye(3), np.zeros(2), np.zeros(3), wide, 0.01)),
     ]
     bad_prev = EllipsoidFit(np.zeros(3), np.ones(2), np.eye(2), 3, 0, np.ones(4) / 4, 0.0, True)
     cases.append((sk.GeometryError, lambda: mvee(pts, previous=bad_prev)))
