@@ -35,7 +35,6 @@ from synergy_kin.virtual_object import (
     VirtualObject,
     fit_virtual_object,
     normal_rates,
-    object_matrix,
     object_pinv,
     object_rates,
 )
@@ -304,8 +303,7 @@ class Mapper:
         k_sc = self.fixed_k_sc if self.fixed_k_sc is not None else obj_r.radius / obj_h.radius
         A_h = A_r = None
         if self.method in ("ellipsoid", "sphere"):
-            A_h = object_matrix(obj_h, p_h, check=False)
-            A_r = object_matrix(obj_r, p_r, check=False)
+            A_h, A_r = obj_h.matrix, obj_r.matrix
         q_h, q_r = self.q_h.copy(), self.q_r.copy()
         return MappingState(q_h, q_r, p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc), A_h, A_r)
 

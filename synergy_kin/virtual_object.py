@@ -86,6 +86,8 @@ class VirtualObject:
         The ellipsoid fit (for warm starts along a motion), None for a sphere.
     support
         Indices of the points on the minimum enclosing sphere (its warm start).
+    matrix
+        A (eq. 11) at the points the object was fitted to, (3n, n_params).
     """
 
     kind: str
@@ -96,6 +98,7 @@ class VirtualObject:
     observable: np.ndarray
     fit: EllipsoidFit | None = field(default=None, repr=False)
     support: tuple[int, ...] = ()
+    matrix: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def n_params(self) -> int:
@@ -139,6 +142,7 @@ def _fit_sphere(pts: np.ndarray, previous: VirtualObject | None) -> VirtualObjec
         radius=radius,
         observable=np.array([radius > 0.0]),
         support=support,
+        matrix=_matrix(pts, center, _NO_AXES, False),
     )
 
 
@@ -169,33 +173,34 @@ def fit_ellipsoid(
 def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
     prev_fit = previous.fit if previous is not None else None
     fit, radius, support = enclosing_unchecked(pts, tol, prev_fit, _support(previous))
+    A, observable = _ellipsoid_matrix_and_observable(pts, fit.center, fit.axes)
     return VirtualObject(
         kind="ellipsoid",
         center=fit.center,
         semi_axes=fit.semi_axes,
         axes=fit.axes,
         radius=radius,
-        observable=_observable(pts, fit.center, fit.axes),
+        observable=observable,
         fit=fit,
         support=support,
+        matrix=A,
     )
 
 
 @njit(cache=True)
-def _observable(points: np.ndarray, center: np.ndarray, axes: np.ndarray) -> np.ndarray:
-    """Strains the points can show: their spread along each axis (the norm of the strain's column
-    of A) above :data:`MIN_AXIS_RATIO` times the largest spread (none if all points coincide)."""
+def _ellipsoid_matrix_and_observable(points, center, axes):
+    """A of the ellipsoid, and the strains the points can show: their spread along each axis (the
+    norm of the strain's column of A) above :data:`MIN_AXIS_RATIO` times the largest spread
+    (none if all points coincide)."""
+    A = _matrix(points, center, axes, True)
     spread = np.zeros(3)
-    for i in range(points.shape[0]):
-        x = points[i, 0] - center[0]
-        y = points[i, 1] - center[1]
-        z = points[i, 2] - center[2]
-        for j in range(3):
-            c = x * axes[0, j] + y * axes[1, j] + z * axes[2, j]
-            spread[j] += c * c
+    for j in range(3):
+        for r in range(A.shape[0]):
+            spread[j] += A[r, 6 + j] * A[r, 6 + j]
     top = spread.max()
     # squared spreads, so the ratio is squared too
-    return spread > (MIN_AXIS_RATIO * MIN_AXIS_RATIO) * top if top > 0.0 else spread > 1.0
+    observable = spread > (MIN_AXIS_RATIO * MIN_AXIS_RATIO) * top if top > 0.0 else spread > 1.0
+    return A, observable
 
 
 def _support(previous: VirtualObject | None) -> tuple[int, ...] | None:
@@ -291,12 +296,10 @@ _NO_AXES = np.eye(3)
 _NO_AXES.flags.writeable = False
 
 
-def object_matrix(obj: VirtualObject, points: np.ndarray, check: bool = True) -> np.ndarray:
-    """A of ``obj`` at ``points`` (the points it was fitted to, or moved ones).
-
-    ``check=False`` skips the validation of ``points`` (see :func:`fit_virtual_object`).
-    """
-    pts = _check_points(points) if check else points
+def object_matrix(obj: VirtualObject, points: np.ndarray) -> np.ndarray:
+    """A of ``obj`` at ``points`` (the points it was fitted to, as in ``obj.matrix``, or moved
+    ones)."""
+    pts = _check_points(points)
     if obj.kind == "sphere":
         return _matrix(pts, obj.center, _NO_AXES, False)
     return _matrix(pts, obj.center, obj.axes, True)

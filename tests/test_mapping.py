@@ -169,6 +169,12 @@ def test_object_rates_are_the_pseudo_inverse_rates(rng):
         pdot = rng.normal(scale=0.01, size=3 * n)
         expected = object_pinv(A, obj.param_mask) @ pdot
         np.testing.assert_allclose(object_rates(A, obj.param_mask, pdot), expected, atol=1e-10)
+        np.testing.assert_array_equal(obj.matrix, A)  # the fit's own A, at its points
+        sphere = sk.virtual_object.fit_sphere(pts)
+        np.testing.assert_array_equal(sphere.matrix, object_matrix(sphere, pts))
+        # a strain is observable when the points spread along its axis (the norm of its column)
+        spread = np.linalg.norm(A[:, 6:], axis=0)
+        np.testing.assert_array_equal(obj.observable, spread > 1e-2 * spread.max())
     # two coincident points: the normal equations are singular, the pseudo-inverse takes over
     pts = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.05, 0.0, 0.0]])
     mask = np.ones(9, dtype=bool)
