@@ -110,6 +110,22 @@ def _check_jacobian(J: np.ndarray) -> np.ndarray:
     return arr
 
 
+def _check_system(
+    J: np.ndarray, target: np.ndarray, columns: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """J and the target velocity as contiguous float arrays, one target row per row of J (a
+    vector, or with ``columns`` a matrix of several right-hand sides)."""
+    J = _check_jacobian(J)
+    target = np.ascontiguousarray(target, dtype=float)
+    rows_ok = target.shape[:1] == J.shape[:1] and target.ndim <= (2 if columns else 1)
+    if not rows_ok:
+        raise SolverError(
+            f"the target has shape {target.shape} for J of shape {J.shape}; give one velocity "
+            "per row of J"
+        )
+    return J, target
+
+
 def _rank_arg(rank: int | None) -> int:
     return 0 if rank is None else max(1, int(rank))
 
@@ -251,13 +267,7 @@ class DlsSolver(Solver):
     def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
         """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky); ``rhs`` a
         vector, or a matrix solved column by column."""
-        J = _check_jacobian(J)
-        rhs = np.ascontiguousarray(rhs, dtype=float)
-        if rhs.shape[:1] != J.shape[:1]:
-            raise SolverError(
-                f"the target has shape {rhs.shape} for J of shape {J.shape}; give one velocity "
-                "per row of J"
-            )
+        J, rhs = _check_system(J, rhs, columns=True)
         if rhs.ndim == 2:
             return np.column_stack([self._gram_solve(J, col, rank) for col in rhs.T])
         x, status = _dls(
@@ -334,13 +344,7 @@ class QpSolver(DlsSolver):
     ) -> np.ndarray:
         if q is None or limits is None or dt is None:
             raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
-        J = _check_jacobian(J)
-        target = np.ascontiguousarray(target, dtype=float)
-        if target.shape != J.shape[:1]:
-            raise SolverError(
-                f"the target has shape {target.shape} for J of shape {J.shape}; give one "
-                "velocity per row of J"
-            )
+        J, target = _check_system(J, target, columns=False)
         P, c, ok = _qp_objective(
             J, target, _rank_arg(rank), self.damping, self.singular_threshold, self.max_damping
         )
