@@ -28,7 +28,7 @@ STEP = 2e-3  # relative motion per step (displacement / set size)
 
 def _load(path: str | None) -> ModuleType:
     if path is None:
-        from synergy_kin import geometry
+        from synergy_kin.objects import enclosing as geometry
 
         return geometry
     spec = importlib.util.spec_from_file_location("geometry_under_test", path)
@@ -133,7 +133,7 @@ def main() -> None:
         ("min sphere 5 pts cold", cold_sphere, five),
         ("min sphere 5 pts warm", warm_sphere_call if warm_sphere else None, five),
     ]
-    where = args.module or "synergy_kin.geometry"
+    where = args.module or "synergy_kin.objects.enclosing"
     print(f"{where}: {args.steps} steps x {args.repeat} passes, motion {STEP:g} of size per step")
     print(f"{'case':<28s} {'median us':>10s}")
     for label, fn, seq in cases:

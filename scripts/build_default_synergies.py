@@ -2,7 +2,7 @@
 
 Usage: python scripts/build_default_synergies.py [--check] [--out PATH]
 
-The corpus (synergy_kin.posture_corpus) is a deterministic simulation of the paradigmatic hand
+The corpus (scripts/posture_corpus.py) is a deterministic simulation of the paradigmatic hand
 grasping spheres, cubes, bars and cylinders; the basis is its PCA (SynergyBasis.from_postures).
 The archive holds the basis (S, mean, joint_names, explained_variance, explained_variance_ratio)
 and the corpus it was learnt from: the postures, the objects as placed and the fingers in contact.
@@ -21,9 +21,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from posture_corpus import FINGERS, GraspObject, generate_corpus
 
-from synergy_kin.config import load_hand
-from synergy_kin.posture_corpus import FINGERS, GraspObject, generate_corpus
+from synergy_kin.hands.config import load_hand
 from synergy_kin.synergies import DEFAULT_SYNERGIES_PATH, SynergyBasis, npz_bytes
 
 #: Regenerated arrays may differ from the committed ones by this much (other BLAS, other CPU).

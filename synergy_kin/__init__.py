@@ -5,8 +5,6 @@ object defined by reference points on the paradigmatic human hand moves and stra
 synergies, and the robot hand's virtual object is made to do the same, scaled.
 """
 
-from synergy_kin.builtin import BUILTIN_HANDS
-from synergy_kin.config import HandConfig, load_hand, read_config
 from synergy_kin.errors import (
     ConfigurationError,
     FrameError,
@@ -32,8 +30,11 @@ from synergy_kin.grasp import (
     quasistatic_maps,
     rigid_body_motions,
 )
-from synergy_kin.hand import Hand, ReferencePoint
+from synergy_kin.hands.builtin import BUILTIN_HANDS
+from synergy_kin.hands.config import HandConfig, load_hand, read_config
+from synergy_kin.hands.hand import Hand, ReferencePoint
 from synergy_kin.mapping import MAPPING_METHODS, Mapper, MappingState
+from synergy_kin.mapping.trajectory import Trajectory
 from synergy_kin.solvers import SOLVERS, make_solver
 from synergy_kin.synergies import (
     SynergyBasis,
@@ -42,7 +43,6 @@ from synergy_kin.synergies import (
     learn_synergies,
     read_postures,
 )
-from synergy_kin.trajectory import Trajectory
 
 __version__ = "0.1.0"
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("SYNERGY_KIN_SHARED", ROOT.parent / "shared"))
 SYNGRASP = SHARED / "syngrasp"
+# build-time code (the posture corpus) lives in scripts/, outside the package
+sys.path.insert(0, str(ROOT / "scripts"))
 
 
 def syngrasp_json(name: str) -> dict:

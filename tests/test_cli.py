@@ -246,7 +246,7 @@ def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_
 def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch):
     import io
 
-    from synergy_kin import cli
+    from synergy_kin.cli import app as cli
 
     class Terminal(io.StringIO):
         def isatty(self) -> bool:

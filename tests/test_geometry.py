@@ -1,4 +1,4 @@
-"""Tests of synergy_kin.geometry: enclosing spheres and minimum-volume enclosing ellipsoids.
+"""Tests of synergy_kin.objects.enclosing: enclosing spheres and minimum-volume ellipsoids.
 
 Reference answers come from independent code written here (brute force over supports, SciPy
 optimisers on the primal and dual problems) or from closed forms derived in the comments.
@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.optimize import minimize
 
-from synergy_kin import sphere_kernel
+from synergy_kin._kernels import sphere as sphere_kernel
 from synergy_kin.errors import GeometryError
-from synergy_kin.geometry import (
+from synergy_kin.objects.enclosing import (
     DEGENERATE_RADIUS,
     RANK_TOL,
     THICKNESS_FRACTION,
@@ -450,7 +450,7 @@ def test_affine_hull_rank(pts, rank) -> None:
 def test_jacobi_svd_matches_lapack(m, spread) -> None:
     # The hull and shape SVDs of the MVEE kernel: sorted singular values as LAPACK's, an
     # orthonormal V, U S V^T = A, and thin directions resolved relative to their own size.
-    from synergy_kin.small_linalg import svd_columns
+    from synergy_kin._kernels.linalg import svd_columns
 
     gen = rng(int(m * 10))
     for _ in range(20):

@@ -14,8 +14,8 @@ import pytest
 from conftest import SYNGRASP, mm, syngrasp_json
 
 import synergy_kin as sk
-from synergy_kin import grasp as gr
 from synergy_kin.errors import GeometryError, MappingError, SynergyError
+from synergy_kin.grasp import analysis as gr
 
 CASE_FILE = "grasp_paradigmatic_qm_4tips.json"
 TIPS = ["thumb_tip", "index_tip", "middle_tip", "ring_tip"]

@@ -8,8 +8,8 @@ from conftest import mm, syngrasp_json
 
 import synergy_kin as sk
 from synergy_kin.mapping import Mapper
+from synergy_kin.objects.virtual_object import object_matrix, object_pinv, scale_matrix
 from synergy_kin.solvers import DlsSolver, QpSolver, make_solver
-from synergy_kin.virtual_object import object_matrix, object_pinv, scale_matrix
 
 
 @pytest.fixture(scope="module")
@@ -160,7 +160,7 @@ def test_dls_is_the_damped_normal_equations(rng, m, n, scale):
 
 
 def test_object_rates_are_the_pseudo_inverse_rates(rng):
-    from synergy_kin.virtual_object import fit_ellipsoid, object_rates
+    from synergy_kin.objects.virtual_object import fit_ellipsoid, object_rates
 
     for n in (3, 4, 5):
         pts = 0.05 * rng.normal(size=(n, 3))
@@ -170,7 +170,7 @@ def test_object_rates_are_the_pseudo_inverse_rates(rng):
         expected = object_pinv(A, obj.param_mask) @ pdot
         np.testing.assert_allclose(object_rates(A, obj.param_mask, pdot), expected, atol=1e-10)
         np.testing.assert_array_equal(obj.matrix, A)  # the fit's own A, at its points
-        sphere = sk.virtual_object.fit_sphere(pts)
+        sphere = sk.objects.fit_sphere(pts)
         np.testing.assert_array_equal(sphere.matrix, object_matrix(sphere, pts))
         # a strain is observable when the points spread along its axis (the norm of its column)
         spread = np.linalg.norm(A[:, 6:], axis=0)
@@ -395,9 +395,9 @@ def test_streaming_step_allocates_nothing_large(human):
 def test_compiled_kernels_get_checked_shapes(rng):
     """The kernels read arrays by index without bounds checks: the public functions in front of
     them must turn mismatched shapes into one-line errors (not a crash)."""
-    from synergy_kin.geometry import EllipsoidFit, mvee
+    from synergy_kin.objects.enclosing import EllipsoidFit, mvee
+    from synergy_kin.objects.virtual_object import ellipsoid_matrix, object_rates, sphere_matrix
     from synergy_kin.solvers import JointLimits, smallest_singular_value, step_bounds
-    from synergy_kin.virtual_object import ellipsoid_matrix, object_rates, sphere_matrix
 
     wide = JointLimits([-1.0, -1.0, -1.0], [1.0, 1.0, 1.0], [5.0, 5.0, 5.0])  # lists are fine
 

@@ -7,11 +7,11 @@ import importlib.util
 import coal
 import numpy as np
 import pinocchio as pin
+import posture_corpus as pc
 import pytest
 from conftest import ROOT
 
 import synergy_kin as sk
-from synergy_kin import posture_corpus as pc
 from synergy_kin.errors import SynergyError
 from synergy_kin.synergies import (
     DEFAULT_SYNERGIES_PATH,

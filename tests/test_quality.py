@@ -15,10 +15,10 @@ import pytest
 from conftest import SYNGRASP
 
 import synergy_kin as sk
-from synergy_kin import quality as ql
-from synergy_kin.geometry import min_enclosing_sphere
 from synergy_kin.mapping import Mapper
-from synergy_kin.virtual_object import object_matrix, object_pinv
+from synergy_kin.objects.enclosing import min_enclosing_sphere
+from synergy_kin.objects.virtual_object import object_matrix, object_pinv
+from synergy_kin.paper import quality as ql
 
 ROBOTS = ("modular", "dlr_hit2")
 

@@ -16,14 +16,14 @@ from pathlib import Path
 import numpy as np
 from numba.core import event as numba_event
 
-from synergy_kin.builtin import BUILTIN_HANDS
-from synergy_kin.config import load_hand
 from synergy_kin.errors import MappingError, SynergyKinError, SynergyKinWarning
-from synergy_kin.hand import Hand
+from synergy_kin.hands.builtin import BUILTIN_HANDS
+from synergy_kin.hands.config import load_hand
+from synergy_kin.hands.hand import Hand
 from synergy_kin.mapping import MAPPING_METHODS, Mapper
+from synergy_kin.mapping.trajectory import Trajectory
 from synergy_kin.solvers import QP_BACKENDS, SOLVERS
 from synergy_kin.synergies import SynergyBasis, default_synergies, learn_synergies
-from synergy_kin.trajectory import Trajectory
 
 __all__ = ["main", "build_parser"]
 
@@ -235,8 +235,8 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
 
 def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajectory]:
     """Build the mapping, check every output path and (for a view) the meshes, run, write."""
-    from synergy_kin.outputs import prepare_output_dir, prepare_output_file
-    from synergy_kin.report import map_to_directory
+    from synergy_kin.io.atomic import prepare_output_dir, prepare_output_file
+    from synergy_kin.io.mapping_json import map_to_directory
 
     prepare_output_dir(args.out)
     if args.html:
@@ -284,7 +284,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 def _cmd_quality(args: argparse.Namespace) -> int:
-    from synergy_kin.quality import write_quality_report
+    from synergy_kin.paper.quality import write_quality_report
 
     with _warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
@@ -298,7 +298,7 @@ def _cmd_quality(args: argparse.Namespace) -> int:
 
 
 def _cmd_inspect(args: argparse.Namespace) -> int:
-    from synergy_kin.describe import describe_hand, write_config
+    from synergy_kin.hands.inspect import describe_hand, write_config
 
     hand = _load(args.source, args, args.points, args.root_link, quiet=True)
     print(describe_hand(hand))

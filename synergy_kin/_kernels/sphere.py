@@ -1,8 +1,8 @@
 """Compiled core of the minimum enclosing sphere: Welzl with move-to-front and pivoting.
 
-:func:`synergy_kin.geometry.min_enclosing_sphere` and :func:`~synergy_kin.geometry.
+:func:`synergy_kin.objects.min_enclosing_sphere` and :func:`~synergy_kin.objects.enclosing.
 min_enclosing_sphere_warm` validate their input and call :func:`meb`, compiled by numba
-(``cache=True``, as :mod:`synergy_kin.mvee_kernel`).
+(``cache=True``, as :mod:`synergy_kin._kernels.mvee`).
 
 Points are worked on relative to the first one (circumcentre formulas then carry no large
 offsets) and referred to by index: the support of a ball is a sorted array of 1-4 indices, and

@@ -1,7 +1,7 @@
 """Built-in hand names and where their files are.
 
 Each built-in hand is a TOML config file under ``synergy_kin/data/hands/`` (the format of
-:mod:`synergy_kin.config`). Their ``urdf`` entries use two prefixes that this module resolves:
+:mod:`synergy_kin.hands.config`). Their ``urdf`` entries use two prefixes that this module resolves:
 
 - ``project:`` a path under the project's own ``urdf/`` directory (generated from ``xacro/``);
 - ``example-robot-data:`` a path under the installed ``example-robot-data`` package's ``robots/``.
@@ -22,8 +22,8 @@ __all__ = [
     "package_dirs_for",
 ]
 
-_DATA = Path(__file__).resolve().parent / "data" / "hands"
-_PROJECT_ROOT = Path(__file__).resolve().parent.parent
+_DATA = Path(__file__).resolve().parent.parent / "data" / "hands"
+_PROJECT_ROOT = Path(__file__).resolve().parents[2]
 
 #: Names accepted by :func:`synergy_kin.load_hand` in place of a path.
 BUILTIN_HANDS: tuple[str, ...] = (

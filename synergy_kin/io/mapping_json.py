@@ -5,12 +5,12 @@
     k_sc, both virtual objects at the start, ``S_r`` at the start as a list of rows (robot joint
     order), and a summary of the run.
 ``DIR/trajectory.npz``
-    the recorded arrays (keys in :mod:`synergy_kin.trajectory`).
+    the recorded arrays (keys in :mod:`synergy_kin.mapping.trajectory`).
 ``DIR/trajectory.png``
     the virtual-object centre, human scaled by k_sc against robot; ``DIR/joints.png`` the joints.
 
 Everything is written into a temporary sibling directory that is renamed to DIR at the end
-(:func:`synergy_kin.outputs.atomic_directory`), so a failed run leaves no half-written output.
+(:func:`synergy_kin.io.atomic.atomic_directory`), so a failed run leaves no half-written output.
 """
 
 from __future__ import annotations
@@ -24,11 +24,11 @@ from typing import Any
 
 import numpy as np
 
+from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
+from synergy_kin.io.plots import plot_joints, plot_object_centres
 from synergy_kin.mapping import Mapper
-from synergy_kin.outputs import atomic_directory, prepare_output_dir
-from synergy_kin.plots import plot_joints, plot_object_centres
-from synergy_kin.trajectory import Trajectory
-from synergy_kin.virtual_object import VirtualObject
+from synergy_kin.mapping.trajectory import Trajectory
+from synergy_kin.objects.virtual_object import VirtualObject
 
 __all__ = ["map_to_directory", "versions"]
 

@@ -1,19 +1,19 @@
 """Compiled core of the minimum-volume enclosing ellipsoid: hull, dual weights, shape, continuity.
 
-:func:`synergy_kin.geometry.mvee` validates its input and wraps the result; everything numeric
+:func:`synergy_kin.objects.mvee` validates its input and wraps the result; everything numeric
 runs here, compiled by numba (``cache=True``: the first call in a fresh checkout compiles and
 stores the machine code under ``__pycache__``, later processes load it). At a hand's 3-20 points
 the cost of an interpreted version is its per-operation overhead, not its arithmetic: compiled, a
 fit of 4-5 fingertips takes a few microseconds, which a control loop can pay at every step.
 
-Method (documented in full on :func:`synergy_kin.geometry.mvee`): the points are reduced to their
+Method (documented in full on :func:`synergy_kin.objects.mvee`): the points are reduced to their
 affine hull of dimension d by an SVD and whitened there; the dual problem
 ``max log det sum_i u_i [z_i; 1][z_i; 1]^T`` over weights u on the simplex is solved in closed form
 for n = d + 1, from one scalar equation for n = d + 2 (:func:`direct_weights`), otherwise by an
 active-set Newton method (:func:`solve_dual`) warm started from the previous step's weights. The
 shape comes from an SVD of the whitened Cholesky factor, the axes are matched to the previous
 fit's (:func:`match_previous`) and the ellipsoid is enlarged, if rounding requires, to contain
-every point as :func:`synergy_kin.geometry.ellipsoid_contains` evaluates it.
+every point as :func:`synergy_kin.objects.ellipsoid_contains` evaluates it.
 
 Arrays follow one layout: points (n, 3); axes (3, 3) with the axes as columns.
 """
@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from synergy_kin.small_linalg import EPS, svd_columns
+from synergy_kin._kernels.linalg import EPS, svd_columns
 
 __all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
 
@@ -614,7 +614,7 @@ def match_previous(
 @njit(cache=True)
 def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, semi) -> float:
     """max_i |diag(semi)^-1 axes^T (p_i - centre)|^2, with the operations of
-    :func:`synergy_kin.geometry.ellipsoid_contains` in the same order (so with the same
+    :func:`synergy_kin.objects.ellipsoid_contains` in the same order (so with the same
     result)."""
     worst = 0.0
     for i in range(points.shape[0]):
@@ -645,7 +645,7 @@ def fit(
     has_prev: bool,
     out: np.ndarray,
 ) -> tuple[int, int, float, bool]:
-    """The MVEE of ``points`` (n, 3), finite, n >= 1; see :func:`synergy_kin.geometry.mvee`.
+    """The MVEE of ``points`` (n, 3), finite, n >= 1; see :func:`synergy_kin.objects.mvee`.
 
     ``prev_*`` describe the previous step's fit when ``has_prev``. Writes ``out`` (15 + n,):
     centre (3), semi-axes (3), axes (9, row-major: columns are the axes), weights (n); returns

@@ -5,7 +5,7 @@ A :class:`SynergyBasis` holds ``S`` (``nq x nz``, column ``k`` the joint-space d
 around, the ``joint_names`` of its rows and, when it was learnt, the variance each synergy explains.
 Bases come from files (:meth:`SynergyBasis.load`), from postures by PCA
 (:meth:`SynergyBasis.from_postures`), or ship with the project (:func:`default_synergies`, the PCA
-of the simulated grasps of :mod:`synergy_kin.posture_corpus`).
+of the simulated grasps of `scripts/posture_corpus.py`).
 
 File formats (:meth:`SynergyBasis.load` / :meth:`SynergyBasis.save`, chosen by the suffix)
 -------------------------------------------------------------------------------------------
@@ -62,7 +62,7 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.errors import SynergyError, SynergyKinWarning
-from synergy_kin.outputs import write_atomic
+from synergy_kin.io.atomic import write_atomic
 
 __all__ = [
     "SynergyBasis",
@@ -75,7 +75,7 @@ __all__ = [
 ]
 
 #: The committed default basis of the paradigmatic hand (``scripts/build_default_synergies.py``).
-DEFAULT_SYNERGIES_PATH = Path(__file__).resolve().parent / "data" / "default_synergies.npz"
+DEFAULT_SYNERGIES_PATH = Path(__file__).resolve().parent.parent / "data" / "default_synergies.npz"
 
 _FORMATS = (".csv", ".txt", ".npy", ".npz", ".mat")
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
@@ -112,7 +112,7 @@ def _vector(values: Any, n: int, what: str, where: str) -> np.ndarray:
 def _hand_of(hand: Any):
     """A Hand from a Hand, a built-in name or a description path."""
     if isinstance(hand, (str, os.PathLike)):
-        from synergy_kin.config import load_hand
+        from synergy_kin.hands.config import load_hand
 
         return load_hand(hand)
     if not hasattr(hand, "joint_names"):
@@ -882,7 +882,7 @@ def learn_synergies(
 def default_synergies() -> SynergyBasis:
     """The project's synergy basis of the paradigmatic hand (read once, then cached).
 
-    It is the PCA of the simulated grasps of :mod:`synergy_kin.posture_corpus`
+    It is the PCA of the simulated grasps of `scripts/posture_corpus.py`
     (``scripts/build_default_synergies.py`` regenerates it): 20 synergies in the paradigmatic
     hand's joint order, named, with the corpus' mean posture and the explained variance.
     """

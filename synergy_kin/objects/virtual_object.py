@@ -11,7 +11,7 @@ reference point then moves as ``ṗ_i = A_i v`` (paper, eq. 9-11):
   point moves by the relative change of its axis coordinate, so ``ṡ_j`` is per unit length).
 
 Degenerate point sets. Points in a plane (three fingertips, always), on a line, or coincident, give
-an ellipsoid whose missing axes are only a thickness (see :func:`synergy_kin.geometry.mvee`). The
+an ellipsoid whose missing axes are only a thickness (see :func:`synergy_kin.objects.mvee`). The
 strain along such an axis is not observable from the points: its column of A is *dropped* — the
 pseudo-inverse of A is taken over the observable columns only, and the rate of a dropped
 parameter is zero. The test is the points' spread along each axis (the norm of the strain's column
@@ -28,13 +28,13 @@ from functools import cached_property
 import numpy as np
 from numba import njit
 
+from synergy_kin._kernels.linalg import cholesky_solve
 from synergy_kin.errors import GeometryError, MappingError
-from synergy_kin.geometry import (
+from synergy_kin.objects.enclosing import (
     EllipsoidFit,
     enclosing_unchecked,
     sphere_unchecked,
 )
-from synergy_kin.small_linalg import cholesky_solve
 
 __all__ = [
     "METHODS",
@@ -159,7 +159,7 @@ def fit_ellipsoid(
         The ellipsoid of the previous step along a motion: warm start, and axis order and signs
         kept continuous with it.
     tol
-        MVEE tolerance (see :func:`synergy_kin.geometry.mvee`).
+        MVEE tolerance (see :func:`synergy_kin.objects.mvee`).
     """
     try:
         value = float(tol)

@@ -3,9 +3,9 @@
 At this size LAPACK's call overhead through numba (finiteness checks, copies, workspace queries)
 costs more than the arithmetic, so the two factorizations the kernels need most often are here:
 a one-sided Jacobi SVD of tall matrices with at most three columns (the point sets of
-:mod:`synergy_kin.mvee_kernel`) and the triangular solves after a Cholesky factor (LAPACK's,
-through ``np.linalg.cholesky``) for the normal equations of :mod:`synergy_kin.virtual_object` and
-:mod:`synergy_kin.solvers`.
+:mod:`synergy_kin._kernels.mvee`) and the triangular solves after a Cholesky factor (LAPACK's,
+through ``np.linalg.cholesky``) for the normal equations of the object rates and of the
+damped least-squares solve.
 """
 
 from __future__ import annotations

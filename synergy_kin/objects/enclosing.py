@@ -8,9 +8,9 @@ a few reference points (typically 3-5 fingertips, 0.02-0.2 m apart):
 
 Both run at every step of a control loop, on 3-20 points, where an interpreted version pays more
 for its per-operation overhead than for the arithmetic: this module validates input and wraps
-results, the numeric work is compiled with numba in :mod:`synergy_kin.sphere_kernel` (an exact
+results, the numeric work is compiled with numba in :mod:`synergy_kin._kernels.sphere` (an exact
 Welzl with move-to-front and pivoting, optionally warm started from the previous step's support,
-:func:`min_enclosing_sphere_warm`) and :mod:`synergy_kin.mvee_kernel` (the ellipsoid on the dual
+:func:`min_enclosing_sphere_warm`) and :mod:`synergy_kin._kernels.mvee` (the ellipsoid on the dual
 log-det problem: in closed form for n = d + 1 points, from one scalar equation for n = d + 2,
 otherwise by an active-set Newton method with warm starts; axes kept continuous along a motion).
 
@@ -29,7 +29,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from synergy_kin import mvee_kernel, sphere_kernel
+from synergy_kin._kernels import mvee as mvee_kernel
+from synergy_kin._kernels import sphere as sphere_kernel
 from synergy_kin.errors import GeometryError
 
 __all__ = [
@@ -149,7 +150,7 @@ def affine_hull(
 
 
 # --------------------------------------------------------------------------------------------
-# Minimum enclosing sphere (Welzl, move-to-front: synergy_kin.sphere_kernel)
+# Minimum enclosing sphere (Welzl, move-to-front: synergy_kin._kernels.sphere)
 # --------------------------------------------------------------------------------------------
 
 
@@ -161,7 +162,7 @@ def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
     rounding). Supports of 2, 3 and 4 points use closed-form circumcentres; collinear or coplanar
     supports, which only rounding can produce, fall back to the support's own minimum ball.
     Coincident, collinear and coplanar inputs are all handled. Compiled
-    (:mod:`synergy_kin.sphere_kernel`). :func:`min_enclosing_sphere_warm` returns the same sphere
+    (:mod:`synergy_kin._kernels.sphere`). :func:`min_enclosing_sphere_warm` returns the same sphere
     and its support, and accepts the previous step's support as a warm start.
 
     Parameters
@@ -394,7 +395,7 @@ def mvee(
     active-set Newton method: a handful of iterations, 0 when the start is already optimal:
     n = d + 1 (uniform weights are exact: the closed form, centre = centroid and shape from the
     covariance), n = d + 2 (the optimal weights follow from the points' affine dependency and one
-    scalar equation, see :func:`synergy_kin.mvee_kernel.direct_weights`) or d = 1 (the two
+    scalar equation, see :func:`synergy_kin._kernels.mvee.direct_weights`) or d = 1 (the two
     extreme points).
 
     Tolerance: with c = sum u_i z_i, S = sum u_i (z_i - c)(z_i - c)^T and g_i =
@@ -410,7 +411,7 @@ def mvee(
     smallest fitted semi-axis and complete the fitted axes to a right-handed frame; when all points
     coincide (d = 0) the result is a sphere of radius :data:`DEGENERATE_RADIUS` at the point.
 
-    Speed: the numeric work is compiled (:mod:`synergy_kin.mvee_kernel`); a warm-started fit of
+    Speed: the numeric work is compiled (:mod:`synergy_kin._kernels.mvee`); a warm-started fit of
     a hand's 4-5 fingertips costs a few microseconds, most of it two one-sided Jacobi SVDs.
 
     Parameters

@@ -52,9 +52,9 @@ import zmq
 from meshcat.animation import Animation
 
 from synergy_kin.errors import ConfigurationError, HandError, SynergyKinError
-from synergy_kin.hand import Hand
-from synergy_kin.outputs import prepare_output_file, write_atomic
-from synergy_kin.trajectory import Trajectory
+from synergy_kin.hands.hand import Hand
+from synergy_kin.io.atomic import prepare_output_file, write_atomic
+from synergy_kin.mapping.trajectory import Trajectory
 
 __all__ = [
     "HUMAN_COLOR",

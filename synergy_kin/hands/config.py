@@ -25,14 +25,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from synergy_kin.builtin import (
+from synergy_kin.errors import HandError
+from synergy_kin.hands.builtin import (
     BUILTIN_HANDS,
     builtin_config_path,
     package_dirs_for,
     resolve_source,
 )
-from synergy_kin.errors import HandError
-from synergy_kin.hand import Hand, ReferencePoint, read_description
+from synergy_kin.hands.hand import Hand, ReferencePoint, read_description
 
 if sys.version_info >= (3, 11):
     import tomllib

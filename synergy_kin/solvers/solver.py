@@ -24,8 +24,8 @@ import numpy as np
 import qpsolvers
 from numba import njit
 
+from synergy_kin._kernels.linalg import cholesky_solve
 from synergy_kin.errors import SolverError
-from synergy_kin.small_linalg import cholesky_solve
 
 __all__ = [
     "SOLVERS",

@@ -4,7 +4,7 @@ Object-based methods (paper, eq. 9-19)::
 
     q̇_r = J_r^# A_r K_c A_h^# J_h S_h ż          S_r = J_r^# A_r K_c A_h^# J_h S_h
 
-with A the virtual object's matrix (sphere or ellipsoid, :mod:`synergy_kin.virtual_object`),
+with A the virtual object's matrix (sphere or ellipsoid, :mod:`synergy_kin.objects.virtual_object`),
 ``K_c`` the scaling of eq. 14 and ``J_r^#`` the solver's inverse (:mod:`synergy_kin.solvers`).
 The map depends on both hands' configurations, so :meth:`Mapper.step` recomputes everything at each
 step of the motion (the non-linear mapping of section III-B).
@@ -28,16 +28,16 @@ import numpy as np
 from numba import njit
 
 from synergy_kin.errors import ConfigurationError, MappingError, SynergyError
-from synergy_kin.hand import Hand
-from synergy_kin.solvers import JointLimits, Solver, make_solver, step_bounds
-from synergy_kin.trajectory import Trajectory
-from synergy_kin.virtual_object import (
+from synergy_kin.hands.hand import Hand
+from synergy_kin.mapping.trajectory import Trajectory
+from synergy_kin.objects.virtual_object import (
     VirtualObject,
     fit_virtual_object,
     normal_rates,
     object_pinv,
     object_rates,
 )
+from synergy_kin.solvers import JointLimits, Solver, make_solver, step_bounds
 
 __all__ = ["MAPPING_METHODS", "Mapper", "MappingState", "joint_correspondence_matrix"]
 

@@ -1,0 +1,5 @@
+import sys
+
+from synergy_kin.cli import main
+
+sys.exit(main())
