@@ -14,8 +14,11 @@ __all__ = [
     "GeometryError",
     "MappingError",
     "SolverError",
+    "OutputError",
+    "UsageError",
     "SynergyKinWarning",
     "HandWarning",
+    "SynergyWarning",
 ]
 
 
@@ -51,9 +54,21 @@ class SolverError(SynergyKinError):
     """A joint-velocity solve failed or was asked for an unknown solver or backend."""
 
 
+class OutputError(SynergyKinError):
+    """An output path cannot be used (a file where a directory goes, not writable, ...)."""
+
+
+class UsageError(SynergyKinError):
+    """A command line is malformed: an option's value cannot be read, or options conflict."""
+
+
 class SynergyKinWarning(UserWarning):
     """Base class of synergy_kin's warnings: something was changed or left out, work goes on."""
 
 
 class HandWarning(SynergyKinWarning):
     """A hand loads for kinematics, but something (e.g. a mesh) is missing."""
+
+
+class SynergyWarning(SynergyKinWarning):
+    """Something was changed while reading a synergy basis (e.g. SynGrasp's virtual wrist)."""

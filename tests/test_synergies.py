@@ -13,8 +13,7 @@ from scipy.linalg import subspace_angles
 
 import synergy_kin as sk
 from synergy_kin import cli
-from synergy_kin.errors import SynergyError
-from synergy_kin.io.atomic import OutputError
+from synergy_kin.errors import OutputError, SynergyError
 from synergy_kin.synergies import (
     DEFAULT_SYNERGIES_PATH,
     SynergyBasis,

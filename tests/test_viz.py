@@ -23,8 +23,7 @@ from PIL import Image
 
 import synergy_kin as sk
 from synergy_kin import viz
-from synergy_kin.errors import ConfigurationError, HandError
-from synergy_kin.io.atomic import OutputError
+from synergy_kin.errors import ConfigurationError, HandError, OutputError
 
 CHROMIUM = chromium_path()
 needs_chromium = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed")

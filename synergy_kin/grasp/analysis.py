@@ -32,6 +32,7 @@ import numpy as np
 import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
+from synergy_kin._math import skew
 from synergy_kin.errors import GeometryError, MappingError, SolverError, SynergyError
 
 __all__ = [
@@ -149,22 +150,6 @@ def _rank_rtol(rtol: float) -> float:
 # --------------------------------------------------------------------------------------------
 # Contacts, grasp matrix, Jacobian, stiffness
 # --------------------------------------------------------------------------------------------
-
-
-def skew(v: ArrayLike) -> FloatArray:
-    """Cross-product matrix: ``skew(v) @ x == np.cross(v, x)``.
-
-    Parameters
-    ----------
-    v : array_like, shape (3,)
-
-    Returns
-    -------
-    ndarray, shape (3, 3)
-        ``[[0, -v3, v2], [v3, 0, -v1], [-v2, v1, 0]]`` (SynGrasp's ``SGskew``).
-    """
-    x, y, z = np.asarray(v, dtype=np.float64).reshape(3)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 @dataclass(frozen=True, eq=False)

@@ -13,19 +13,14 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from synergy_kin.errors import SynergyKinError
+from synergy_kin.errors import OutputError
 
 __all__ = [
-    "OutputError",
     "prepare_output_dir",
     "prepare_output_file",
     "atomic_directory",
     "write_atomic",
 ]
-
-
-class OutputError(SynergyKinError):
-    """The output path cannot be used."""
 
 
 def _make_parent(path: Path) -> None:

@@ -61,7 +61,7 @@ from typing import Any
 
 import numpy as np
 
-from synergy_kin.errors import SynergyError, SynergyKinWarning
+from synergy_kin.errors import SynergyError, SynergyWarning
 from synergy_kin.io.atomic import write_atomic
 
 __all__ = [
@@ -79,10 +79,6 @@ DEFAULT_SYNERGIES_PATH = Path(__file__).resolve().parent.parent / "data" / "defa
 
 _FORMATS = (".csv", ".txt", ".npy", ".npz", ".mat")
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
-
-
-class SynergyWarning(SynergyKinWarning):
-    """Something was changed while reading a basis (e.g. SynGrasp's virtual wrist dropped)."""
 
 
 def _warn(message: str) -> None:
