@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from posture_corpus import FINGERS, GraspObject, generate_corpus
 
-from synergy_kin.hands.config import load_hand
+from synergy_kin.hands import load_hand
 from synergy_kin.synergies import DEFAULT_SYNERGIES_PATH, SynergyBasis, npz_bytes
 
 #: Regenerated arrays may differ from the committed ones by this much (other BLAS, other CPU).

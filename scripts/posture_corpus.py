@@ -650,7 +650,7 @@ def generate_corpus(hand=None, objects: Sequence[GraspObject] | None = None) -> 
     ``hand`` defaults to the built-in paradigmatic hand.
     """
     if hand is None:
-        from synergy_kin.hands.config import load_hand
+        from synergy_kin.hands import load_hand
 
         hand = load_hand("paradigmatic")
     _finger_joints(hand)

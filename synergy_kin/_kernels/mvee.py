@@ -25,6 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
+from synergy_kin._kernels.layout import AXES, CENTER, SEMI_AXES, WEIGHTS
 from synergy_kin._kernels.linalg import EPS, svd_columns
 
 __all__ = ["hull", "fit", "direct_weights", "solve_dual", "match_previous"]
@@ -647,18 +648,18 @@ def fit(
 ) -> tuple[int, int, float, bool]:
     """The MVEE of ``points`` (n, 3), finite, n >= 1; see :func:`synergy_kin.objects.mvee`.
 
-    ``prev_*`` describe the previous step's fit when ``has_prev``. Writes ``out`` (15 + n,):
-    centre (3), semi-axes (3), axes (9, row-major: columns are the axes), weights (n); returns
+    ``prev_*`` describe the previous step's fit when ``has_prev``. Writes ``out``, the fit buffer
+    of :mod:`synergy_kin._kernels.layout` (centre, semi-axes, axes, weights); returns
     ``(rank, iterations, gap, converged)``.
     """
     n = points.shape[0]
     centroid, white, sigma, vt, d = hull(points, rank_tol)
     weights = np.full(n, 1.0 / n)
     if d == 0:
-        out[0:3] = centroid
-        out[3:6] = degenerate_radius
-        out[6:15] = (prev_axes if has_prev else np.eye(3)).ravel()
-        out[15:] = weights
+        out[CENTER : CENTER + 3] = centroid
+        out[SEMI_AXES : SEMI_AXES + 3] = degenerate_radius
+        out[AXES : AXES + 9] = (prev_axes if has_prev else np.eye(3)).ravel()
+        out[WEIGHTS:] = weights
         return 0, 0, 0.0, True
     target = (1.0 + tol) * d
     iterations = 0
@@ -730,8 +731,8 @@ def fit(
         # point at 1 + eps (one pass suffices in practice; the loop makes it certain)
         full *= math.sqrt(excess) * (1.0 + 4.0 * EPS)
         excess = _max_mahalanobis(points, centre, axes, full)
-    out[0:3] = centre
-    out[3:6] = full
-    out[6:15] = axes.ravel()
-    out[15:] = weights
+    out[CENTER : CENTER + 3] = centre
+    out[SEMI_AXES : SEMI_AXES + 3] = full
+    out[AXES : AXES + 9] = axes.ravel()
+    out[WEIGHTS:] = weights
     return d, iterations, g_max / d - 1.0, converged

@@ -1,6 +1,6 @@
 """Compiled core of the minimum enclosing sphere: Welzl with move-to-front and pivoting.
 
-:func:`synergy_kin.objects.min_enclosing_sphere` and :func:`~synergy_kin.objects.enclosing.
+:func:`synergy_kin.objects.min_enclosing_sphere` and :func:`~synergy_kin.objects.
 min_enclosing_sphere_warm` validate their input and call :func:`meb`, compiled by numba
 (``cache=True``, as :mod:`synergy_kin._kernels.mvee`).
 

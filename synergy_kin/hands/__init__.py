@@ -1,5 +1,34 @@
-"""What a hand is: its description, Pinocchio model, joint order, reference points and config."""
+"""What a hand is: its description (URDF, xacro), its Pinocchio model with joint order, limits,
+coupling and start, its reference points and fingertips, its config file, the built-in hands."""
 
-from synergy_kin.hands.builtin import *  # noqa: F401,F403
-from synergy_kin.hands.config import *  # noqa: F401,F403
-from synergy_kin.hands.hand import *  # noqa: F401,F403
+from synergy_kin.hands.builtin import (
+    BUILTIN_HANDS,
+    builtin_config_path,
+    example_robot_data_dir,
+    package_dirs_for,
+    resolve_source,
+)
+from synergy_kin.hands.config import HandConfig, read_config
+from synergy_kin.hands.coupling import JointCoupling, Mimic
+from synergy_kin.hands.description import expand_xacro, read_description
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.loading import load_hand
+from synergy_kin.hands.reference import ReferencePoint, ReferencePointLike
+
+__all__ = [
+    "BUILTIN_HANDS",
+    "Hand",
+    "HandConfig",
+    "JointCoupling",
+    "Mimic",
+    "ReferencePoint",
+    "ReferencePointLike",
+    "builtin_config_path",
+    "example_robot_data_dir",
+    "expand_xacro",
+    "load_hand",
+    "package_dirs_for",
+    "read_config",
+    "read_description",
+    "resolve_source",
+]

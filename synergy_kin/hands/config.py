@@ -1,4 +1,4 @@
-"""Hand config files (TOML) and :func:`load_hand`, the one entry point that builds a :class:`Hand`.
+"""Hand config files (TOML): a hand's description and the choices made for it.
 
 A config file names a hand's description and the choices made for it::
 
@@ -20,26 +20,21 @@ A config file names a hand's description and the choices made for it::
 from __future__ import annotations
 
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from synergy_kin.errors import HandError
-from synergy_kin.hands.builtin import (
-    BUILTIN_HANDS,
-    builtin_config_path,
-    package_dirs_for,
-    resolve_source,
-)
-from synergy_kin.hands.hand import Hand, ReferencePoint, read_description
+from synergy_kin.hands.builtin import resolve_source
+from synergy_kin.hands.reference import ReferencePoint
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["HandConfig", "read_config", "load_hand"]
+__all__ = ["HandConfig", "read_config"]
 
 _KEYS = {
     "name",
@@ -123,72 +118,4 @@ def read_config(path: str | Path) -> HandConfig:
         point_pairs={str(k): str(v) for k, v in raw.get("point_pairs", {}).items()},
         hand_frame=raw.get("hand_frame"),
         root_link=str(raw["root_link"]) if "root_link" in raw else None,
-    )
-
-
-def load_hand(
-    source: str | Path,
-    *,
-    reference_points: Sequence[str | tuple[str, Sequence[float]] | ReferencePoint] | None = None,
-    xacro_args: Mapping[str, str] | None = None,
-    start: Sequence[float] | None = None,
-    mimic: bool | None = None,
-    name: str | None = None,
-    root_link: str | None = None,
-) -> Hand:
-    """Load a hand from a built-in name, a URDF or xacro file, or a hand config file (``.toml``).
-
-    Parameters
-    ----------
-    source
-        A built-in name (``paradigmatic``, ``modular``, ``dlr_hit2``, ``allegro_right``,
-        ``allegro_left``), or the path of a ``.urdf``, ``.xacro`` or ``.toml`` file.
-    reference_points
-        Frames or ``(frame, offset [m])`` pairs; default: the config's, else the tip frames.
-    xacro_args
-        xacro arguments, added to (and overriding) the config's.
-    start
-        Start configuration in the hand's joint order [rad]; default: the config's, else mid-limits.
-    mimic
-        ``False`` loads ``<mimic>`` joints as independent joints; default: the config's (True).
-    name
-        Label of the hand; default: the config's name or the file's stem.
-    root_link
-        Cut the hand out of a larger model at this link (see :class:`Hand`); default: the
-        config's, else the whole model.
-
-    Returns
-    -------
-    Hand
-    """
-    text = str(source)
-    if text in BUILTIN_HANDS:
-        cfg = read_config(builtin_config_path(text))
-    elif text.endswith(".toml"):
-        cfg = read_config(text)
-    else:
-        path = Path(text)
-        if not path.exists() and "/" not in text and "." not in text:
-            raise HandError(
-                f"unknown hand {text!r}: not a built-in name ({', '.join(BUILTIN_HANDS)}) "
-                "and no such file; give a built-in name or a URDF/xacro path"
-            )
-        cfg = HandConfig(
-            name=path.name.split(".")[0], urdf=path, package_dirs=package_dirs_for(path)
-        )
-    args = {**cfg.xacro_args, **{str(k): str(v) for k, v in (xacro_args or {}).items()}}
-    xml = read_description(cfg.urdf, args)
-    return Hand(
-        xml,
-        name=name or cfg.name,
-        reference_points=reference_points if reference_points is not None else cfg.reference_points,
-        tip_frames=cfg.tip_frames,
-        start=start if start is not None else cfg.start,
-        mimic=cfg.mimic if mimic is None else mimic,
-        package_dirs=cfg.package_dirs,
-        source=cfg.urdf,
-        joint_correspondence=cfg.joint_to_joint,
-        point_pairs=cfg.point_pairs,
-        hand_frame=cfg.hand_frame,
-        root_link=root_link if root_link is not None else cfg.root_link,
     )

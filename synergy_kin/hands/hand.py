@@ -1,200 +1,33 @@
-"""A hand: a URDF or xacro description on Pinocchio, with its joint order and reference points.
+"""A hand: a URDF description on Pinocchio, with its joint order, coupling and reference points.
 
 Units are SI: positions in metres [m], joint values in radians [rad] (metres for prismatic joints).
 
 Joint order. Pinocchio orders a model's joints by walking the URDF tree with sibling joints sorted
 by name. Every vector this module takes or gives is instead in the *hand's joint order*: the order
-in which the movable, non-mimic joints are declared in the URDF file. :class:`Hand` converts to and
-from Pinocchio's order by joint name; ``Hand.joint_names`` is the hand's order and
-``Hand.pin_joint_names`` Pinocchio's.
+in which the movable, independent (non-mimic) joints are declared in the URDF file.
+``Hand.joint_names`` is the hand's order and ``Hand.pin_joint_names`` Pinocchio's. Mimic joints
+follow their leaders through :mod:`synergy_kin.hands.coupling`.
 """
 
 from __future__ import annotations
 
-import io
 import warnings
-import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
+from synergy_kin._kernels.kinematics import point_kinematics
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
+from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
+from synergy_kin.hands.description import load_structure, missing_meshes, subtree_joints
+from synergy_kin.hands.reference import ReferencePoint, ReferencePointLike
+from synergy_kin.hands.start import choose_start
+from synergy_kin.hands.tips import leaf_frames
 
-__all__ = [
-    "ReferencePoint",
-    "Hand",
-    "expand_xacro",
-    "read_description",
-]
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-
-@dataclass(frozen=True)
-class ReferencePoint:
-    """A point fixed in a frame of the hand.
-
-    Parameters
-    ----------
-    frame
-        Name of a Pinocchio frame (a link, a fixed-joint frame or a joint) of the hand.
-    offset
-        Position of the point in that frame [m].
-    name
-        Label of the point; defaults to the frame name.
-    """
-
-    frame: str
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    name: str = ""
-
-    @property
-    def label(self) -> str:
-        """The point's name, or its frame's when it has none."""
-        return self.name or self.frame
-
-    @staticmethod
-    def coerce(spec: str | tuple[str, Sequence[float]] | ReferencePoint) -> ReferencePoint:
-        """Make a ReferencePoint of a frame name, a ``(frame, offset)`` pair or a ReferencePoint."""
-        if isinstance(spec, ReferencePoint):
-            return spec
-        if isinstance(spec, str):
-            return ReferencePoint(spec)
-        try:
-            frame, offset = spec
-            off = tuple(float(v) for v in offset)
-        except (TypeError, ValueError):
-            raise FrameError(
-                f"reference point {spec!r} is not a frame name or a (frame, (x, y, z)) pair; "
-                "give one of those"
-            ) from None
-        if len(off) != 3 or not np.all(np.isfinite(off)):
-            raise FrameError(
-                f"reference point offset {offset!r} of frame {frame!r} must be 3 finite numbers [m]"
-            )
-        return ReferencePoint(str(frame), off)  # type: ignore[arg-type]
-
-
-def expand_xacro(path: str | Path, args: Mapping[str, str] | None = None) -> str:
-    """Expand a xacro file into URDF XML.
-
-    Parameters
-    ----------
-    path
-        The ``.xacro`` file; includes are resolved relative to it.
-    args
-        xacro arguments (``<xacro:arg>``), name to value.
-
-    Returns
-    -------
-    str
-        The URDF document.
-    """
-    import xacro  # imported here: xacro is slow to import and only xacro sources need it
-
-    path = Path(path)
-    if not path.is_file():
-        raise HandError(f"xacro file {str(path)!r} not found; check the path")
-    try:
-        doc = xacro.process_file(str(path), mappings={k: str(v) for k, v in (args or {}).items()})
-    except Exception as exc:  # xacro raises XacroException, XML and name errors alike
-        msg = " ".join(str(exc).split()) or type(exc).__name__
-        hint = (
-            "pass it with xacro_args / --xacro-arg NAME=VALUE"
-            if "arg" in msg.lower()
-            else ("fix the xacro source")
-        )
-        raise HandError(f"cannot expand xacro file {path.name}: {msg}; {hint}") from None
-    return doc.toprettyxml(indent="  ")
-
-
-def read_description(source: str | Path, xacro_args: Mapping[str, str] | None = None) -> str:
-    """Read a URDF or xacro file and return checked URDF XML text.
-
-    Files whose name ends in ``.xacro`` are expanded with :func:`expand_xacro`. The text must be
-    well-formed XML whose root element is ``<robot>``.
-    """
-    path = Path(source)
-    if not path.exists():
-        raise HandError(
-            f"hand description {str(path)!r} not found; check the path or give a built-in hand name"
-        )
-    if not path.is_file():
-        raise HandError(f"hand description {str(path)!r} is not a file; give a URDF or xacro file")
-    if path.name.endswith(".xacro"):
-        text = expand_xacro(path, xacro_args)
-    else:
-        try:
-            text = path.read_text()
-        except (OSError, UnicodeDecodeError) as exc:
-            raise HandError(f"cannot read {path.name}: {exc}; give a text URDF file") from None
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise HandError(f"{path.name} is not well-formed XML ({exc}); fix the file") from None
-    if root.tag != "robot":
-        raise HandError(
-            f"{path.name} is XML but not a URDF (root element <{root.tag}>, expected <robot>); "
-            "give a URDF or xacro file"
-        )
-    return text
-
-
-def _load_structure(urdf_xml: str, name: str) -> yourdfpy.URDF:
-    """The URDF's links and joints as yourdfpy reads them (no meshes loaded)."""
-    try:
-        return yourdfpy.URDF.load(
-            io.BytesIO(urdf_xml.encode()),
-            build_scene_graph=False,
-            build_collision_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises assorted errors on schema violations
-        msg = " ".join(str(exc).split()) or type(exc).__name__
-        raise HandError(f"{name} is not a valid URDF ({msg}); fix the file") from None
-
-
-def _resolve_mesh(uri: str, package_dirs: Sequence[str], base: Path | None) -> Path | None:
-    """The file a URDF mesh URI names, or None when it cannot be found."""
-    if uri.startswith("package://"):
-        rest = uri.removeprefix("package://")
-        hits = (Path(d) / rest for d in package_dirs)
-        return next((p for p in hits if p.is_file()), None)
-    path = Path(uri.removeprefix("file://"))
-    if not path.is_absolute() and base is not None:
-        path = base.parent / path
-    return path if path.is_file() else None
-
-
-def _missing_meshes(
-    structure: yourdfpy.URDF, package_dirs: Sequence[str], source: Path | None
-) -> list[str]:
-    missing = []
-    for link in structure.link_map.values():
-        for item in [*link.visuals, *link.collisions]:
-            mesh = item.geometry.mesh if item.geometry is not None else None
-            if mesh is not None and _resolve_mesh(mesh.filename, package_dirs, source) is None:
-                missing.append(mesh.filename)
-    return sorted(set(missing))
-
-
-def _subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:
-    """Names of the joints below ``root_link`` in the kinematic tree."""
-    children: dict[str, list[yourdfpy.Joint]] = {}
-    for joint in robot.joint_map.values():
-        children.setdefault(joint.parent, []).append(joint)
-    found, stack = set(), [root_link]
-    while stack:
-        for joint in children.get(stack.pop(), []):
-            found.add(joint.name)
-            stack.append(joint.child)
-    return found
+__all__ = ["Hand"]
 
 
 def _rotation(matrix: Sequence[Sequence[float]] | np.ndarray | None, name: str) -> np.ndarray:
@@ -213,7 +46,8 @@ class Hand:
     """A hand model: Pinocchio model, joint order, limits, start configuration, reference points.
 
     Build it with :func:`synergy_kin.load_hand`. Configurations ``q`` are in the hand's joint order
-    (:attr:`joint_names`), mimic joints left out unless the hand was loaded with ``mimic=False``.
+    (:attr:`joint_names`): the independent joints, mimic joints left out unless the hand was
+    loaded with ``mimic=False``.
 
     Parameters
     ----------
@@ -229,14 +63,14 @@ class Hand:
     start
         Start configuration in the hand's joint order [rad]; default: the middle of the limits.
         For a hand loaded with ``mimic=False`` it may also list the coupled hand's joints only
-        (a config written for the coupled hand): the mimic joints then follow their masters.
+        (a config written for the coupled hand): the mimic joints then follow their leaders.
     mimic
         Honour ``<mimic>`` joints (default). With ``False`` they are independent joints.
     package_dirs
         Directories that ``package://`` URIs resolve against (for meshes).
     source
         Where the description came from (a path), kept for outputs.
-    joint_correspondence
+    joint_to_joint
         For the joint-to-joint baseline when this hand is the robot: ``{joint: human_joint}`` or
         ``{joint: [human_joint, gain]}``.
     point_pairs
@@ -258,14 +92,13 @@ class Hand:
         urdf_xml: str,
         *,
         name: str = "hand",
-        reference_points: Sequence[str | tuple[str, Sequence[float]] | ReferencePoint]
-        | None = None,
+        reference_points: Sequence[ReferencePointLike] | None = None,
         tip_frames: Sequence[str] | None = None,
         start: Sequence[float] | np.ndarray | None = None,
         mimic: bool = True,
         package_dirs: Sequence[str | Path] = (),
         source: str | Path | None = None,
-        joint_correspondence: Mapping[str, Any] | None = None,
+        joint_to_joint: Mapping[str, Any] | None = None,
         point_pairs: Mapping[str, str] | None = None,
         hand_frame: Sequence[Sequence[float]] | np.ndarray | None = None,
         root_link: str | None = None,
@@ -275,12 +108,12 @@ class Hand:
         self.source = Path(source) if source is not None else None
         self.package_dirs = tuple(str(p) for p in package_dirs)
         self.mimic = mimic
-        self.joint_correspondence = dict(joint_correspondence or {})
+        self.joint_to_joint = dict(joint_to_joint or {})
         self.point_pairs = dict(point_pairs or {})
         self.hand_frame = _rotation(hand_frame, name)
         #: the choices made for the user (tip frames, start configuration, ...), for messages
         self.notes: list[str] = []
-        structure = _load_structure(urdf_xml, name)
+        structure = load_structure(urdf_xml, name)
         keep = set(structure.joint_map)
         if root_link is not None:
             if root_link not in structure.link_map:
@@ -288,83 +121,43 @@ class Hand:
                 raise FrameError(
                     f"{name} has no link {root_link!r} to use as root; links include {links}, ..."
                 )
-            keep = _subtree_joints(structure, root_link)
+            keep = subtree_joints(structure, root_link)
         self.root_link = root_link
         joints = [j for j in structure.joint_map.values() if j.name in keep]
-        self._mimic = {
+        movable = [j.name for j in joints if j.type != "fixed"]
+        outside = {
+            j.name for j in structure.joint_map.values() if j.type != "fixed" and j.name not in keep
+        }
+        tags = {
             j.name: (j.mimic.joint, float(j.mimic.multiplier or 1.0), float(j.mimic.offset or 0.0))
             for j in joints
-            if j.mimic is not None
+            if j.mimic is not None and j.type != "fixed"
         }
-        declared = [j.name for j in joints if j.type != "fixed" and (not mimic or j.mimic is None)]
-        self.mimic_joint_names: tuple[str, ...] = tuple(self._mimic)
-        try:
-            full = pin.buildModelFromXML(urdf_xml, mimic=mimic)
-        except Exception as exc:  # Pinocchio raises RuntimeError/ValueError with its own text
-            msg = " ".join(str(exc).split())
-            raise HandError(f"Pinocchio cannot build {name} ({msg}); fix the URDF") from None
-        self._full_model = full
-        self._locked = [
-            full.getJointId(j.name)
-            for j in structure.joint_map.values()
-            if j.type != "fixed"
-            and j.name not in keep
-            and j.mimic is None
-            and full.existJointName(j.name)
-        ]
-        self.model = (
-            pin.buildReducedModel(full, self._locked, pin.neutral(full)) if self._locked else full
-        )
-        self.data = self.model.createData()
-        self._neutral = pin.neutral(self.model)
-        self._base_rot: np.ndarray | None = None
-        self._base_pos = np.zeros(3)
-        if root_link is not None:
-            pin.framesForwardKinematics(self.model, self.data, self._neutral)
-            base = self.data.oMf[self.model.getFrameId(root_link)]
-            self._base_rot, self._base_pos = base.rotation.copy(), base.translation.copy()
-            self.notes.append(
-                f"root link {root_link}: {len(declared)} joints below it move, "
-                f"{len(self._locked)} others are fixed at 0"
-            )
-        if not declared:
+        #: the mimic tags as declared: follower -> (leader, multiplier, offset)
+        self._mimic_tags = tags
+        self.coupling: JointCoupling = build_coupling(movable, tags if mimic else {}, outside, name)
+        self.mimic_joint_names: tuple[str, ...] = tuple(self.coupling.declared)
+        self._build_model(urdf_xml, outside, root_link)
+        if not movable:
             where = f" below link {root_link!r}" if root_link else ""
             raise HandError(
                 f"{name} has no movable joints{where}; a hand needs revolute or prismatic joints"
             )
-
-        idx_q, idx_v = [], []
-        for jname in declared:
-            jid = self.model.getJointId(jname)
-            joint = self.model.joints[jid]
-            if joint.nq != 1 or joint.nv != 1:
-                raise HandError(
-                    f"joint {jname!r} of {name} is {joint.shortname()} ({joint.nq} coordinates); "
-                    "only revolute and prismatic joints are supported: give it limits as revolute"
-                )
-            idx_q.append(joint.idx_q)
-            idx_v.append(joint.idx_v)
-        if sorted(idx_v) != list(range(self.model.nv)):
-            raise HandError(f"{name}: the movable joints do not cover the model's velocity vector")
-        self.joint_names: tuple[str, ...] = tuple(declared)
-        self._q_index = np.array(idx_q, dtype=int)
-        self._v_index = np.array(idx_v, dtype=int)
-        self.pin_joint_names: tuple[str, ...] = tuple(
-            n for i, n in enumerate(self.model.names) if i > 0 and self.model.joints[i].nq == 1
-        )
-        self.lower = self.model.lowerPositionLimit[self._q_index].copy()
-        self.upper = self.model.upperPositionLimit[self._q_index].copy()
-        self.velocity_limit = self.model.velocityLimit[self._v_index].copy()
-        self._check_limits()
+        if root_link is not None:
+            self.notes.append(
+                f"root link {root_link}: {len(self.coupling.independent)} joints below it move, "
+                f"{len(self._locked)} others are fixed at 0"
+            )
+        self._index_joints(movable)
 
         if tip_frames:
             self.tip_frames: tuple[str, ...] = tuple(tip_frames)
         else:
-            self.tip_frames = self._leaf_frames(structure, keep)
+            self.tip_frames = leaf_frames(joints, self.model, name)
             self.notes.append(f"tip frames: the leaf links {', '.join(self.tip_frames)}")
         for f in self.tip_frames:
             self._frame_id(f)
-        if start is not None and not mimic and len(start) == self.nq - len(self._mimic):
+        if start is not None and not mimic and len(start) == self.nq - len(tags):
             start = self._expand_mimic(start)
         if start is not None:
             self.start = self.as_configuration(start, check_limits=True, what="start configuration")
@@ -372,8 +165,9 @@ class Hand:
         self.reference_points: tuple[ReferencePoint, ...] = ()
         self.set_reference_points(reference_points if reference_points else self.tip_frames)
         if start is None:
-            self.start = self._choose_start()
-        self.missing_meshes = _missing_meshes(structure, self.package_dirs, self.source)
+            self.start, note = choose_start(self)
+            self.notes.append(note)
+        self.missing_meshes = missing_meshes(structure, self.package_dirs, self.source)
         if self.missing_meshes:
             warnings.warn(
                 f"{name}: {len(self.missing_meshes)} meshes not found (first: "
@@ -383,33 +177,66 @@ class Hand:
                 stacklevel=2,
             )
 
-    def _choose_start(self) -> np.ndarray:
-        """A start configuration away from the limits and from singular configurations.
-
-        Tries fractions of each joint's range, the middle first, and takes the first where the
-        reference points' Jacobian keeps its generic rank with σ_min >= 1e-2 σ_max (a straight
-        finger drops rank); else the best-conditioned one tried.
-        """
-        best, best_ratio, best_frac = None, -1.0, 0.5
-        for frac in (0.5, 0.35, 0.65, 0.2, 0.8):
-            q = self.lower + frac * (self.upper - self.lower)
-            s = np.linalg.svd(self.kinematics(q)[1], compute_uv=False)
-            ratio = float(s[self.generic_rank - 1] / s[0]) if s[0] > 0 else 0.0
-            if ratio > best_ratio:
-                best, best_ratio, best_frac = q, ratio, frac
-            if ratio >= 1e-2:
-                break
-        self.notes.append(
-            f"start configuration: {best_frac:.0%} of each joint's range (no start given); "
-            f"point Jacobian sigma_min/sigma_max = {best_ratio:.2g} at rank {self.generic_rank}"
-        )
-        return best
-
     # ----------------------------------------------------------------------------------- set-up
-    def _check_limits(self) -> None:
+    def _build_model(self, urdf_xml: str, outside: set[str], root_link: str | None) -> None:
+        """The Pinocchio model, every joint independent (the coupling is applied here), reduced
+        to the sub-tree below ``root_link``."""
+        try:
+            full = pin.buildModelFromXML(urdf_xml, mimic=False)
+        except Exception as exc:  # Pinocchio raises RuntimeError/ValueError with its own text
+            msg = " ".join(str(exc).split())
+            raise HandError(f"Pinocchio cannot build {self.name} ({msg}); fix the URDF") from None
+        self._full_model = full
+        self._locked = [full.getJointId(n) for n in sorted(outside) if full.existJointName(n)]
+        self.model = (
+            pin.buildReducedModel(full, self._locked, pin.neutral(full)) if self._locked else full
+        )
+        self.data = self.model.createData()
+        self._neutral = pin.neutral(self.model)
+        self._base_rot, self._base_pos = np.eye(3), np.zeros(3)
+        if root_link is not None:
+            pin.framesForwardKinematics(self.model, self.data, self._neutral)
+            base = self.data.oMf[self.model.getFrameId(root_link)]
+            self._base_rot, self._base_pos = base.rotation.copy(), base.translation.copy()
+
+    def _index_joints(self, movable: list[str]) -> None:
+        """Pinocchio's coordinates of the movable joints, the coupling's non-zeros, the limits."""
+        idx_q, idx_v = [], []
+        for jname in movable:
+            joint = self.model.joints[self.model.getJointId(jname)]
+            if joint.nq != 1 or joint.nv != 1:
+                raise HandError(
+                    f"joint {jname!r} of {self.name} is {joint.shortname()} ({joint.nq} "
+                    "coordinates); only revolute and prismatic joints are supported: give it "
+                    "limits as revolute"
+                )
+            idx_q.append(joint.idx_q)
+            idx_v.append(joint.idx_v)
+        if sorted(idx_v) != list(range(self.model.nv)):
+            raise HandError(f"{self.name}: the movable joints do not cover the model's velocities")
+        self.joint_names: tuple[str, ...] = self.coupling.independent
+        self._q_all = np.array(idx_q, dtype=np.int64)
+        M = self.coupling.matrix
+        rows, cols = np.nonzero(M)
+        # the coupling in Pinocchio's velocity order: q̇_pin[v] = sum M[v, k] q̇[k]
+        self._coupling_rows = np.array(idx_v, dtype=np.int64)[rows]
+        self._coupling_cols = cols.astype(np.int64)
+        self._coupling_gains = M[rows, cols].copy()
+        self.pin_joint_names: tuple[str, ...] = tuple(
+            n for i, n in enumerate(self.model.names) if i > 0 and self.model.joints[i].nq == 1
+        )
+        lo = self.model.lowerPositionLimit[self._q_all]
+        hi = self.model.upperPositionLimit[self._q_all]
+        vel = self.model.velocityLimit[np.array(idx_v, dtype=np.int64)]
+        self._check_limits(movable, lo, hi)
+        self.lower, self.upper, self.velocity_limit = cut_limits(
+            self.coupling, lo, hi, vel, self.name
+        )
+
+    def _check_limits(self, names: Sequence[str], lower: np.ndarray, upper: np.ndarray) -> None:
         bad = [
             n
-            for n, lo, hi in zip(self.joint_names, self.lower, self.upper, strict=True)
+            for n, lo, hi in zip(names, lower, upper, strict=True)
             if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi)
         ]
         if bad:
@@ -420,51 +247,33 @@ class Hand:
 
     def _expand_mimic(self, q_coupled: Sequence[float]) -> list[float]:
         """Values for every joint from values for the non-mimic ones (declared order)."""
-        coupled = [n for n in self.joint_names if n not in self._mimic]
+        coupled = [n for n in self.joint_names if n not in self._mimic_tags]
         by_name = dict(zip(coupled, (float(v) for v in q_coupled), strict=True))
-        for jname, (master, mult, off) in self._mimic.items():
-            by_name[jname] = mult * by_name[master] + off
+        pending = dict(self._mimic_tags)
+        while pending:  # chains: a follower's leader may itself be a follower
+            ready = {f: t for f, t in pending.items() if t[0] in by_name}
+            if not ready:
+                raise HandError(
+                    f"{self.name}: the start lists the coupled joints only, but the mimic tags of "
+                    f"{', '.join(pending)} name joints outside them; list every joint"
+                )
+            for follower, (leader, mult, off) in ready.items():
+                by_name[follower] = mult * by_name[leader] + off
+                del pending[follower]
         return [by_name[n] for n in self.joint_names]
-
-    def _leaf_frames(self, structure: yourdfpy.URDF, keep: set[str]) -> tuple[str, ...]:
-        """Links that no joint hangs from, in declaration order: the ends of the finger chains.
-
-        Only chains with a movable joint count (a fixed sensor link on the palm is no fingertip).
-        """
-        joints = [j for j in structure.joint_map.values() if j.name in keep]
-        parents = {j.parent for j in joints}
-        by_child = {j.child: j for j in joints}
-        leaves = []
-        for joint in joints:
-            if joint.child in parents:
-                continue
-            link, movable = joint.child, False
-            while link in by_child and not movable:
-                movable = by_child[link].type != "fixed"
-                link = by_child[link].parent
-            if movable and self.model.existFrame(joint.child):
-                leaves.append(joint.child)
-        if not leaves:
-            raise FrameError(
-                f"{self.name} has no fingertip candidates (no leaf link below a "
-                "movable joint); name the reference frames"
-            )
-        return tuple(leaves)
 
     def _frame_id(self, frame: str) -> int:
         if not self.model.existFrame(frame):
             known = [f.name for f in self.model.frames if f.type == pin.FrameType.BODY]
             hint = ", ".join(known[:8]) + (", ..." if len(known) > 8 else "")
             raise FrameError(f"{self.name} has no frame {frame!r}; known links include {hint}")
-        return self.model.getFrameId(frame)
+        return int(self.model.getFrameId(frame))
 
-    def set_reference_points(
-        self, points: Sequence[str | tuple[str, Sequence[float]] | ReferencePoint]
-    ) -> None:
+    def set_reference_points(self, points: Sequence[ReferencePointLike] | str) -> None:
         """Choose the reference points (frame names, ``(frame, offset)`` pairs or ReferencePoints).
 
-        Each point becomes an operational frame of the Pinocchio model, so that its position and
-        Jacobian come from Pinocchio directly.
+        Each point becomes an operational frame of the Pinocchio model, so that its position comes
+        from Pinocchio directly.
         """
         if isinstance(points, str):
             points = [points]
@@ -495,6 +304,13 @@ class Hand:
             ids.append(self.model.addFrame(frame, False))
         self.data = self.model.createData()
         self._ref_ids = ids
+        # the velocity coordinates that move each point: those of the joints supporting its frame
+        self._supports = np.zeros((len(ids), self.model.nv), dtype=np.bool_)
+        for i, fid in enumerate(ids):
+            for j in self.model.supports[self.model.frames[fid].parentJoint]:
+                joint = self.model.joints[j]
+                if j > 0 and joint.nv > 0:
+                    self._supports[i, joint.idx_v : joint.idx_v + joint.nv] = True
         self.reference_points = tuple(refs)
         self._generic_rank: int | None = None
 
@@ -506,8 +322,8 @@ class Hand:
 
     @property
     def mimic_joints(self) -> dict[str, tuple[str, float, float]]:
-        """Mimic joints: name -> (master joint, multiplier, offset)."""
-        return dict(self._mimic)
+        """Mimic joints as declared: name -> (leader joint, multiplier, offset)."""
+        return {f: (m.leader, m.multiplier, m.offset) for f, m in self.coupling.declared.items()}
 
     @property
     def generic_rank(self) -> int:
@@ -551,7 +367,10 @@ class Hand:
         Raises :class:`ConfigurationError` on a wrong length, non-finite values, or (with
         ``check_limits``) values outside the joint limits.
         """
-        arr = np.asarray(q, dtype=float).reshape(-1) if np.ndim(q) <= 1 else None
+        try:
+            arr = np.asarray(q, dtype=float).reshape(-1) if np.ndim(q) <= 1 else None
+        except (TypeError, ValueError):
+            arr = None
         if arr is None or arr.shape != (self.nq,):
             shape = np.shape(q)
             raise ConfigurationError(
@@ -577,9 +396,13 @@ class Hand:
         return arr
 
     def to_pinocchio(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Map a configuration in the hand's order to Pinocchio's configuration vector."""
+        """Map a configuration in the hand's order to Pinocchio's configuration vector (mimic
+        joints set from their leaders)."""
+        return self._to_pinocchio(self.as_configuration(q))
+
+    def _to_pinocchio(self, q: np.ndarray) -> np.ndarray:
         qp = self._neutral.copy()
-        qp[self._q_index] = self.as_configuration(q)
+        qp[self._q_all] = self.coupling.matrix @ q + self.coupling.offset
         return qp
 
     def from_pinocchio(self, q_pin: np.ndarray) -> np.ndarray:
@@ -590,12 +413,8 @@ class Hand:
                 f"Pinocchio configuration of {self.name} has shape {q_pin.shape}, "
                 f"expected ({self.model.nq},)"
             )
-        return q_pin[self._q_index].copy()
-
-    @property
-    def velocity_index(self) -> np.ndarray:
-        """Pinocchio velocity index of each joint in the hand's order (columns of a Jacobian)."""
-        return self._v_index.copy()
+        rows = [self.coupling.joints.index(n) for n in self.joint_names]
+        return q_pin[self._q_all[rows]].copy()
 
     def clip(self, q: np.ndarray) -> np.ndarray:
         """Clip a configuration (hand order) to the joint limits."""
@@ -621,60 +440,32 @@ class Hand:
             Reference-point positions in the hand base frame [m].
         jacobian : ndarray, shape (3n, nq)
             d positions / d q, rows point by point (x, y, z), columns in the hand's joint order,
-            frame LOCAL_WORLD_ALIGNED; mimic joints' motion is included in their master's column.
+            in the base frame's axes; a mimic joint's motion is included in its leader's column.
         """
-        qp = self._neutral.copy()
-        qp[self._q_index] = self.as_configuration(q) if check else q
+        qp = self._to_pinocchio(self.as_configuration(q) if check else np.asarray(q))
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, qp)  # also runs forward kinematics
-        ids = self._ref_ids
-        n = len(ids)
-        upd, frame_jacobian = pin.updateFramePlacement, pin.getFrameJacobian
-        pos = np.array([upd(model, data, fid).translation for fid in ids])
-        # [:3] then reshape: eigenpy returns a 6 x 1 Jacobian as a flat vector
-        jac = np.array([frame_jacobian(model, data, fid, _LWA)[:3] for fid in ids])
-        jac = jac.reshape(3 * n, model.nv)[:, self._v_index]
-        if self._base_rot is not None:  # express in the root link's frame
-            R = self._base_rot
-            pos = (pos - self._base_pos) @ R
-            jac = np.einsum("ji,njk->nik", R, jac.reshape(n, 3, -1)).reshape(3 * n, -1)
-        return pos, jac
+        upd = pin.updateFramePlacement
+        world = np.array([upd(model, data, fid).translation for fid in self._ref_ids])
+        return point_kinematics(
+            data.J, world, self._supports, self._coupling_rows, self._coupling_cols,
+            self._coupling_gains, self._base_rot, self._base_pos, self.nq,
+        )  # fmt: skip
 
     def positions(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Reference-point positions (n x 3) in the hand base frame at ``q`` [m]."""
-        qp = self.to_pinocchio(q)
-        pin.forwardKinematics(self.model, self.data, qp)
-        pos = np.array(
-            [
-                pin.updateFramePlacement(self.model, self.data, fid).translation
-                for fid in self._ref_ids
-            ]
-        )
-        return self._to_base(pos)
-
-    def _to_base(self, points: np.ndarray) -> np.ndarray:
-        """Model-world points (n, 3) into the hand base frame (the root link's, when cut)."""
-        if self._base_rot is None:
-            return points
-        return (points - self._base_pos) @ self._base_rot
-
-    @property
-    def base_placement(self) -> pin.SE3:
-        """Placement of the hand base frame in the Pinocchio model's world frame."""
-        if self._base_rot is None:
-            return pin.SE3.Identity()
-        return pin.SE3(self._base_rot, self._base_pos)
+        return self.kinematics(q)[0]
 
     def jacobian(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Stacked translational Jacobian (3n x nq) of the reference points at ``q``."""
         return self.kinematics(q)[1]
 
     def frame_position(self, frame: str, q: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Position of any frame of the hand at ``q`` [m]."""
+        """Position of any frame of the hand at ``q`` [m], in the hand base frame."""
         fid = self._frame_id(frame)
         pin.forwardKinematics(self.model, self.data, self.to_pinocchio(q))
-        p = pin.updateFramePlacement(self.model, self.data, fid).translation.copy()
-        return self._to_base(p[None, :])[0]
+        p = pin.updateFramePlacement(self.model, self.data, fid).translation
+        return self._base_rot.T @ (p - self._base_pos)
 
     def geometry_model(self, kind: str = "visual") -> pin.GeometryModel:
         """The hand's visual or collision geometry, meshes resolved through ``package_dirs``.

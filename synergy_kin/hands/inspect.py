@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from synergy_kin.hands.hand import Hand
-from synergy_kin.io.atomic import write_atomic
-from synergy_kin.objects.enclosing import min_enclosing_sphere
+from synergy_kin.io import write_atomic
+from synergy_kin.objects import min_enclosing_sphere
 
 __all__ = ["finger_chains", "describe_hand", "config_text", "write_config"]
 

@@ -27,8 +27,8 @@ import numpy as np
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
 from synergy_kin.io.plots import plot_joints, plot_object_centres
 from synergy_kin.mapping import Mapper
-from synergy_kin.mapping.trajectory import Trajectory
-from synergy_kin.objects.virtual_object import VirtualObject
+from synergy_kin.mapping import Trajectory
+from synergy_kin.objects import VirtualObject
 
 __all__ = ["map_to_directory", "versions"]
 
@@ -105,7 +105,7 @@ def map_to_directory(
                 "points": list(robot.point_names),
                 "q0": start.q_r.tolist(),
             },
-            "method": mapper.method,
+            "method": mapper.method.name,
             "solver": mapper.solver.name,
             "k_sc": start.k_sc,
             "virtual_object_human": _object_json(start.object_h),
@@ -116,7 +116,7 @@ def map_to_directory(
         }
         (tmp / "mapping.json").write_text(json.dumps(record, indent=2))
         traj.save_npz(tmp / "trajectory.npz")
-        title = f"{human.name} -> {robot.name}, {mapper.method} + {mapper.solver.name}"
+        title = f"{human.name} -> {robot.name}, {mapper.method.name} + {mapper.solver.name}"
         plot_object_centres(traj, tmp / "trajectory.png", title=title + ": virtual-object centre")
         plot_joints(traj, tmp / "joints.png", title=title)
     return Path(out), traj

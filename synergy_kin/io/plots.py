@@ -10,7 +10,7 @@ matplotlib.use("Agg")  # files only: runs on machines without a display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from synergy_kin.mapping.trajectory import Trajectory  # noqa: E402
+from synergy_kin.mapping import Trajectory  # noqa: E402
 
 __all__ = ["plot_object_centres", "plot_joints"]
 

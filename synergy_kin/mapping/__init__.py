@@ -1,4 +1,36 @@
-"""The synergy mapping."""
+# ruff: noqa: I001  (registration order: the paper's methods first, then the baselines)
+"""The synergy mapping: methods behind one interface, the Mapper's state and step loop, the
+recorded trajectory.
 
-from synergy_kin.mapping.mapper import *  # noqa: F401,F403
-from synergy_kin.mapping.trajectory import *  # noqa: F401,F403
+Methods, registered by name (:func:`method_names`): ``ellipsoid`` (the paper's virtual
+ellipsoid), ``sphere`` (the virtual sphere of T-RO 2013 and SynGrasp), and the baselines
+``joint_to_joint`` and ``fingertip``. A new method is a :class:`MappingMethod` subclass decorated
+with :func:`register_method`.
+"""
+
+from synergy_kin.mapping.method import MappingMethod, method_class, method_names, register_method
+from synergy_kin.mapping.object_mapping import EllipsoidMapping, ObjectMapping, SphereMapping
+from synergy_kin.mapping.joint_to_joint import JointToJoint, joint_to_joint_matrix
+from synergy_kin.mapping.fingertip import Fingertip
+from synergy_kin.mapping.state import MappingState
+from synergy_kin.mapping.trajectory import ARRAY_KEYS, FIELDS, Trajectory, field_shape
+from synergy_kin.mapping.mapper import Mapper
+
+__all__ = [
+    "MappingMethod",
+    "register_method",
+    "method_names",
+    "method_class",
+    "ObjectMapping",
+    "EllipsoidMapping",
+    "SphereMapping",
+    "JointToJoint",
+    "joint_to_joint_matrix",
+    "Fingertip",
+    "MappingState",
+    "Mapper",
+    "Trajectory",
+    "FIELDS",
+    "ARRAY_KEYS",
+    "field_shape",
+]

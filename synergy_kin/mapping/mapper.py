@@ -1,105 +1,34 @@
-"""The synergy mapping: from the paradigmatic hand's synergies to a robot hand's joints.
+"""The Mapper: the state of a synergy mapping (both hands) and its step loop.
 
 Object-based methods (paper, eq. 9-19)::
 
     q̇_r = J_r^# A_r K_c A_h^# J_h S_h ż          S_r = J_r^# A_r K_c A_h^# J_h S_h
 
-with A the virtual object's matrix (sphere or ellipsoid, :mod:`synergy_kin.objects.virtual_object`),
-``K_c`` the scaling of eq. 14 and ``J_r^#`` the solver's inverse (:mod:`synergy_kin.solvers`).
 The map depends on both hands' configurations, so :meth:`Mapper.step` recomputes everything at each
-step of the motion (the non-linear mapping of section III-B).
-
-Baselines:
-
-- ``joint_to_joint``: ``q̇_r = C S_h ż`` with a joint correspondence C (robot joint <- human joint,
-  with a gain); unmatched robot joints stay still.
-- ``fingertip``: each robot reference point moves as ``k_sc`` times its corresponding human point
-  (Cartesian point-to-point), solved by the same solver.
+step of the motion (the non-linear mapping of section III-B). What the robot is asked to do is the
+method's (:mod:`synergy_kin.mapping.method`), how joint velocities follow the solver's
+(:mod:`synergy_kin.solvers`); the Mapper holds the state and advances it.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels import step as kernels
 from synergy_kin.errors import ConfigurationError, MappingError, SynergyError
-from synergy_kin.hands.hand import Hand
+from synergy_kin.hands import Hand
+from synergy_kin.mapping.method import MappingMethod, method_class
+from synergy_kin.mapping.recorder import Recorder
+from synergy_kin.mapping.state import MappingState
 from synergy_kin.mapping.trajectory import Trajectory
-from synergy_kin.objects.virtual_object import (
-    VirtualObject,
-    fit_virtual_object,
-    normal_rates,
-    object_pinv,
-    object_rates,
-)
-from synergy_kin.solvers import JointLimits, Solver, make_solver, step_bounds
+from synergy_kin.objects import VirtualObject, fit_virtual_object
+from synergy_kin.solvers import JointLimits, Solver, make_solver
 
-__all__ = ["MAPPING_METHODS", "Mapper", "MappingState", "joint_correspondence_matrix"]
-
-#: Mapping methods accepted by :class:`Mapper`.
-MAPPING_METHODS: tuple[str, ...] = ("ellipsoid", "sphere", "joint_to_joint", "fingertip")
-
-
-@dataclass(frozen=True)
-class MappingState:
-    """Both hands at one instant, and the map between them.
-
-    Attributes
-    ----------
-    q_h, q_r
-        Configurations [rad], hands' joint order.
-    p_h, p_r
-        Reference points [m], (n, 3).
-    J_h, J_r
-        Stacked point Jacobians (3n, nq).
-    object_h, object_r
-        Virtual objects (the ellipsoid for the baselines, for comparison).
-    k_sc
-        Scaling factor used.
-    A_h, A_r
-        The virtual objects' A matrices (eq. 11) for the object methods, else None.
-    """
-
-    q_h: np.ndarray
-    q_r: np.ndarray
-    p_h: np.ndarray
-    p_r: np.ndarray
-    J_h: np.ndarray
-    J_r: np.ndarray
-    object_h: VirtualObject
-    object_r: VirtualObject
-    k_sc: float
-    A_h: np.ndarray | None
-    A_r: np.ndarray | None
-
-
-def joint_correspondence_matrix(
-    human: Hand, robot: Hand, correspondence: Mapping[str, Any]
-) -> np.ndarray:
-    """The joint-to-joint matrix C (robot nq x human nq) from ``{robot_joint: human_joint}``.
-
-    A value may be a human joint name (gain 1) or a ``[name, gain]`` pair.
-    """
-    C = np.zeros((robot.nq, human.nq))
-    for r_name, spec in correspondence.items():
-        h_name, gain = (spec, 1.0) if isinstance(spec, str) else (spec[0], float(spec[1]))
-        if r_name not in robot.joint_names:
-            raise MappingError(
-                f"joint correspondence names robot joint {r_name!r}, which "
-                f"{robot.name} lacks; use one of {', '.join(robot.joint_names[:6])}, ..."
-            )
-        if h_name not in human.joint_names:
-            raise MappingError(
-                f"joint correspondence names human joint {h_name!r}, which "
-                f"{human.name} lacks; use one of {', '.join(human.joint_names[:6])}, ..."
-            )
-        C[robot.joint_names.index(r_name), human.joint_names.index(h_name)] = gain
-    return C
+__all__ = ["Mapper"]
 
 
 def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray | None]:
@@ -122,23 +51,14 @@ def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray
     return S, mean
 
 
-@njit(cache=True)
-def _object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):
-    """``A_r R K_c A_h^# J_h q̇_h`` by the normal equations of A_h (see :func:`object_rates`);
-    ok flag False when they are singular (the caller then takes the pseudo-inverse)."""
-    mask = np.ones(A_h.shape[1], dtype=np.bool_)  # VirtualObject.param_mask
-    mask[6:] = observable
-    rates, ok = normal_rates(A_h, mask, J_h @ qdot_h)
-    rates[0:3] *= k_sc
-    return A_r @ (R_params @ rates), ok
-
-
-@njit(cache=True)
-def _euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):
-    """One explicit Euler step of both hands and of z; flag: both configurations finite."""
-    q_h = q_h + dt * qdot_h
-    q_r = q_r + dt * qdot_r
-    return q_h, q_r, z + dt * zdot, bool(np.isfinite(q_h).all() and np.isfinite(q_r).all())
+def _positive_seconds(value: float, what: str) -> float:
+    try:
+        seconds = float(value)
+    except (TypeError, ValueError):
+        seconds = math.nan
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise MappingError(f"{what} must be a positive number of seconds, got {value!r}")
+    return seconds
 
 
 class Mapper:
@@ -149,10 +69,12 @@ class Mapper:
     human, robot
         The hands; their reference points are the ones used (``Hand.set_reference_points``).
     method
-        ``"ellipsoid"`` (the paper), ``"sphere"`` (T-RO 2013 / SynGrasp), ``"joint_to_joint"`` or
-        ``"fingertip"``.
+        A registered method name (:func:`synergy_kin.mapping.method_names`: ``"ellipsoid"``, the
+        paper; ``"sphere"``, T-RO 2013 / SynGrasp; ``"joint_to_joint"``; ``"fingertip"``) or a
+        :class:`synergy_kin.mapping.MappingMethod` subclass.
     solver
-        ``"pinv"``, ``"dls"``, ``"qp"`` or a :class:`synergy_kin.solvers.Solver`.
+        A registered solver name (``"pinv"``, ``"dls"``, ``"qp"``) or a
+        :class:`synergy_kin.solvers.Solver`.
     synergies
         A synergy basis (with ``for_hand``, e.g. :class:`synergy_kin.SynergyBasis`) or a matrix
         S_h (human nq x nz); default: :func:`synergy_kin.default_synergies`.
@@ -164,43 +86,35 @@ class Mapper:
     k_sc
         A fixed scaling factor; default None: ``r_robot / r_human`` of the minimum enclosing
         spheres, recomputed at every step (it depends on both configurations).
-    correspondence
-        ``{robot_joint: human_joint or [human_joint, gain]}`` for ``joint_to_joint``; default: the
-        robot config's ``joint_to_joint`` table.
-    point_pairs
-        For ``fingertip``: the human point index for each robot point; default: the robot
-        config's ``point_pairs``, else the human point of the same name, else human point i.
     align_frames
         Express the human object's translation and rotation in the robot's base frame through
         both hands' ``hand_frame`` (default). ``False`` imposes them in the robot's base frame
         coordinates as they are, as SynGrasp does.
-    solver_options
-        Passed to :func:`synergy_kin.solvers.make_solver` (e.g. ``damping``, ``backend``).
+    **options
+        The method's options (its ``options``, e.g. ``joint_to_joint`` for the joint-to-joint
+        baseline, ``point_pairs`` for the fingertip one); every other option goes to
+        :func:`synergy_kin.solvers.make_solver` (e.g. ``damping``, ``backend``).
     """
 
     def __init__(
         self,
         human: Hand,
         robot: Hand,
-        method: str = "ellipsoid",
+        method: str | type[MappingMethod] = "ellipsoid",
         solver: str | Solver = "dls",
         synergies: Any = None,
         *,
         synergy_indices: Sequence[int] | None = None,
-        human_q0: Sequence[float] | None = None,
-        robot_q0: Sequence[float] | None = None,
+        human_q0: Sequence[float] | np.ndarray | None = None,
+        robot_q0: Sequence[float] | np.ndarray | None = None,
         k_sc: float | None = None,
-        correspondence: Mapping[str, Any] | None = None,
-        point_pairs: Sequence[int] | None = None,
         align_frames: bool = True,
-        **solver_options: Any,
+        **options: Any,
     ) -> None:
-        if method not in MAPPING_METHODS:
-            raise MappingError(
-                f"unknown method {method!r}; choose one of {', '.join(MAPPING_METHODS)}"
-            )
-        self.human, self.robot, self.method = human, robot, method
-        self.solver = make_solver(solver, **solver_options)
+        cls = method_class(method)
+        method_options = {k: options.pop(k) for k in cls.options if k in options}
+        self.human, self.robot = human, robot
+        self.solver = make_solver(solver, **options)
         if synergies is None:
             from synergy_kin.synergies import default_synergies
 
@@ -216,10 +130,10 @@ class Mapper:
             S = S[:, idx]
         self.S_h = S
         for hand in (human, robot):
-            if method != "joint_to_joint" and hand.n_points < 2:
+            if hand.n_points < cls.min_points:
                 raise MappingError(
-                    f"{hand.name} has {hand.n_points} reference point; the virtual "
-                    "object needs at least 2: add reference frames"
+                    f"{hand.name} has {hand.n_points} reference point; the {cls.name} method "
+                    f"needs at least {cls.min_points}: add reference frames"
                 )
         q_h0 = human_q0 if human_q0 is not None else (mean if mean is not None else human.start)
         q_r0 = robot_q0 if robot_q0 is not None else robot.start
@@ -229,45 +143,15 @@ class Mapper:
             raise MappingError(f"k_sc must be a positive finite number, got {k_sc!r}")
         self.fixed_k_sc = None if k_sc is None else float(k_sc)
         self.limits = JointLimits(robot.lower, robot.upper, robot.velocity_limit)
-        self._object_kind = method if method in ("ellipsoid", "sphere") else "ellipsoid"
-        self.C = None
-        if method == "joint_to_joint":
-            table = correspondence if correspondence is not None else robot.joint_correspondence
-            if not table:
-                raise MappingError(
-                    f"no joint correspondence for {robot.name}; give "
-                    "correspondence={robot_joint: human_joint} or a config table"
-                )
-            self.C = joint_correspondence_matrix(human, robot, table)
-        self.point_pairs = self._pairs(point_pairs) if method == "fingertip" else None
-        #: robot_from_human rotation of directions (identity without frame alignment)
         self.align_frames = align_frames
+        #: robot_from_human rotation of directions (identity without frame alignment)
         self.R_rh = robot.hand_frame.T @ human.hand_frame if align_frames else np.eye(3)
-        # R on the translation and rotation rates, strains unchanged
-        n_params = 7 if self._object_kind == "sphere" else 9
-        self._R_params = np.eye(n_params)
-        self._R_params[0:3, 0:3] = self._R_params[3:6, 3:6] = self.R_rh
+        self.method: MappingMethod = cls(human, robot, self.R_rh, **method_options)
+        self._joint_target = cls.target == "joints"
         self._rank_r = robot.generic_rank
         self.reset()
 
     # --------------------------------------------------------------------------------- state
-    def _pairs(self, pairs: Sequence[int] | None) -> np.ndarray:
-        n_h, n_r = self.human.n_points, self.robot.n_points
-        if pairs is None:
-            names = self.human.point_names
-            by_config = self.robot.point_pairs
-            pairs = []
-            for i, n in enumerate(self.robot.point_names):
-                h = by_config.get(n, n)
-                pairs.append(names.index(h) if h in names else i)
-        out = np.asarray(pairs, dtype=int)
-        if out.shape != (n_r,) or out.min() < 0 or out.max() >= n_h:
-            raise MappingError(
-                f"fingertip mapping needs one human point (0..{n_h - 1}) for each of "
-                f"the robot's {n_r} points; give point_pairs of length {n_r}"
-            )
-        return out
-
     def reset(self) -> None:
         """Return both hands to their start configurations."""
         self.q_h = self.human_q0.copy()
@@ -281,7 +165,7 @@ class Mapper:
     @property
     def nz(self) -> int:
         """Number of synergies mapped."""
-        return self.S_h.shape[1]
+        return int(self.S_h.shape[1])
 
     def state(self) -> MappingState:
         """Both hands, their virtual objects and the map at the current configurations."""
@@ -290,98 +174,64 @@ class Mapper:
         return self._state
 
     def _evaluate(self) -> MappingState:
+        kind = self.method.object_kind
         p_h, J_h = self.human.kinematics(self.q_h, check=False)  # q_h, q_r are checked arrays
         p_r, J_r = self.robot.kinematics(self.q_r, check=False)
         # kinematics returns finite, contiguous (n, 3) arrays for the checked q_h, q_r
-        obj_h = fit_virtual_object(self._object_kind, p_h, self._prev_h, check=False)
-        obj_r = fit_virtual_object(self._object_kind, p_r, self._prev_r, check=False)
+        obj_h = fit_virtual_object(kind, p_h, self._prev_h, check=False)
+        obj_r = fit_virtual_object(kind, p_r, self._prev_r, check=False)
         if obj_h.radius <= 0.0:
             raise MappingError(
                 f"the reference points of {self.human.name} coincide; choose "
                 "distinct reference frames"
             )
         k_sc = self.fixed_k_sc if self.fixed_k_sc is not None else obj_r.radius / obj_h.radius
-        A_h = A_r = None
-        if self.method in ("ellipsoid", "sphere"):
-            A_h, A_r = obj_h.matrix, obj_r.matrix
-        q_h, q_r = self.q_h.copy(), self.q_r.copy()
-        return MappingState(q_h, q_r, p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc), A_h, A_r)
+        return MappingState._fresh(
+            q_h=self.q_h.copy(), q_r=self.q_r.copy(), p_h=p_h, p_r=p_r, J_h=J_h, J_r=J_r,
+            object_h=obj_h, object_r=obj_r, k_sc=float(k_sc), A_h=obj_h.matrix, A_r=obj_r.matrix,
+        )  # fmt: skip
 
-    def _object_map(self, k_sc: float, A_h: np.ndarray, obj_h: VirtualObject) -> np.ndarray:
-        """Human point velocities -> the robot object's parameter rates: R K_c A_h^#."""
-        return self._rotate_scale(k_sc, object_pinv(A_h, obj_h.param_mask))
-
-    def _rotate_scale(self, k_sc: float, rates: np.ndarray) -> np.ndarray:
-        """R K_c applied to parameter rates (a vector, or the rows of a matrix)."""
-        out = np.array(rates, dtype=float)
-        out[0:3] *= k_sc
-        return self._R_params @ out
-
+    # ------------------------------------------------------------------------------- the map
     def point_velocity_map(self) -> np.ndarray | None:
         """M (3 n_r x nq_h): human joint velocity -> robot target point velocity.
 
         ``A_r R K_c A_h^# J_h`` for the object methods, ``k_sc R J_h`` on the paired points for
-        fingertip; None for joint_to_joint.
+        fingertip; None for a method with a joint target (joint_to_joint).
         """
-        st = self.state()
-        if self.method in ("ellipsoid", "sphere"):
-            return st.A_r @ self._object_map(st.k_sc, st.A_h, st.object_h) @ st.J_h
-        if self.method == "fingertip":
-            rows = (3 * self.point_pairs[:, None] + np.arange(3)).reshape(-1)
-            return st.k_sc * np.kron(np.eye(len(self.point_pairs)), self.R_rh) @ st.J_h[rows]
-        return None
+        return None if self._joint_target else self.method.velocity_map(self.state())
 
-    def _target(self, st: MappingState, qdot_h: np.ndarray) -> np.ndarray:
-        """The robot's reference-point velocity [m/s] for a human joint velocity (vectors only:
-        the per-step path builds no matrix product beyond the Jacobians)."""
-        if self.method == "fingertip":
-            pdot_h = st.J_h @ qdot_h
-            return st.k_sc * (pdot_h.reshape(-1, 3)[self.point_pairs] @ self.R_rh.T).reshape(-1)
-        obj = st.object_h
-        target, ok = _object_target(
-            st.J_h, qdot_h, st.A_h, obj.observable, st.k_sc, self._R_params, st.A_r
-        )
-        if ok:
-            return target
-        rates = object_rates(st.A_h, obj.param_mask, st.J_h @ qdot_h)  # by the pseudo-inverse
-        return st.A_r @ self._rotate_scale(st.k_sc, rates)
-
-    # ------------------------------------------------------------------------------- the map
     def synergy_matrix(self) -> np.ndarray:
         """S_r (robot nq x nz) at the current configurations (eq. 19).
 
-        For the ``qp`` solver this is the unconstrained (DLS) map: limits depend on ż and dt.
+        For a solver that enforces limits this is the unconstrained map: limits depend on ż and
+        dt.
         """
         st = self.state()
-        if self.C is not None:
-            return self.C @ self.S_h
-        return self.solver.matrix(st.J_r, self._rank_r) @ self.point_velocity_map() @ self.S_h
+        M = self.method.velocity_map(st)
+        if self._joint_target:
+            return M @ self.S_h
+        return self.solver.matrix(st.J_r, self._rank_r) @ M @ self.S_h
 
     def object_velocity_matrix(self) -> np.ndarray:
         """``R K_c A_h^# J_h S_h``: the robot object's commanded parameter rates per unit ż.
 
         R turns the translation and rotation from the human's into the robot's base frame.
         """
-        st = self.state()
-        if self.method not in ("ellipsoid", "sphere"):
-            raise MappingError("object velocities are defined for the ellipsoid and sphere methods")
-        return self._object_map(st.k_sc, st.A_h, st.object_h) @ st.J_h @ self.S_h
+        return self.method.object_velocity_map(self.state()) @ self.S_h
 
     def robot_velocity(self, zdot: Sequence[float] | np.ndarray, dt: float) -> np.ndarray:
         """Robot joint velocity [rad/s] for ``zdot`` at the current configurations."""
         zdot = self._check_zdot(zdot)
-        return self._velocity(self.state(), self.S_h @ zdot, self._check_dt(dt))
+        return self._velocity(self.state(), self.S_h @ zdot, _positive_seconds(dt, "dt"))
 
     def _velocity(self, st: MappingState, qdot_h: np.ndarray, dt: float) -> np.ndarray:
         """Robot joint velocity for the human joint velocity ``qdot_h`` (checked inputs)."""
-        if self.C is not None:
-            qdot = self.C @ qdot_h
-            if self.solver.name == "qp":  # the box-constrained closest velocity is the clip
-                lb, ub = step_bounds(self.q_r, self.limits, dt)
-                qdot = np.clip(qdot, lb, ub)
-            return qdot
-        target = self._target(st, qdot_h)
-        return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
+        target = self.method.robot_target(st, qdot_h)
+        if not self._joint_target:
+            return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
+        if self.solver.enforces_limits:
+            return self.limits.clip_velocity(self.q_r, target, dt)
+        return target
 
     def _check_zdot(self, zdot: Sequence[float] | np.ndarray) -> np.ndarray:
         if type(zdot) is np.ndarray and zdot.shape == (self.nz,) and zdot.dtype == np.float64:
@@ -397,19 +247,14 @@ class Mapper:
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
         return arr
 
-    @staticmethod
-    def _check_dt(dt: float, what: str = "dt") -> float:
-        if not (math.isfinite(dt) and dt > 0):
-            raise MappingError(f"{what} must be a positive number of seconds, got {dt!r}")
-        return float(dt)
-
     # ------------------------------------------------------------------------------ motion
     def step(self, zdot: Sequence[float] | np.ndarray, dt: float) -> np.ndarray:
         """Advance both hands by one step ``dt`` [s] under synergy velocity ``zdot``.
 
-        Returns the robot configuration after the step [rad] (a copy).
+        Returns the robot configuration after the step [rad] (a copy). A step that fails (a
+        non-finite result, a solver error) raises and leaves the mapper as it was before it.
         """
-        dt = self._check_dt(dt)
+        dt = _positive_seconds(dt, "dt")
         zdot = self._check_zdot(zdot)
         st = self.state()
         qdot_h = self.S_h @ zdot
@@ -425,20 +270,18 @@ class Mapper:
         dt: float,
         st: MappingState,
     ) -> None:
-        self.q_h, q_r, self.z, finite = _euler(
-            self.q_h, qdot_h, self.q_r, qdot_r, self.z, zdot, dt
-        )
-        if self.solver.name == "qp":  # rounding in q + ((upper - q)/dt) dt must not cross a limit
-            q_r = np.clip(q_r, self.robot.lower, self.robot.upper)
-        self.q_r = q_r
+        q_h, q_r, z, finite = kernels.euler(self.q_h, qdot_h, self.q_r, qdot_r, self.z, zdot, dt)
+        if not finite:  # before any change: the mapper stays at its last good state
+            raise ConfigurationError(
+                "the mapped motion became non-finite (a singular configuration?); use the dls "
+                "or qp solver"
+            )
+        if self.solver.enforces_limits:  # rounding in q + ((upper - q)/dt) dt must not cross
+            q_r = self.limits.clip(q_r)
+        self.q_h, self.q_r, self.z = q_h, q_r, z
         self.time += dt
         self._prev_h, self._prev_r = st.object_h, st.object_r
         self._state = None
-        if not finite:
-            raise ConfigurationError(
-                "the mapped motion became non-finite (a singular "
-                "configuration?); use the dls or qp solver"
-            )
 
     def run(
         self,
@@ -455,7 +298,7 @@ class Mapper:
             A constant synergy velocity (nz,), a time series (N, nz) applied one row per step,
             or a function of time [s] returning (nz,).
         duration
-            Length of the run [s]; for a time series default ``N dt``.
+            Length of the run [s], > 0; for a time series default ``N dt``.
         dt
             Step [s].
         progress
@@ -466,7 +309,9 @@ class Mapper:
         Trajectory
             N + 1 samples, the start included.
         """
-        dt = self._check_dt(dt)
+        dt = _positive_seconds(dt, "dt")
+        if duration is not None:
+            duration = _positive_seconds(duration, "duration")
         series = None
         if callable(zdot):
             rate = zdot
@@ -474,7 +319,6 @@ class Mapper:
             arr = np.asarray(zdot, dtype=float)
             if arr.ndim == 2:
                 series = arr
-                rate = None
             else:
                 const = self._check_zdot(arr)
                 rate = lambda _t: const  # noqa: E731
@@ -488,65 +332,17 @@ class Mapper:
         else:
             if duration is None:
                 raise MappingError("give a duration [s] for a constant or function zdot")
-            n_steps = int(round(self._check_dt(duration, "duration") / dt))
+            n_steps = int(round(duration / dt))
         n_steps = max(n_steps, 1)
-        rec = _Recorder(self, n_steps + 1)
+        rec = Recorder(self, n_steps + 1)
         for k in range(n_steps):
             zd = self._check_zdot(series[k] if series is not None else rate(self.time))
             st = self.state()
             qdot_h = self.S_h @ zd
             qdot = self._velocity(st, qdot_h, dt)
-            rec.add(k, st, self, zd, qdot)
+            rec.add(k, st, zd, qdot)
             self._advance(zd, qdot_h, qdot, dt, st)
             if progress is not None:
                 progress(k + 1, n_steps)
-        rec.add(n_steps, self.state(), self, np.zeros(self.nz), np.zeros(self.robot.nq))
+        rec.add(n_steps, self.state(), np.zeros(self.nz), np.zeros(self.robot.nq))
         return rec.trajectory()
-
-
-class _Recorder:
-    """Preallocated arrays of a run."""
-
-    def __init__(self, mapper: Mapper, n: int) -> None:
-        h, r, nz = mapper.human, mapper.robot, mapper.nz
-        shapes = {
-            "t": (n,), "z": (n, nz), "zdot": (n, nz), "q_h": (n, h.nq), "q_r": (n, r.nq),
-            "qdot_r": (n, r.nq), "p_h": (n, h.n_points, 3), "p_r": (n, r.n_points, 3),
-            "center_h": (n, 3), "center_r": (n, 3), "semi_axes_h": (n, 3), "semi_axes_r": (n, 3),
-            "axes_h": (n, 3, 3), "axes_r": (n, 3, 3), "radius_h": (n,), "radius_r": (n,),
-            "k_sc": (n,),
-        }  # fmt: skip
-        self.arrays = {k: np.zeros(s) for k, s in shapes.items()}
-        self.mapper = mapper
-
-    def add(self, k: int, st: MappingState, m: Mapper, zdot: np.ndarray, qdot: np.ndarray) -> None:
-        a = self.arrays
-        a["t"][k], a["z"][k], a["zdot"][k] = m.time, m.z, zdot
-        a["q_h"][k], a["q_r"][k], a["qdot_r"][k] = st.q_h, st.q_r, qdot
-        a["p_h"][k], a["p_r"][k] = st.p_h, st.p_r
-        for side, obj in (("h", st.object_h), ("r", st.object_r)):
-            a[f"center_{side}"][k] = obj.center
-            a[f"semi_axes_{side}"][k] = obj.semi_axes
-            a[f"axes_{side}"][k] = obj.axes
-            a[f"radius_{side}"][k] = obj.radius
-        a["k_sc"][k] = st.k_sc
-
-    def trajectory(self) -> Trajectory:
-        m = self.mapper
-        return Trajectory(
-            self.arrays,
-            human_joints=m.human.joint_names,
-            robot_joints=m.robot.joint_names,
-            human_points=m.human.point_names,
-            robot_points=m.robot.point_names,
-            meta={
-                "method": m.method,
-                "solver": m.solver.name,
-                "human": m.human.name,
-                "robot": m.robot.name,
-                # rotations base -> common hand frame that the mapping used (identity without
-                # frame alignment), so that views compare the two hands' motions
-                "hand_frame_h": (m.human.hand_frame if m.align_frames else np.eye(3)).tolist(),
-                "hand_frame_r": (m.robot.hand_frame if m.align_frames else np.eye(3)).tolist(),
-            },
-        )

@@ -1,6 +1,7 @@
-"""The recorded trajectory of a mapping run and its files (NPZ, CSV, JSON).
+"""The recorded trajectory of a mapping run, and its ``.npz`` file.
 
-Keys of ``trajectory.npz`` (T samples: the start and one per step; h = human, r = robot):
+Keys of ``trajectory.npz`` (T samples: the start and one per step; h = human, r = robot), one
+table (:data:`FIELDS`) read by the recorder, the file and the views:
 
 ========================  ==================  =====================================================
 key                       shape               meaning
@@ -18,32 +19,52 @@ key                       shape               meaning
 ``k_sc``                  (T,)                scaling factor r_r / r_h (or the fixed value)
 ========================  ==================  =====================================================
 
-The baselines (joint_to_joint, fingertip) record the objects too, fitted with the ellipsoid, so that
-every method's object motion can be compared.
+The file also holds the joint and point names and ``meta`` (method, solver, hands, the hand frames
+the mapping used) as JSON. The baselines (joint_to_joint, fingertip) record the objects too,
+fitted with the ellipsoid, so that every method's object motion can be compared.
 """
 
 from __future__ import annotations
 
-import csv
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["Trajectory", "ARRAY_KEYS"]
+__all__ = ["FIELDS", "ARRAY_KEYS", "NAME_KEYS", "field_shape", "Trajectory"]
 
-ARRAY_KEYS: tuple[str, ...] = (
-    "t", "z", "zdot", "q_h", "q_r", "qdot_r", "p_h", "p_r",
-    "center_h", "center_r", "semi_axes_h", "semi_axes_r", "axes_h", "axes_r",
-    "radius_h", "radius_r", "k_sc",
-)  # fmt: skip
+#: Shape of each recorded array, in the sizes T (samples), nz (synergies), nq_h, nq_r (joints) and
+#: n_h, n_r (reference points); integers are literal sizes.
+FIELDS: dict[str, tuple[str | int, ...]] = {
+    "t": ("T",), "z": ("T", "nz"), "zdot": ("T", "nz"),
+    "q_h": ("T", "nq_h"), "q_r": ("T", "nq_r"), "qdot_r": ("T", "nq_r"),
+    "p_h": ("T", "n_h", 3), "p_r": ("T", "n_r", 3),
+    "center_h": ("T", 3), "center_r": ("T", 3),
+    "semi_axes_h": ("T", 3), "semi_axes_r": ("T", 3),
+    "axes_h": ("T", 3, 3), "axes_r": ("T", 3, 3),
+    "radius_h": ("T",), "radius_r": ("T",),
+    "k_sc": ("T",),
+}  # fmt: skip
+#: The recorded arrays, in file order.
+ARRAY_KEYS: tuple[str, ...] = tuple(FIELDS)
+#: The name lists stored beside them.
+NAME_KEYS: tuple[str, ...] = ("human_joints", "robot_joints", "human_points", "robot_points")
+
+
+def field_shape(key: str, sizes: Mapping[str, int]) -> tuple[int, ...]:
+    """The shape of array ``key`` for the given sizes (``{"T": 51, "nz": 2, ...}``)."""
+    return tuple(d if isinstance(d, int) else int(sizes[d]) for d in FIELDS[key])
 
 
 @dataclass
 class Trajectory:
-    """Arrays of a mapping run (see the module docstring for keys and shapes) and its metadata."""
+    """Arrays of a mapping run (see the module docstring for keys and shapes) and its metadata.
+
+    Arrays are attributes too: ``traj.q_r`` is ``traj.arrays["q_r"]``.
+    """
 
     arrays: dict[str, np.ndarray]
     human_joints: tuple[str, ...] = ()
@@ -62,41 +83,20 @@ class Trajectory:
         return int(self.arrays["t"].shape[0])
 
     def save_npz(self, path: str | Path) -> None:
-        """Write the arrays and the name lists to an ``.npz`` file."""
-        names = {
-            "human_joints": np.array(self.human_joints, dtype=str),
-            "robot_joints": np.array(self.robot_joints, dtype=str),
-            "human_points": np.array(self.human_points, dtype=str),
-            "robot_points": np.array(self.robot_points, dtype=str),
-        }
+        """Write the arrays, the name lists and ``meta`` (as JSON) to an ``.npz`` file."""
+        names = {k: np.array(getattr(self, k), dtype=str) for k in NAME_KEYS}
+        meta = np.array(json.dumps(self.meta))
         with open(path, "wb") as fh:
-            np.savez(fh, **self.arrays, **names)
+            np.savez(fh, **self.arrays, **names, meta=meta)
 
     @classmethod
     def load_npz(cls, path: str | Path) -> Trajectory:
         """Read a trajectory written by :meth:`save_npz`."""
-        with np.load(path) as data:
+        with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in ARRAY_KEYS if k in data}
-            names = {
-                k: tuple(str(v) for v in data[k])
-                for k in ("human_joints", "robot_joints", "human_points", "robot_points")
-                if k in data
-            }
-        return cls(arrays, **names)
-
-    def save_csv(self, path: str | Path) -> None:
-        """Write one row per sample: time, robot joints, both object centres [SI units]."""
-        header = (
-            ["t"]
-            + [f"q_r:{n}" for n in self.robot_joints]
-            + [f"center_h_{a}" for a in "xyz"]
-            + [f"center_r_{a}" for a in "xyz"]
-        )
-        rows = np.column_stack([self.t, self.q_r, self.center_h, self.center_r])
-        with open(path, "w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(header)
-            writer.writerows(rows.tolist())
+            names = {k: tuple(str(v) for v in data[k]) for k in NAME_KEYS if k in data}
+            meta = json.loads(str(data["meta"])) if "meta" in data else {}
+        return cls(arrays, **names, meta=meta)
 
     def summary(self) -> dict[str, Any]:
         """A JSON-ready summary: duration, samples, end configurations, object travel [m]."""
@@ -110,7 +110,3 @@ class Trajectory:
             "center_travel_h": travel_h,
             "center_travel_r": travel_r,
         }
-
-    def to_json(self) -> str:
-        """The summary and metadata as JSON text."""
-        return json.dumps({**self.meta, **self.summary()}, indent=2)

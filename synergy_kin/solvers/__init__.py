@@ -1,3 +1,32 @@
-"""Joint-velocity solvers."""
+# ruff: noqa: I001  (registration order: the paper's pseudo-inverse first)
+"""Joint-velocity solvers: ``q̇`` with ``J q̇ ≈ ṗ*`` for the robot's reference points.
 
-from synergy_kin.solvers.solver import *  # noqa: F401,F403
+One small interface (:class:`Solver`, which declares whether it enforces the joint limits) and a
+registry by name (:func:`register_solver`, :func:`make_solver`), with three solvers:
+
+- ``pinv`` (:class:`PinvSolver`): the paper's Moore-Penrose pseudo-inverse;
+- ``dls`` (:class:`DlsSolver`): damped least squares, damping raised near singular configurations;
+- ``qp`` (:class:`QpSolver`): the DLS objective under the joint limits reachable in one step.
+
+``pinv`` and ``dls`` ignore joint limits; ``qp`` keeps them exactly.
+"""
+
+from synergy_kin.solvers.solver import Solver, make_solver, register_solver, solver_names
+from synergy_kin.solvers.limits import JointLimits
+from synergy_kin.solvers.pinv import PinvSolver
+from synergy_kin.solvers.dls import DlsSolver, smallest_singular_value
+from synergy_kin.solvers.qp import QP_BACKENDS, QpSolver, qp_backends
+
+__all__ = [
+    "Solver",
+    "register_solver",
+    "make_solver",
+    "solver_names",
+    "JointLimits",
+    "PinvSolver",
+    "DlsSolver",
+    "QpSolver",
+    "QP_BACKENDS",
+    "qp_backends",
+    "smallest_singular_value",
+]

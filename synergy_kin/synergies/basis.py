@@ -108,7 +108,7 @@ def _vector(values: Any, n: int, what: str, where: str) -> np.ndarray:
 def _hand_of(hand: Any):
     """A Hand from a Hand, a built-in name or a description path."""
     if isinstance(hand, (str, os.PathLike)):
-        from synergy_kin.hands.config import load_hand
+        from synergy_kin.hands import load_hand
 
         return load_hand(hand)
     if not hasattr(hand, "joint_names"):

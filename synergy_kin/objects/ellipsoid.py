@@ -1,37 +1,25 @@
-"""Enclosing spheres and ellipsoids of small point sets (the hand's reference points).
+"""The minimum-volume enclosing ellipsoid (MVEE) of a point set, robust to degenerate sets.
 
-The object-based mapping of Gioioso et al. describes the hand by two virtual objects computed from
-a few reference points (typically 3-5 fingertips, 0.02-0.2 m apart):
-
-* the minimum enclosing sphere, whose radius ratio gives the scaling factor ``k_sc = r_r / r_h``;
-* the minimum-volume enclosing ellipsoid (MVEE), whose centre, axes and semi-axes are tracked.
-
-Both run at every step of a control loop, on 3-20 points, where an interpreted version pays more
-for its per-operation overhead than for the arithmetic: this module validates input and wraps
-results, the numeric work is compiled with numba in :mod:`synergy_kin._kernels.sphere` (an exact
-Welzl with move-to-front and pivoting, optionally warm started from the previous step's support,
-:func:`min_enclosing_sphere_warm`) and :mod:`synergy_kin._kernels.mvee` (the ellipsoid on the dual
-log-det problem: in closed form for n = d + 1 points, from one scalar equation for n = d + 2,
-otherwise by an active-set Newton method with warm starts; axes kept continuous along a motion).
-
-All lengths are in metres (any consistent unit works; nothing here is unit-specific except the
-documented absolute constants).
+The virtual ellipsoid of the mapping (its centre, axes and semi-axes are what the paper tracks).
+The numeric work is compiled (:mod:`synergy_kin._kernels.mvee`: the dual log-det problem, in
+closed form for n = d + 1 points, from one scalar equation for n = d + 2, otherwise by an
+active-set Newton method with warm starts; axes kept continuous along a motion); this module
+validates input and wraps results. Lengths in metres (any consistent unit works; nothing here is
+unit-specific except the documented absolute constants).
 """
 
 from __future__ import annotations
 
 import math
-import operator
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from synergy_kin._kernels import mvee as mvee_kernel
-from synergy_kin._kernels import sphere as sphere_kernel
+from synergy_kin._kernels import layout
+from synergy_kin._kernels import mvee as kernel
 from synergy_kin.errors import GeometryError
+from synergy_kin.objects._checks import as_points, positive_float
 
 __all__ = [
     "RANK_TOL",
@@ -40,13 +28,10 @@ __all__ = [
     "MAX_ITERATIONS",
     "EllipsoidFit",
     "affine_hull",
-    "min_enclosing_sphere",
-    "min_enclosing_sphere_warm",
-    "sphere_unchecked",
-    "fit_unchecked",
-    "enclosing_unchecked",
     "mvee",
+    "fit_unchecked",
     "ellipsoid_contains",
+    "previous_fit_arrays",
 ]
 
 RANK_TOL: float = 1e-9
@@ -78,48 +63,6 @@ MAX_ITERATIONS: int = 100
 FloatArray = NDArray[np.float64]
 
 
-# --------------------------------------------------------------------------------------------
-# Input validation
-# --------------------------------------------------------------------------------------------
-
-
-def _as_points(points: ArrayLike) -> FloatArray:
-    """``points`` as a finite, contiguous float64 array of shape (n, 3), n >= 1, or raise."""
-    try:
-        arr = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise GeometryError(
-            f"points cannot be read as a float array ({exc}); pass an (n, 3) array of xyz "
-            "positions in metres"
-        ) from None
-    if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < 1:
-        raise GeometryError(
-            f"points must have shape (n, 3) with n >= 1, got shape {arr.shape}; pass one xyz row "
-            "per point"
-        )
-    if not np.isfinite(arr).all():
-        raise GeometryError(
-            "points contain NaN or infinite values; remove or repair the non-finite rows first"
-        )
-    return np.ascontiguousarray(arr)  # the kernels are compiled for contiguous arrays
-
-
-def _positive_float(value: float, name: str, upper: float = math.inf) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        x = math.nan
-    if not (0.0 < x <= upper):
-        bound = "" if math.isinf(upper) else f" and <= {upper:g}"
-        raise GeometryError(f"{name} must be a finite number > 0{bound}, got {value!r}; fix it")
-    return x
-
-
-# --------------------------------------------------------------------------------------------
-# Affine hull
-# --------------------------------------------------------------------------------------------
-
-
 def affine_hull(
     points: ArrayLike, rank_tol: float = RANK_TOL
 ) -> tuple[FloatArray, FloatArray, int]:
@@ -143,134 +86,14 @@ def affine_hull(
     rank : int
         Dimension of the hull, 0 (all points coincide) to 3.
     """
-    arr = _as_points(points)
-    rank_tol = _positive_float(rank_tol, "rank_tol", upper=1.0)
-    centroid, _, _, vt, rank = mvee_kernel.hull(arr, rank_tol)
+    arr = as_points(points)
+    rank_tol = positive_float(rank_tol, "rank_tol", upper=1.0)
+    centroid, _, _, vt, rank = kernel.hull(arr, rank_tol)
     return centroid, vt[:rank].T.copy(), int(rank)
 
 
-# --------------------------------------------------------------------------------------------
-# Minimum enclosing sphere (Welzl, move-to-front: synergy_kin._kernels.sphere)
-# --------------------------------------------------------------------------------------------
 
 
-def min_enclosing_sphere(points: ArrayLike) -> tuple[FloatArray, float]:
-    """Exact minimum enclosing sphere of a point set.
-
-    Welzl's algorithm with move-to-front and Gaertner's pivoting, run on the points in their given
-    order (deterministic; the sphere itself is unique, so any order gives the same result up to
-    rounding). Supports of 2, 3 and 4 points use closed-form circumcentres; collinear or coplanar
-    supports, which only rounding can produce, fall back to the support's own minimum ball.
-    Coincident, collinear and coplanar inputs are all handled. Compiled
-    (:mod:`synergy_kin._kernels.sphere`). :func:`min_enclosing_sphere_warm` returns the same sphere
-    and its support, and accepts the previous step's support as a warm start.
-
-    Parameters
-    ----------
-    points : array_like, shape (n, 3)
-        Points in metres, n >= 1.
-
-    Returns
-    -------
-    centre : ndarray, shape (3,)
-        Sphere centre (metres).
-    radius : float
-        Sphere radius (metres), the largest distance from ``centre`` to a point, so every point
-        is inside by construction; 0 for a single point.
-
-    Raises
-    ------
-    GeometryError
-        If ``points`` is not an (n, 3) array with n >= 1 or holds non-finite values.
-    """
-    centre, radius, _ = sphere_unchecked(_as_points(points))
-    return centre, radius
-
-
-def min_enclosing_sphere_warm(
-    points: ArrayLike, previous_support: Sequence[int] | None = None
-) -> tuple[FloatArray, float, tuple[int, ...]]:
-    """:func:`min_enclosing_sphere`, warm started from the support of the previous step.
-
-    Along a motion the support (the 1-4 points on the sphere that decide it) rarely changes. The
-    ball through the previous support points is accepted only if it is exactly optimal: the points
-    are affinely independent, the centre lies in their convex hull, and every point is inside
-    (to Welzl's own boundary slack), the optimality conditions of the minimum ball. Otherwise, or
-    when the indices no longer fit the points, the answer comes from Welzl's algorithm as in
-    :func:`min_enclosing_sphere`. Either way the ball is computed from its support in index order,
-    so the warm and the cold answer are the same bits whenever they find the same support, as
-    they do for points in general position.
-
-    Parameters
-    ----------
-    points : array_like, shape (n, 3)
-        Points in metres, n >= 1.
-    previous_support : sequence of int, optional
-        Indices into ``points``, typically the ``support`` returned by the previous call. Ignored
-        unless they are 1-4 distinct indices in ``range(n)``.
-
-    Returns
-    -------
-    centre : ndarray, shape (3,)
-        Sphere centre (metres).
-    radius : float
-        Sphere radius (metres), the largest distance from ``centre`` to a point.
-    support : tuple of int
-        Sorted indices of the points the sphere was built from (on its boundary).
-
-    Raises
-    ------
-    GeometryError
-        If ``points`` is not an (n, 3) finite array with n >= 1, or ``previous_support`` is not
-        a sequence of integers.
-    """
-    arr = _as_points(points)
-    hint = None
-    if previous_support is not None:
-        try:
-            indices = sorted(map(operator.index, previous_support))
-        except TypeError:
-            raise GeometryError(
-                f"previous_support must be a sequence of point indices or None, got "
-                f"{previous_support!r}; pass the support returned by the last call"
-            ) from None
-        n = arr.shape[0]
-        if (
-            1 <= len(indices) <= 4
-            and indices[0] >= 0
-            and indices[-1] < n
-            and all(a < b for a, b in zip(indices, indices[1:], strict=False))
-        ):
-            hint = tuple(indices)
-    return sphere_unchecked(arr, hint)
-
-
-def sphere_unchecked(
-    points: FloatArray, previous_support: tuple[int, ...] | None = None
-) -> tuple[FloatArray, float, tuple[int, ...]]:
-    """:func:`min_enclosing_sphere_warm` without input validation, for a control loop that
-    already holds a finite float (n, 3) array and the support the previous call returned (a hint
-    that does not fit the points is ignored, as there)."""
-    centre, radius, support, _ = sphere_kernel.meb(points, _hint(previous_support, len(points)))
-    return centre, float(radius), tuple(support.tolist())
-
-
-_NO_HINT = np.zeros(0, dtype=np.int64)
-
-
-def _hint(previous_support: tuple[int, ...] | None, n: int) -> np.ndarray:
-    """The kernel's warm-start support: the previous one if it fits n points, else none."""
-    if previous_support and len(previous_support) <= 4 and previous_support[-1] < n:
-        return np.array(previous_support, dtype=np.int64)
-    return _NO_HINT
-
-
-# --------------------------------------------------------------------------------------------
-# Minimum-volume enclosing ellipsoid
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True, eq=False)
 class EllipsoidFit:
     """An enclosing ellipsoid ``{x : (x - center)^T M (x - center) <= 1}``.
 
@@ -322,18 +145,17 @@ class EllipsoidFit:
     def _fresh(
         cls, buf: FloatArray, rank: int, iterations: int, gap: float, converged: bool
     ) -> EllipsoidFit:
-        """Build from the kernel's output ``buf`` (centre, semi-axes, axes row-major, weights)
-        without the defensive copies of the public constructor: the four arrays are read-only
+        """Build from the kernel's fit buffer (:mod:`synergy_kin._kernels.layout`) without the defensive copies of the public constructor: the four arrays are read-only
         views of ``buf``."""
         buf.flags.writeable = False
         fit = object.__new__(cls)
         attrs = fit.__dict__
-        attrs["center"] = buf[0:3]
-        attrs["semi_axes"] = buf[3:6]
-        attrs["axes"] = buf[6:15].reshape(3, 3)
+        attrs["center"] = buf[layout.CENTER : layout.CENTER + 3]
+        attrs["semi_axes"] = buf[layout.SEMI_AXES : layout.SEMI_AXES + 3]
+        attrs["axes"] = buf[layout.AXES : layout.AXES + 9].reshape(3, 3)
         attrs["rank"] = int(rank)
         attrs["iterations"] = int(iterations)
-        attrs["weights"] = buf[15:]
+        attrs["weights"] = buf[layout.WEIGHTS :]
         attrs["gap"] = float(gap)
         attrs["converged"] = bool(converged)
         return fit
@@ -366,7 +188,7 @@ def ellipsoid_contains(fit: EllipsoidFit, points: ArrayLike) -> FloatArray:
     ndarray, shape (n,)
         Dimensionless squared distances.
     """
-    pts = _as_points(points)
+    pts = as_points(points)
     # Elementwise, in a fixed order (no BLAS kernel with its own summation order or fused
     # multiply-adds): the compiled mvee evaluates exactly these operations when it enlarges a
     # fit to contain its points, so the guarantee holds to the last bit.
@@ -441,9 +263,9 @@ def mvee(
         If ``points`` is not an (n, 3) finite array with n >= 1, or ``tol`` or
         ``thickness_fraction`` is out of range, or ``previous`` is not an EllipsoidFit.
     """
-    arr = _as_points(points)
-    tol = _positive_float(tol, "tol")
-    thickness_fraction = _positive_float(thickness_fraction, "thickness_fraction", upper=1.0)
+    arr = as_points(points)
+    tol = positive_float(tol, "tol")
+    thickness_fraction = positive_float(thickness_fraction, "thickness_fraction", upper=1.0)
     if previous is not None and not isinstance(previous, EllipsoidFit):
         raise GeometryError(
             f"previous must be an EllipsoidFit or None, got {type(previous).__name__}; pass the "
@@ -461,13 +283,6 @@ def mvee(
     return fit_unchecked(arr, tol, previous, thickness_fraction)
 
 
-# Stand-ins for "no previous fit" (read-only like a fit's arrays, so the kernel compiles once).
-_NO_AXES = np.eye(3)
-_NO_SEMI = np.ones(3)
-_NO_WEIGHTS = np.zeros(0)
-for _arr in (_NO_AXES, _NO_SEMI, _NO_WEIGHTS):
-    _arr.flags.writeable = False
-
 
 def fit_unchecked(
     points: FloatArray,
@@ -477,50 +292,21 @@ def fit_unchecked(
 ) -> EllipsoidFit:
     """:func:`mvee` without input validation, for a control loop that already holds a finite
     C-contiguous float64 (n, 3) array and valid options."""
-    buf = np.empty(15 + points.shape[0])
-    rank, iterations, gap, converged = mvee_kernel.fit(
+    buf = np.empty(layout.fit_buffer_size(points.shape[0]))
+    rank, iterations, gap, converged = kernel.fit(
         points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
-        *_previous_arrays(previous), buf,
+        *previous_fit_arrays(previous), buf,
     )  # fmt: skip
     return EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
 
 
-def enclosing_unchecked(
-    points: FloatArray,
-    tol: float,
-    previous: EllipsoidFit | None,
-    previous_support: tuple[int, ...] | None,
-) -> tuple[EllipsoidFit, float, tuple[int, ...]]:
-    """The MVEE (:func:`fit_unchecked`) and the minimum enclosing sphere's radius and support
-    (:func:`sphere_unchecked`) of the same points, in one compiled call: what a virtual
-    ellipsoid needs at every step of a motion."""
-    buf = np.empty(15 + points.shape[0])
-    rank, iterations, gap, converged, radius, support = _enclosing(
-        points, tol, RANK_TOL, THICKNESS_FRACTION, DEGENERATE_RADIUS, MAX_ITERATIONS,
-        *_previous_arrays(previous), _hint(previous_support, points.shape[0]), buf,
-    )  # fmt: skip
-    fit = EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
-    return fit, radius, tuple(support.tolist())
 
-
-def _previous_arrays(
+def previous_fit_arrays(
     previous: EllipsoidFit | None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, int, bool]:
     """The kernel's view of the previous fit: axes, semi-axes, weights, rank, whether given."""
     if previous is None:
-        return _NO_AXES, _NO_SEMI, _NO_WEIGHTS, -1, False
+        return layout.IDENTITY_AXES, layout.NO_SEMI_AXES, layout.NO_WEIGHTS, -1, False
     return previous.axes, previous.semi_axes, previous.weights, previous.rank, True
 
 
-@njit(cache=True)
-def _enclosing(
-    points, tol, rank_tol, thickness, degenerate, max_iter,
-    prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,
-):  # fmt: skip
-    """:func:`mvee_kernel.fit` and :func:`sphere_kernel.meb` of the same points, one call."""
-    rank, iterations, gap, converged = mvee_kernel.fit(
-        points, tol, rank_tol, thickness, degenerate, max_iter,
-        prev_axes, prev_semi, prev_weights, prev_rank, has_prev, buf,
-    )  # fmt: skip
-    _, radius, support, _ = sphere_kernel.meb(points, hint)
-    return rank, iterations, gap, converged, radius, support

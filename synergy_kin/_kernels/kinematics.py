@@ -1,0 +1,50 @@
+"""Compiled reference-point kinematics from Pinocchio's joint Jacobians.
+
+After ``pinocchio.computeJointJacobians`` the model's data holds ``J`` (6, nv): for each velocity
+coordinate the spatial velocity, in the world frame, of the body it moves (``[v; ω]``, v the
+velocity of the body point at the world origin). A point p moved by that coordinate has velocity
+``v + ω × p``; a coordinate that does not support the point's frame does not move it. One call
+turns ``J`` and the points' world positions into the stacked translational Jacobian in the hand's
+base frame, through the joint coupling (``J_all M``, sparse: one entry per coupled coordinate),
+replacing one Pinocchio frame-Jacobian call per point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["point_kinematics"]
+
+
+@njit(cache=True)
+def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos, nq):
+    """Positions (n, 3) and Jacobian (3n, nq) of the points in the base frame.
+
+    ``world`` (n, 3): point positions in the model's world frame [m]; ``supports`` (n, nv): the
+    velocity coordinates that move each point; the coupling ``M`` (nv, nq) as its non-zeros
+    ``M[rows[e], cols[e]] = gains[e]``; the base frame's placement in the world (``base_rot``
+    with the base axes as columns, ``base_pos`` [m]): base coordinates ``R^T (x - t)``.
+    """
+    n = world.shape[0]
+    pos = np.empty((n, 3))
+    jac = np.zeros((3 * n, nq))
+    R = base_rot
+    for i in range(n):
+        px, py, pz = world[i, 0], world[i, 1], world[i, 2]
+        dx, dy, dz = px - base_pos[0], py - base_pos[1], pz - base_pos[2]
+        for a in range(3):
+            pos[i, a] = R[0, a] * dx + R[1, a] * dy + R[2, a] * dz
+        for e in range(rows.shape[0]):
+            v = rows[e]
+            if not supports[i, v]:
+                continue
+            wx, wy, wz = J6[3, v], J6[4, v], J6[5, v]
+            # v + ω × p, in world axes
+            jx = J6[0, v] + wy * pz - wz * py
+            jy = J6[1, v] + wz * px - wx * pz
+            jz = J6[2, v] + wx * py - wy * px
+            g, k = gains[e], cols[e]
+            for a in range(3):
+                jac[3 * i + a, k] += g * (R[0, a] * jx + R[1, a] * jy + R[2, a] * jz)
+    return pos, jac

@@ -1,0 +1,86 @@
+"""``synergy-kin hands`` and ``synergy-kin inspect``: the hands, their trees, tips and configs."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.values import names, xacro_args
+from synergy_kin.hands import BUILTIN_HANDS, Hand, load_hand
+
+__all__ = ["register", "load", "add_hand_options"]
+
+
+def add_hand_options(p: argparse.ArgumentParser) -> None:
+    """Options of every command that loads a hand from a description."""
+    p.add_argument(
+        "--xacro-arg",
+        action="append",
+        metavar="NAME=VALUE",
+        help="xacro argument for xacro sources (repeatable)",
+    )
+
+
+def load(
+    source: str, args: argparse.Namespace, points: str | None, root_link: str | None, quiet: bool
+) -> Hand:
+    """The hand ``source`` with the command line's reference points, root link and xacro
+    arguments; the choices made for a hand that is not built in are printed on stderr."""
+    with warnings_to_stderr():
+        hand = load_hand(
+            source,
+            reference_points=names(points),
+            root_link=root_link,
+            xacro_args=xacro_args(args.xacro_arg),
+        )
+    if not quiet and source not in BUILTIN_HANDS:
+        for note in hand.notes:
+            print(f"synergy-kin: {hand.name}: {note}", file=sys.stderr)
+    return hand
+
+
+def _cmd_hands(args: argparse.Namespace) -> int:
+    for name in args.hands or list(BUILTIN_HANDS):
+        with warnings_to_stderr():
+            hand = load_hand(name)
+        pos = hand.positions(hand.start)
+        mimic = f", {len(hand.mimic_joint_names)} mimic" if hand.mimic_joint_names else ""
+        print(
+            f"{hand.name}: {hand.nq} DoF{mimic}, {hand.n_points} reference points at the start "
+            "configuration [m]:"
+        )
+        for label, p in zip(hand.point_names, pos, strict=True):
+            print(f"  {label:<16s} {p[0]: .4f} {p[1]: .4f} {p[2]: .4f}")
+    return 0
+
+
+def _cmd_inspect(args: argparse.Namespace) -> int:
+    from synergy_kin.hands.inspect import describe_hand, write_config
+
+    hand = load(args.source, args, args.points, args.root_link, quiet=True)
+    print(describe_hand(hand))
+    if args.write_config:
+        print(f"wrote {write_config(hand, args.write_config)}")
+    return 0
+
+
+def register(sub: Any) -> None:
+    """Add ``hands`` and ``inspect`` to the subcommands ``sub``."""
+    p = sub.add_parser("inspect", help="a hand's kinematic tree, tips, DoF and enclosing sphere")
+    p.add_argument("source", help="built-in name, URDF, xacro or config (.toml)")
+    p.add_argument("--root-link", help="cut the hand out of a bigger model at this link")
+    p.add_argument("--points", help="reference frames, comma list (default: the tips)")
+    p.add_argument("--write-config", metavar="FILE", help="write an editable hand config (.toml)")
+    add_hand_options(p)
+    p.set_defaults(func=_cmd_inspect)
+    p = sub.add_parser(
+        "hands", help="list hands: DoF and reference points at the start configuration"
+    )
+    p.add_argument(
+        "hands",
+        nargs="*",
+        help=f"built-in names or URDF/xacro/TOML paths (default: {', '.join(BUILTIN_HANDS)})",
+    )
+    p.set_defaults(func=_cmd_hands)

@@ -1,0 +1,189 @@
+"""``synergy-kin map`` (the main job) and ``synergy-kin view``: map synergies along a motion,
+write the run's directory, show it in the browser."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from synergy_kin.cli.console import Progress, warnings_to_stderr
+from synergy_kin.cli.hands import add_hand_options, load
+from synergy_kin.cli.values import floats, positive_int
+from synergy_kin.errors import UsageError
+from synergy_kin.mapping import Mapper, Trajectory, method_names
+from synergy_kin.solvers import qp_backends, solver_names
+from synergy_kin.synergies import SynergyBasis, default_synergies
+
+__all__ = ["register"]
+
+
+def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dict[str, Any]]:
+    """Build the Mapper and the synergy input of ``map`` / ``view``."""
+    with warnings_to_stderr():
+        basis = (
+            SynergyBasis.load(args.synergies, mean=args.mean)
+            if args.synergies
+            else default_synergies()
+        )
+    robot_source = args.config or args.robot
+    if robot_source is None:
+        raise UsageError("no robot hand given; pass --robot NAME|PATH or --config FILE")
+    human = load(args.human, args, args.human_points, None, args.quiet)
+    robot = load(robot_source, args, args.robot_points, args.root_link, args.quiet)
+    if args.synergy is not None and args.zdot is not None:
+        raise UsageError("give --synergy K or --zdot v1,v2,..., not both")
+    if args.zdot is not None and Path(args.zdot).is_file():  # a time series, one row per step
+        series = np.loadtxt(
+            args.zdot, delimiter="," if args.zdot.endswith(".csv") else None, comments="#", ndmin=2
+        )
+        indices, zdot = list(range(series.shape[1])), series
+    elif args.zdot is not None:
+        zdot = floats(args.zdot, "--zdot")
+        indices = list(range(zdot.size))
+    else:
+        k = 1 if args.synergy is None else args.synergy
+        indices, zdot = [k - 1], np.array([args.rate])
+    if max(indices) >= basis.nz or min(indices) < 0:
+        raise UsageError(
+            f"the synergy basis has {basis.nz} synergies; --synergy / --zdot ask "
+            f"for synergy {max(indices) + 1}"
+        )
+    options: dict[str, Any] = {}
+    if args.damping is not None:
+        options["damping"] = args.damping
+    if args.qp_backend is not None:
+        options["backend"] = args.qp_backend
+    mapper = Mapper(
+        human, robot, args.method, args.solver, basis,
+        synergy_indices=indices,
+        human_q0=floats(args.human_q0, "--human-q0") if args.human_q0 else None,
+        robot_q0=floats(args.robot_q0, "--robot-q0") if args.robot_q0 else None,
+        k_sc=args.k_sc,
+        **options,
+    )  # fmt: skip
+    inputs = {
+        "human": args.human, "robot": robot_source, "root_link": args.root_link,
+        "method": args.method, "solver": args.solver, "solver_options": options,
+        "synergies": args.synergies or "default", "synergy_indices": indices,
+        "zdot": np.asarray(zdot).tolist(), "duration": args.duration, "dt": args.dt,
+        "k_sc": args.k_sc if args.k_sc is not None else "r_robot / r_human at every step",
+    }  # fmt: skip
+    return mapper, zdot, inputs
+
+
+def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajectory]:
+    """Build the mapping, check every output path and (for a view) the meshes, run, write."""
+    from synergy_kin.io import prepare_output_dir, prepare_output_file
+    from synergy_kin.io.mapping_json import map_to_directory
+
+    prepare_output_dir(args.out)
+    if args.html:
+        prepare_output_file(args.html, "HTML output")
+    mapper, zdot, inputs = _mapper_from_args(args)
+    if view or args.html:  # a view needs the meshes: fail before anything is written
+        for hand in (mapper.human, mapper.robot):
+            hand.geometry_model("visual")
+    duration = args.duration if args.duration is not None else (None if np.ndim(zdot) == 2 else 1.0)
+    out, traj = map_to_directory(
+        mapper,
+        zdot,
+        duration,
+        args.dt,
+        args.out,
+        inputs,
+        progress=Progress(f"mapping onto {mapper.robot.name}"),
+    )
+    print(
+        f"{mapper.human.name} -> {mapper.robot.name} ({args.method}, {args.solver}): "
+        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples; outputs in {out}/"
+    )
+    if args.html:
+        from synergy_kin import viz
+
+        print(f"view: {viz.export_html(traj, mapper.human, mapper.robot, args.html)}")
+    return mapper, traj
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    _run_mapping(args, view=False)
+    return 0
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    mapper, traj = _run_mapping(args, view=True)
+    if args.html:
+        return 0
+    from synergy_kin import viz
+
+    live = viz.show(traj, mapper.human, mapper.robot, open_browser=args.open)
+    print(f"meshcat viewer at {live.url} (Ctrl-C to stop)", flush=True)
+    live.serve_forever()
+    return 0
+
+
+def _add_map_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", help="robot hand: built-in name, URDF, xacro or config (.toml)")
+    p.add_argument("--config", help="robot hand config file (.toml), in place of --robot")
+    p.add_argument(
+        "--human", default="paradigmatic", help="human-like hand (default: paradigmatic)"
+    )
+    # the registries as they are when the parser is built: a method or solver registered by the
+    # user's code before is offered too
+    p.add_argument("--method", choices=method_names(), default="ellipsoid")
+    p.add_argument("--solver", choices=solver_names(), default="dls")
+    p.add_argument(
+        "--qp-backend", choices=qp_backends(), default=None, help="QP backend (default: daqp)"
+    )
+    p.add_argument("--damping", type=float, help="DLS/QP damping [m] (default 1e-3)")
+    p.add_argument(
+        "--synergy",
+        type=positive_int,
+        metavar="K",
+        help="move along synergy K alone (1-based; default 1) at --rate",
+    )
+    p.add_argument("--rate", type=float, default=1.0, help="rate of --synergy K [1/s]")
+    p.add_argument(
+        "--zdot",
+        metavar="V1,V2,...|FILE",
+        help="rates of synergies 1..m [1/s], or a file with one row per step",
+    )
+    p.add_argument("--duration", type=float, default=None, help="[s] (default 1)")
+    p.add_argument("--dt", type=float, default=0.01, help="step [s] (default 0.01)")
+    p.add_argument(
+        "--k-sc",
+        type=float,
+        default=None,
+        help="fixed scaling factor (default: r_robot / r_human, every step)",
+    )
+    p.add_argument("--synergies", help="synergy basis file (.npz, .csv, .mat, .npy)")
+    p.add_argument("--mean", help="mean posture file for --synergies")
+    p.add_argument("--human-q0", help="human start, comma list or file (default: basis mean)")
+    p.add_argument("--robot-q0", help="robot start, comma list or file (default: the hand's)")
+    p.add_argument("--human-points", help="human reference frames, comma list (default: tips)")
+    p.add_argument("--robot-points", help="robot reference frames, comma list (default: tips)")
+    p.add_argument("--root-link", help="cut the robot hand out of a bigger model at this link")
+    p.add_argument("--quiet", action="store_true", help="do not list the choices made")
+    add_hand_options(p)
+
+
+def register(sub: Any) -> None:
+    """Add ``map`` and ``view`` to the subcommands ``sub``."""
+    p = sub.add_parser("map", help="map synergies onto a robot hand along a motion (main job)")
+    _add_map_options(p)
+    p.add_argument(
+        "--out",
+        required=True,
+        help="output directory (mapping.json, trajectory.npz, trajectory.png, joints.png)",
+    )
+    p.add_argument("--html", help="also write a self-contained meshcat HTML view here")
+    p.set_defaults(func=_cmd_map)
+
+    p = sub.add_parser("view", help="map, then show the motion in the browser (meshcat)")
+    _add_map_options(p)
+    p.add_argument("--out", default="synergy_kin_view", help="directory for the plots and data")
+    p.add_argument("--html", help="write a self-contained HTML file instead of serving live")
+    p.add_argument("--open", action="store_true", help="open the live view in a browser")
+    p.set_defaults(func=_cmd_view)

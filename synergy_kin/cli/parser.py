@@ -1,0 +1,31 @@
+"""The argument parser of ``synergy-kin``: one subcommand per module of this package."""
+
+from __future__ import annotations
+
+import argparse
+from typing import NoReturn
+
+from synergy_kin.cli import hands, map, quality, synergies
+
+__all__ = ["build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (the usage is one --help away)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``synergy-kin``."""
+    parser = _Parser(
+        prog="synergy-kin",
+        description="Map human-hand postural synergies onto robotic hands of any kinematics.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    map.register(sub)
+    quality.register(sub)
+    hands.register(sub)
+    synergies.register(sub)
+    return parser

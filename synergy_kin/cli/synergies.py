@@ -1,0 +1,106 @@
+"""``synergy-kin synergies learn`` and ``show``: synergy bases from postures, and printed."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.values import positive_int
+from synergy_kin.hands import load_hand
+from synergy_kin.synergies import SynergyBasis, default_synergies, learn_synergies
+
+__all__ = ["register"]
+
+
+def _ratios(values: np.ndarray, limit: int = 10) -> str:
+    shown = " ".join(f"{v:.3f}" for v in values[:limit])
+    return shown + (" ..." if len(values) > limit else "")
+
+
+def _cmd_synergies_learn(args: argparse.Namespace) -> int:
+    with warnings_to_stderr():
+        hand = load_hand(args.hand)
+        basis = learn_synergies(args.postures, hand, args.components)
+        basis.save(args.out)
+    ratio = basis.explained_variance_ratio
+    print(f"{basis.source}: {basis.nz} synergies of {hand.name} ({basis.nq} joints)")
+    print(f"  explained variance ratio: {_ratios(ratio)}")
+    print(f"  cumulative:               {_ratios(np.cumsum(ratio))}")
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _cmd_synergies_show(args: argparse.Namespace) -> int:
+    with warnings_to_stderr():
+        if args.file is None:
+            basis = default_synergies()
+            if args.mean is not None:
+                basis = basis.with_mean(args.mean)
+        else:
+            basis = SynergyBasis.load(args.file, mean=args.mean)
+        if args.hand is not None:
+            basis = basis.for_hand(args.hand)
+    mean = "with" if basis.mean is not None else "without"
+    print(f"{basis.source}: {basis.nq} joints x {basis.nz} synergies, {mean} a mean posture")
+    ratio = basis.explained_variance_ratio
+    if ratio is None:
+        print("  explained variance: not given")
+    else:
+        print(f"  explained variance ratio: {_ratios(ratio)}")
+        print(f"  cumulative:               {_ratios(np.cumsum(ratio))}")
+    k = min(args.count, basis.nz)
+    names = basis.joint_names or tuple(f"row {i + 1}" for i in range(basis.nq))
+    width = max(len("joint"), *(len(n) for n in names))
+    cols = (["mean"] if basis.mean is not None else []) + [f"s{j + 1}" for j in range(k)]
+    print(f"  {'joint':<{width}s}" + "".join(f"{c:>9s}" for c in cols))
+    for i, name in enumerate(names):
+        values = ([basis.mean[i]] if basis.mean is not None else []) + list(basis.S[i, :k])
+        print(f"  {name:<{width}s}" + "".join(f"{v:9.4f}" for v in values))
+    return 0
+
+
+def register(sub: Any) -> None:
+    """Add ``synergies`` (with ``learn`` and ``show``) to the subcommands ``sub``."""
+    p = sub.add_parser("synergies", help="synergy bases: learn one from postures, show one")
+    syn = p.add_subparsers(dest="synergies_command", required=True)
+    p = syn.add_parser(
+        "learn",
+        help="learn a synergy basis by PCA of postures",
+        description="Learn a synergy basis by PCA of postures (one per row, in radians; a CSV "
+        "with '#' comments and an optional header of joint names, or a .npy array).",
+    )
+    p.add_argument("postures", help="postures file (.csv or .npy), one posture per row [rad]")
+    p.add_argument(
+        "--hand", default="paradigmatic", help="hand the postures are of (default: paradigmatic)"
+    )
+    p.add_argument(
+        "--out", required=True, help="output basis file (.npz, .csv, .mat or .npy by suffix)"
+    )
+    p.add_argument(
+        "--components",
+        type=positive_int,
+        default=None,
+        metavar="K",
+        help="synergies to keep (default: every component of non-zero variance)",
+    )
+    p.set_defaults(func=_cmd_synergies_learn)
+    p = syn.add_parser(
+        "show",
+        help="print a synergy basis: shape, explained variance, the first synergies per joint",
+    )
+    p.add_argument(
+        "file", nargs="?", default=None, help="basis file (default: the embedded default basis)"
+    )
+    p.add_argument("--hand", default=None, help="order and name the rows for this hand")
+    p.add_argument("--mean", default=None, help="mean posture file (.csv or .npy)")
+    p.add_argument(
+        "--count",
+        type=positive_int,
+        default=3,
+        metavar="N",
+        help="synergies to print (default: 3)",
+    )
+    p.set_defaults(func=_cmd_synergies_show)

@@ -1,0 +1,141 @@
+"""Reading a hand description: URDF or xacro files, their structure, their meshes.
+
+Units are SI: positions in metres [m], joint values in radians [rad] (metres for prismatic joints).
+"""
+
+from __future__ import annotations
+
+import io
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import yourdfpy
+
+from synergy_kin.errors import HandError
+
+__all__ = [
+    "expand_xacro",
+    "read_description",
+    "load_structure",
+    "resolve_mesh",
+    "missing_meshes",
+    "subtree_joints",
+]
+
+
+def expand_xacro(path: str | Path, args: Mapping[str, str] | None = None) -> str:
+    """Expand a xacro file into URDF XML.
+
+    Parameters
+    ----------
+    path
+        The ``.xacro`` file; includes are resolved relative to it.
+    args
+        xacro arguments (``<xacro:arg>``), name to value.
+
+    Returns
+    -------
+    str
+        The URDF document.
+    """
+    import xacro  # imported here: xacro is slow to import and only xacro sources need it
+
+    path = Path(path)
+    if not path.is_file():
+        raise HandError(f"xacro file {str(path)!r} not found; check the path")
+    try:
+        doc = xacro.process_file(str(path), mappings={k: str(v) for k, v in (args or {}).items()})
+    except Exception as exc:  # xacro raises XacroException, XML and name errors alike
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        hint = (
+            "pass it with xacro_args / --xacro-arg NAME=VALUE"
+            if "arg" in msg.lower()
+            else ("fix the xacro source")
+        )
+        raise HandError(f"cannot expand xacro file {path.name}: {msg}; {hint}") from None
+    return doc.toprettyxml(indent="  ")
+
+
+def read_description(source: str | Path, xacro_args: Mapping[str, str] | None = None) -> str:
+    """Read a URDF or xacro file and return checked URDF XML text.
+
+    Files whose name ends in ``.xacro`` are expanded with :func:`expand_xacro`. The text must be
+    well-formed XML whose root element is ``<robot>``.
+    """
+    path = Path(source)
+    if not path.exists():
+        raise HandError(
+            f"hand description {str(path)!r} not found; check the path or give a built-in hand name"
+        )
+    if not path.is_file():
+        raise HandError(f"hand description {str(path)!r} is not a file; give a URDF or xacro file")
+    if path.name.endswith(".xacro"):
+        text = expand_xacro(path, xacro_args)
+    else:
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise HandError(f"cannot read {path.name}: {exc}; give a text URDF file") from None
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise HandError(f"{path.name} is not well-formed XML ({exc}); fix the file") from None
+    if root.tag != "robot":
+        raise HandError(
+            f"{path.name} is XML but not a URDF (root element <{root.tag}>, expected <robot>); "
+            "give a URDF or xacro file"
+        )
+    return text
+
+
+def load_structure(urdf_xml: str, name: str) -> yourdfpy.URDF:
+    """The URDF's links and joints as yourdfpy reads them (no meshes loaded)."""
+    try:
+        return yourdfpy.URDF.load(
+            io.BytesIO(urdf_xml.encode()),
+            build_scene_graph=False,
+            build_collision_scene_graph=False,
+            load_meshes=False,
+            load_collision_meshes=False,
+        )
+    except Exception as exc:  # yourdfpy raises assorted errors on schema violations
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        raise HandError(f"{name} is not a valid URDF ({msg}); fix the file") from None
+
+
+def resolve_mesh(uri: str, package_dirs: Sequence[str], base: Path | None) -> Path | None:
+    """The file a URDF mesh URI names, or None when it cannot be found."""
+    if uri.startswith("package://"):
+        rest = uri.removeprefix("package://")
+        hits = (Path(d) / rest for d in package_dirs)
+        return next((p for p in hits if p.is_file()), None)
+    path = Path(uri.removeprefix("file://"))
+    if not path.is_absolute() and base is not None:
+        path = base.parent / path
+    return path if path.is_file() else None
+
+
+def missing_meshes(
+    structure: yourdfpy.URDF, package_dirs: Sequence[str], source: Path | None
+) -> list[str]:
+    missing = []
+    for link in structure.link_map.values():
+        for item in [*link.visuals, *link.collisions]:
+            mesh = item.geometry.mesh if item.geometry is not None else None
+            if mesh is not None and resolve_mesh(mesh.filename, package_dirs, source) is None:
+                missing.append(mesh.filename)
+    return sorted(set(missing))
+
+
+def subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:
+    """Names of the joints below ``root_link`` in the kinematic tree."""
+    children: dict[str, list[yourdfpy.Joint]] = {}
+    for joint in robot.joint_map.values():
+        children.setdefault(joint.parent, []).append(joint)
+    found, stack = set(), [root_link]
+    while stack:
+        for joint in children.get(stack.pop(), []):
+            found.add(joint.name)
+            stack.append(joint.child)
+    return found

@@ -1,0 +1,72 @@
+"""The fingertip baseline: each robot reference point moves as ``k_sc`` times its human point.
+
+Cartesian point-to-point: ``ṗ_r,i = k_sc R ṗ_h,pair(i)``, solved for joints by the Mapper's solver.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from synergy_kin.errors import MappingError
+from synergy_kin.mapping.method import MappingMethod, register_method
+
+if TYPE_CHECKING:
+    from synergy_kin.hands import Hand
+    from synergy_kin.mapping.state import MappingState
+
+__all__ = ["Fingertip"]
+
+
+@register_method
+class Fingertip(MappingMethod):
+    """Each robot point follows its paired human point, scaled by ``k_sc``.
+
+    Parameters
+    ----------
+    point_pairs
+        The human point index for each robot point; default: the robot config's
+        ``[point_pairs]`` (by name), else the human point of the same name, else human point i.
+    """
+
+    name = "fingertip"
+    options = ("point_pairs",)
+
+    def __init__(
+        self,
+        human: Hand,
+        robot: Hand,
+        rotation: np.ndarray,
+        point_pairs: Sequence[int] | None = None,
+    ) -> None:
+        super().__init__(human, robot, rotation)
+        self.point_pairs = self._pairs(point_pairs)
+        self._rows = (3 * self.point_pairs[:, None] + np.arange(3)).reshape(-1)
+
+    def _pairs(self, pairs: Sequence[int] | None) -> np.ndarray:
+        n_h, n_r = self.human.n_points, self.robot.n_points
+        if pairs is None:
+            names = self.human.point_names
+            by_config = self.robot.point_pairs
+            pairs = []
+            for i, n in enumerate(self.robot.point_names):
+                h = by_config.get(n, n)
+                pairs.append(names.index(h) if h in names else i)
+        out = np.asarray(pairs, dtype=int)
+        if out.shape != (n_r,) or out.min() < 0 or out.max() >= n_h:
+            raise MappingError(
+                f"fingertip mapping needs one human point (0..{n_h - 1}) for each of "
+                f"the robot's {n_r} points; give point_pairs of length {n_r}"
+            )
+        return out
+
+    def velocity_map(self, state: MappingState) -> np.ndarray:
+        """``k_sc R J_h`` on the paired points (3 n_r, nq_h)."""
+        blocks = np.kron(np.eye(len(self.point_pairs)), self.rotation)
+        return state.k_sc * blocks @ state.J_h[self._rows]
+
+    def robot_target(self, state: MappingState, qdot_h: np.ndarray) -> np.ndarray:
+        pdot_h = state.J_h @ qdot_h
+        return state.k_sc * (pdot_h.reshape(-1, 3)[self.point_pairs] @ self.rotation.T).reshape(-1)

@@ -1,0 +1,124 @@
+"""The joint-limit QP: the damped least-squares objective under the limits reachable in one step.
+
+``min ||J q̇ - ṗ*||² + λ² ||q̇||²`` subject to the position limits reachable in one step ``dt`` and
+the velocity limits. The objective is the DLS one (:mod:`synergy_kin.solvers.dls`, the same λ²),
+so with no limit active the QP returns the DLS solution. ``daqp`` (the default) is called through
+its own interface, the fastest path for a box-constrained QP; any other backend installed for
+qpsolvers (``proxqp``, ...) through qpsolvers. The output is projected onto the bounds, so a
+backend's tolerance never leaks out as a limit violation.
+"""
+
+from __future__ import annotations
+
+from ctypes import c_int
+from typing import Any
+
+import numpy as np
+import qpsolvers
+
+from synergy_kin._kernels import solve as kernels
+from synergy_kin.errors import SolverError
+from synergy_kin.solvers.dls import (
+    DEFAULT_DAMPING,
+    DEFAULT_MAX_DAMPING,
+    DEFAULT_SINGULAR_THRESHOLD,
+    DlsSolver,
+    check_system,
+    rank_arg,
+)
+from synergy_kin.solvers.limits import JointLimits
+from synergy_kin.solvers.solver import register_solver
+
+__all__ = ["QP_BACKENDS", "qp_backends", "QpSolver"]
+
+#: The QP backends the project tests; the first is the default (fastest, exact on boxes).
+QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
+
+# Backend options: proxqp stops at its tolerance; tighten it so that the projection onto the
+# bounds moves the solution by no more than rounding.
+_BACKEND_OPTIONS: dict[str, dict[str, float]] = {"proxqp": {"eps_abs": 1e-10, "eps_rel": 0.0}}
+
+
+def qp_backends() -> tuple[str, ...]:
+    """The backends a :class:`QpSolver` can use here: the tested ones first, then any other
+    qpsolvers backend that is installed."""
+    installed = tuple(qpsolvers.available_solvers)
+    return tuple(b for b in QP_BACKENDS if b in installed) + tuple(
+        b for b in installed if b not in QP_BACKENDS
+    )
+
+
+def _solve_daqp(P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray | None:
+    """A box-constrained QP through daqp's own interface: the first ``len(ub)`` constraints of
+    daqp are simple bounds when its constraint matrix has no rows."""
+    import daqp
+
+    sense = np.zeros(ub.shape[0], dtype=c_int)
+    x, _, exitflag, _ = daqp.solve(P, c, np.zeros((0, c.shape[0])), ub, lb, sense)
+    return np.asarray(x) if exitflag > 0 else None
+
+
+@register_solver
+class QpSolver(DlsSolver):
+    """The DLS objective with joint position (one step ahead) and velocity limits; its output
+    never leaves the limits.
+
+    Parameters
+    ----------
+    backend
+        ``"daqp"`` (default) or another qpsolvers backend (:func:`qp_backends`).
+    damping, singular_threshold, max_damping
+        As :class:`synergy_kin.solvers.DlsSolver` (the same λ², so that the unconstrained QP is
+        the DLS solve).
+    """
+
+    name = "qp"
+    enforces_limits = True
+
+    def __init__(
+        self,
+        backend: str = QP_BACKENDS[0],
+        damping: float = DEFAULT_DAMPING,
+        singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
+        max_damping: float = DEFAULT_MAX_DAMPING,
+    ) -> None:
+        super().__init__(damping, singular_threshold, max_damping)
+        if backend not in qpsolvers.available_solvers:
+            known = ", ".join(qp_backends()) or "none"
+            if backend in QP_BACKENDS:
+                raise SolverError(f"QP backend {backend!r} is not installed; pip install {backend}")
+            raise SolverError(f"unknown QP backend {backend!r}; choose one of {known}")
+        self.backend = backend
+        self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
+
+    def _solve_box(
+        self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
+    ) -> np.ndarray | None:
+        if self.backend == "daqp":
+            return _solve_daqp(P, c, lb, ub)
+        return qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
+
+    def solve(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        if q is None or limits is None or dt is None:
+            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        J, target = check_system(J, target, columns=False)
+        P, c, ok = kernels.qp_objective(
+            J, target, rank_arg(rank), self.damping, self.singular_threshold, self.max_damping
+        )
+        if not ok:
+            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
+        lb, ub = limits.step_bounds(q, dt)
+        x = self._solve_box(P, c, lb, ub)
+        if x is None or not np.all(np.isfinite(x)):
+            raise SolverError(
+                f"QP backend {self.backend} found no solution; try another backend or dls"
+            )
+        return np.clip(x, lb, ub)
