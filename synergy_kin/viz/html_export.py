@@ -1,0 +1,73 @@
+"""The scene as one self-contained HTML file that opens from ``file://`` (no server, no network)."""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+from typing import Any
+
+from synergy_kin.hands import Hand
+from synergy_kin.io import prepare_output_file, write_atomic
+from synergy_kin.mapping import Trajectory
+from synergy_kin.viz._checks import _check_trajectory
+from synergy_kin.viz._meshcat_server import _server_call, _start_server, _stop_server
+from synergy_kin.viz.scene import build_scene
+
+__all__ = ["export_html"]
+
+
+def _title(traj: Trajectory, human: Hand, robot: Hand) -> str:
+    """The page title: both hands and the mapping method."""
+    method = traj.meta.get("method", "")
+    return f"synergy_kin: {human.name} -> {robot.name}" + (f" ({method})" if method else "")
+
+
+def export_html(
+    traj: Trajectory,
+    human: Hand,
+    robot: Hand,
+    path: str | Path,
+    **options: Any,
+) -> Path:
+    """Write the scene and its animation as one self-contained HTML file.
+
+    The page embeds meshcat's viewer (JavaScript) and every mesh and command of the scene; it
+    needs no server and no network and opens from ``file://``. A temporary meshcat server on
+    127.0.0.1 is started to assemble it (``Visualizer.static_html()``) and stopped again. The
+    file is written to a temporary sibling and renamed, so a failure leaves no partial file.
+
+    Parameters
+    ----------
+    traj, human, robot
+        As :func:`build_scene`.
+    path
+        The HTML file to write (replaced if it exists); its directory must exist.
+    **options
+        Keyword arguments of :func:`build_scene` (``spacing``, ``max_frames``, ``speed``,
+        ``loop``, ``play``, ``human_color``, ``robot_color``, ``point_radius``).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    OutputError
+        ``path`` is a directory or its directory cannot be created or written.
+    HandError, ConfigurationError
+        As :func:`build_scene`.
+    """
+    path = prepare_output_file(path, "HTML output")
+    _check_trajectory(traj, human, robot)  # before a server is started for nothing
+    vis = _start_server()
+    try:
+        _server_call("loading the scene", build_scene, vis, traj, human, robot, **options)
+        page = _server_call("exporting the scene", vis.static_html)
+    finally:
+        _stop_server(vis)
+    page = page.replace(
+        "<title>MeshCat</title>", f"<title>{html.escape(_title(traj, human, robot))}</title>", 1
+    )
+    write_atomic(path, page, "HTML output")
+    return path
