@@ -131,6 +131,8 @@ def _object_transform(center: np.ndarray, axes: np.ndarray, semi: np.ndarray) ->
     """The unit sphere's transform that makes it the object of ``center`` [m], principal
     ``axes`` (columns) and semi-axes ``semi`` [m]."""
     return _transform(_rotation_of(axes), center, _semi_axes(semi))
+
+
 def _load_side(
     vis: meshcat.Visualizer,
     drawing: _HandDrawing,
