@@ -44,7 +44,7 @@ def _run_commands(block: str, cwd) -> None:
         argv = shlex.split(line)
         assert argv[0] == "synergy-kin", line
         if argv[1] == "view" and "--html" not in argv:
-            continue  # a live server runs until stopped; tests/test_viz.py covers it
+            continue  # a live server runs until stopped; tests/viz/ covers it
         proc = subprocess.run(
             [sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
             cwd=cwd,
