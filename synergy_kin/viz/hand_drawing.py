@@ -1,10 +1,9 @@
 """One hand in the meshcat scene: its geometry loaded as nodes, placed at a configuration.
 
-:class:`_HandDrawing` loads the geometry chosen by :func:`~synergy_kin.viz.hand_geometry.
-_visual_model` through Pinocchio's ``MeshcatVisualizer``, shaded in the hand's colour family,
-under ``/meshcat/synergy_kin/<side>``, and names the nodes of the hand's points, object and path.
-It gives the geometry placements at any configuration (for the animation) and their bounding
-boxes (for laying the scene out).
+:class:`_HandDrawing` loads the geometry that :mod:`.hand_geometry` chooses through Pinocchio's
+``MeshcatVisualizer``, shaded in the hand's colour family, under ``/meshcat/synergy_kin/<side>``,
+and names the nodes of the hand's points, object and path. It gives the geometry placements at
+any configuration (for the animation) and their bounding boxes (for laying the scene out).
 """
 
 from __future__ import annotations
