@@ -1,3 +1,73 @@
-"""Grasp analysis."""
+"""Grasp analysis of a compliant, synergy-actuated hand: hard-finger contacts, grasp matrix, the
+quasistatic maps, controllable internal forces and the force-closure cost.
 
-from synergy_kin.grasp.analysis import *  # noqa: F401,F403
+The quality measures of section IV of Gioioso et al. are those of SynGrasp 2.2: the linear maps of
+``SGquasistaticMaps`` (Prattichizzo, Malvezzi, Bicchi, RSS 2010 / 2011) from a change of the
+synergy references to object motion and contact forces, and the force-closure cost of ``SGVcost``
+(Bicchi 1995; Gabiccini, Bicchi, Prattichizzo, Malvezzi, Autonomous Robots 31, 2011) minimised over
+the internal forces that the synergies can control. The definitions of this package reproduce
+SynGrasp's exactly (same signs, same stiffness placement, same penalty function).
+
+Units. Every function is plain linear algebra and works in any consistent unit system: with lengths
+in L and forces in F, the contact stiffness ``Ks`` is in F/L, the joint stiffness ``Kq`` in F L/rad,
+the synergy stiffness ``Kz`` in F L per synergy unit, ``J`` in L/rad, the moment rows of ``G`` in L,
+``fmin``/``fmax``/``k`` in F, and the cost in 1/F^2. The project uses SI (m, N, N/m, N m/rad).
+SynGrasp works in millimetres with *numerically* unit stiffnesses (1 N/mm and 1 N mm/rad); the
+same physical grasp in SI therefore has ``Ks = 1e3`` N/m and ``Kq = Kz = 1e-3`` N m/rad, and then
+gives the same contact-force map ``P`` (N per synergy unit), hence the same internal-force basis,
+costs and verdicts. Identity stiffnesses in metres describe a different, physically stiffer-jointed
+hand (the ratio of joint to contact compliance changes by 1e6) and give a different ``P``.
+
+Contacts are hard-finger (point contacts with friction): each transmits a 3-D force and no torque,
+so the contact-force vector ``lambda`` has 3 entries per contact, contact by contact.
+
+Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian), ``grasp_matrix``
+(``G`` and its right inverse), ``stiffness``, ``quasistatic`` (the maps of a synergy change),
+``subspaces`` (internal forces ``range(P)``, rigid-body motions ``null(P)``), ``force_closure``
+(contact forces, constraints, the ``SGVcost`` cost), ``internal_forces`` (its minimisation) and
+``analysis`` (the whole chain, :func:`analyse_grasp`).
+"""
+
+from synergy_kin._math import skew
+from synergy_kin.grasp.analysis import GraspAnalysis, analyse_grasp
+from synergy_kin.grasp.contacts import Contacts, contact_jacobian, hard_finger_contacts
+from synergy_kin.grasp.force_closure import (
+    contact_constraints,
+    contact_forces,
+    force_closure_cost,
+    penalty,
+)
+from synergy_kin.grasp.grasp_matrix import grasp_matrix, grasp_pinv
+from synergy_kin.grasp.internal_forces import ForceClosureResult, optimise_internal_forces
+from synergy_kin.grasp.quasistatic import QuasistaticMaps, quasistatic_maps
+from synergy_kin.grasp.stiffness import stiffness_matrix
+from synergy_kin.grasp.subspaces import (
+    RANK_RTOL,
+    RigidBodyMotions,
+    internal_force_basis,
+    rigid_body_motions,
+)
+
+__all__ = [
+    "RANK_RTOL",
+    "Contacts",
+    "QuasistaticMaps",
+    "RigidBodyMotions",
+    "ForceClosureResult",
+    "GraspAnalysis",
+    "skew",
+    "hard_finger_contacts",
+    "grasp_matrix",
+    "grasp_pinv",
+    "contact_jacobian",
+    "stiffness_matrix",
+    "quasistatic_maps",
+    "internal_force_basis",
+    "rigid_body_motions",
+    "contact_forces",
+    "contact_constraints",
+    "penalty",
+    "force_closure_cost",
+    "optimise_internal_forces",
+    "analyse_grasp",
+]
