@@ -7,6 +7,7 @@ drive scipy's ``trust-exact``, with restarts until the Newton decrement certifie
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, overload
 
 import numpy as np
 import scipy.optimize
@@ -69,13 +70,41 @@ class ForceClosureResult:
         _freeze(self, ("y", "forces", "sigma"))
 
 
+# The order fixes which derivatives come back: the overloads tell the type checker.
+@overload
 def _cost_derivatives(
     y: FloatArray,
     e3: FloatArray,
     lam0: FloatArray,
     nrm: FloatArray,
     params: tuple[float, float, float, float],
-    order: int,
+    order: Literal[0],
+) -> tuple[float, None, None]: ...
+@overload
+def _cost_derivatives(
+    y: FloatArray,
+    e3: FloatArray,
+    lam0: FloatArray,
+    nrm: FloatArray,
+    params: tuple[float, float, float, float],
+    order: Literal[1],
+) -> tuple[float, FloatArray, None]: ...
+@overload
+def _cost_derivatives(
+    y: FloatArray,
+    e3: FloatArray,
+    lam0: FloatArray,
+    nrm: FloatArray,
+    params: tuple[float, float, float, float],
+    order: Literal[2],
+) -> tuple[float, FloatArray, FloatArray]: ...
+def _cost_derivatives(
+    y: FloatArray,
+    e3: FloatArray,
+    lam0: FloatArray,
+    nrm: FloatArray,
+    params: tuple[float, float, float, float],
+    order: Literal[0, 1, 2],
 ) -> tuple[float, FloatArray | None, FloatArray | None]:
     """Cost, gradient (order >= 1) and Hessian (order 2) in y.
 
@@ -168,7 +197,10 @@ def optimise_internal_forces(
 
     if y0 is None:
         target = 0.5 * (params[1] + params[2]) * nrm - lam0
-        y_start = np.linalg.lstsq(e, target.reshape(-1), rcond=None)[0] if h else np.zeros(0)
+        if h:
+            y_start = np.asarray(np.linalg.lstsq(e, target.reshape(-1), rcond=None)[0], np.float64)
+        else:
+            y_start = np.zeros(0)
     else:
         y_start = _as_array(y0, "start y0").reshape(-1)
         if y_start.shape != (h,):
@@ -237,4 +269,4 @@ def _newton_gap(
     if c <= 0.0:
         return 0.0
     step = np.linalg.lstsq(hs, g, rcond=None)[0]
-    return float(max(g @ step, 0.0)) / (2.0 * c)
+    return max(float(g @ step), 0.0) / (2.0 * c)

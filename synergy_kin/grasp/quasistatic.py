@@ -141,10 +141,11 @@ def quasistatic_maps(
     vq = gkg_inv @ (g @ ksj)
     uq = j.T @ pq + kjq + kju @ vq
     try:
-        x = np.linalg.solve(uq + kq, kq)
+        # asarray only pins the dtype numpy's stubs leave open (float64 in, float64 out)
+        x = np.asarray(np.linalg.solve(uq + kq, kq), np.float64)
         xs = x @ s
         z = s.T @ uq @ xs + ksz
-        y = np.linalg.solve(z + kz, kz)
+        y = np.asarray(np.linalg.solve(z + kz, kz), np.float64)
     except np.linalg.LinAlgError:
         raise MappingError(
             "Uq + Kq or Z + Kz is singular (geometric stiffness terms cancel the joint or "
