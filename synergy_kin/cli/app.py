@@ -284,7 +284,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 def _cmd_quality(args: argparse.Namespace) -> int:
-    from synergy_kin.paper.quality import write_quality_report
+    from synergy_kin.paper import write_quality_report
 
     with _warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None

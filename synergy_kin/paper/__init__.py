@@ -1,1 +1,85 @@
-"""The reproduction of the paper."""
+"""The reproduction of the seed paper's section IV (Gioioso et al.): Tables I-II and Fig. 4.
+
+Section IV compares, on a sphere and a cube, the grasp the paradigmatic hand makes with its own
+synergies (column P) against the grasps two robot hands make with the synergies mapped onto them:
+the virtual ellipsoid (VE, the paper's method), the virtual sphere (VS, the T-RO 2013 / SynGrasp
+variant), joint-to-joint (JtJ) and fingertip (F) mappings. Each cell is the minimum of SynGrasp's
+force-closure cost (:func:`synergy_kin.grasp.analyse_grasp`) over the internal forces the synergy
+subset can control, or "-" when force closure is not achievable. Fig. 4 drives the paradigmatic
+hand along a rigid-body motion of its grasp (a constant synergy rate in the null space of the
+contact-force map) and compares the object-centre paths the mappings produce on the robots.
+Units are SI throughout (m, rad, N).
+
+Modules, in the order of the flow:
+
+- :mod:`~synergy_kin.paper.parameters`: :class:`QualityParameters` (SynGrasp's grasp parameters);
+- :mod:`~synergy_kin.paper.basis`: :func:`resolve_synergies`, the synergy-basis argument;
+- :mod:`~synergy_kin.paper.objects`: :class:`GraspObject`, the grasped sphere or cube;
+- :mod:`~synergy_kin.paper.placement`: :func:`place_points_on_object`, contacts onto the surface;
+- :mod:`~synergy_kin.paper.setups`: :func:`grasp_setup`, the set-ups and how they are built;
+- :mod:`~synergy_kin.paper.analysis`: :func:`analyse_hand_grasp`, one hand's grasp analysis;
+- :mod:`~synergy_kin.paper.tables`: :func:`quality_tables`, Tables I-II;
+- :mod:`~synergy_kin.paper.rigid_body`: :func:`rigid_body_experiment`, Fig. 4;
+- :mod:`~synergy_kin.paper.figure`: :func:`plot_rigid_body`, Fig. 4 drawn;
+- :mod:`~synergy_kin.paper.report`: :func:`write_quality_report`, Markdown, CSV and JSON.
+"""
+
+from synergy_kin.paper.analysis import analyse_hand_grasp
+from synergy_kin.paper.basis import resolve_synergies
+from synergy_kin.paper.figure import plot_rigid_body
+from synergy_kin.paper.objects import OBJECT_KINDS, GraspObject
+from synergy_kin.paper.parameters import QualityParameters
+from synergy_kin.paper.placement import Placement, place_points_on_object
+from synergy_kin.paper.report import write_quality_report
+from synergy_kin.paper.rigid_body import RigidBodyResults, RigidBodyRun, rigid_body_experiment
+from synergy_kin.paper.setups import (
+    HUMAN_CONTACTS,
+    HUMAN_HAND,
+    ROBOT_CONTACTS,
+    GraspSetup,
+    HandGrasp,
+    grasp_setup,
+)
+from synergy_kin.paper.tables import (
+    COLUMN_METHODS,
+    COLUMNS,
+    ROWS,
+    TABLE_NAMES,
+    QualityCell,
+    QualityResults,
+    QualityTable,
+    mapped_synergy_matrices,
+    quality_table,
+    quality_tables,
+)
+
+__all__ = [
+    "HUMAN_HAND",
+    "HUMAN_CONTACTS",
+    "ROBOT_CONTACTS",
+    "OBJECT_KINDS",
+    "COLUMNS",
+    "COLUMN_METHODS",
+    "ROWS",
+    "TABLE_NAMES",
+    "QualityParameters",
+    "GraspObject",
+    "Placement",
+    "HandGrasp",
+    "GraspSetup",
+    "QualityCell",
+    "QualityTable",
+    "QualityResults",
+    "RigidBodyRun",
+    "RigidBodyResults",
+    "resolve_synergies",
+    "place_points_on_object",
+    "grasp_setup",
+    "analyse_hand_grasp",
+    "mapped_synergy_matrices",
+    "quality_table",
+    "quality_tables",
+    "rigid_body_experiment",
+    "plot_rigid_body",
+    "write_quality_report",
+]
