@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from synergy_kin.hands.hand import expand_xacro
+from synergy_kin.hands import expand_xacro
 
 ROOT = Path(__file__).resolve().parents[1]
 HANDS = ("paradigmatic", "modular", "dlr_hit2")

@@ -246,7 +246,7 @@ def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_
 def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch):
     import io
 
-    from synergy_kin.cli import app as cli
+    from synergy_kin.cli import console as cli
 
     class Terminal(io.StringIO):
         def isatty(self) -> bool:
@@ -254,7 +254,7 @@ def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch)
 
     for stream, lines in ((Terminal(), 1), (io.StringIO(), 0)):
         monkeypatch.setattr(sys, "stderr", stream)
-        notice = cli._CompileNotice()
+        notice = cli.CompileNotice()
         for _ in range(3):  # numba reports every function it compiles
             notice.on_start(None)
             notice.on_end(None)

@@ -18,7 +18,7 @@ from scipy.optimize import minimize
 
 from synergy_kin._kernels import sphere as sphere_kernel
 from synergy_kin.errors import GeometryError
-from synergy_kin.objects.enclosing import (
+from synergy_kin.objects import (
     DEGENERATE_RADIUS,
     RANK_TOL,
     THICKNESS_FRACTION,

@@ -264,7 +264,7 @@ def test_own_hands_have_primitive_geometry():
 
 
 def _g1_urdf():
-    from synergy_kin.hands.builtin import example_robot_data_dir
+    from synergy_kin.hands import example_robot_data_dir
 
     return (
         example_robot_data_dir()

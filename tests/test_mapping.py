@@ -8,7 +8,7 @@ from conftest import mm, syngrasp_json
 
 import synergy_kin as sk
 from synergy_kin.mapping import Mapper
-from synergy_kin.objects.virtual_object import object_matrix, object_pinv, scale_matrix
+from synergy_kin.objects import object_matrix, object_pinv, scale_matrix
 from synergy_kin.solvers import DlsSolver, QpSolver, make_solver
 
 
@@ -160,7 +160,7 @@ def test_dls_is_the_damped_normal_equations(rng, m, n, scale):
 
 
 def test_object_rates_are_the_pseudo_inverse_rates(rng):
-    from synergy_kin.objects.virtual_object import fit_ellipsoid, object_rates
+    from synergy_kin.objects import fit_ellipsoid, object_rates
 
     for n in (3, 4, 5):
         pts = 0.05 * rng.normal(size=(n, 3))
@@ -245,7 +245,7 @@ def test_joint_to_joint_moves_only_matched_joints(human):
     robot = sk.load_hand("modular")
     corr = {"f1_j1": "index_j2", "f2_j2": ["thumb_j3", -0.5]}
     S = random_synergies(human.nq, 3)
-    mapper = Mapper(human, robot, "joint_to_joint", "dls", S, correspondence=corr)
+    mapper = Mapper(human, robot, "joint_to_joint", "dls", S, joint_to_joint=corr)
     Sr = mapper.synergy_matrix()
     assert np.allclose(Sr[robot.joint_names.index("f1_j1")], S[human.joint_names.index("index_j2")])
     assert np.allclose(
@@ -395,9 +395,14 @@ def test_streaming_step_allocates_nothing_large(human):
 def test_compiled_kernels_get_checked_shapes(rng):
     """The kernels read arrays by index without bounds checks: the public functions in front of
     them must turn mismatched shapes into one-line errors (not a crash)."""
-    from synergy_kin.objects.enclosing import EllipsoidFit, mvee
-    from synergy_kin.objects.virtual_object import ellipsoid_matrix, object_rates, sphere_matrix
-    from synergy_kin.solvers import JointLimits, smallest_singular_value, step_bounds
+    from synergy_kin.objects import (
+        EllipsoidFit,
+        ellipsoid_matrix,
+        mvee,
+        object_rates,
+        sphere_matrix,
+    )
+    from synergy_kin.solvers import JointLimits, smallest_singular_value
 
     wide = JointLimits([-1.0, -1.0, -1.0], [1.0, 1.0, 1.0], [5.0, 5.0, 5.0])  # lists are fine
 
@@ -412,7 +417,7 @@ def test_compiled_kernels_get_checked_shapes(rng):
         (sk.SolverError, lambda: DlsSolver().solve(rng.normal(size=(12, 16)), np.zeros(9))),
         (sk.SolverError, lambda: smallest_singular_value(np.zeros(3))),
         (sk.SolverError, lambda: JointLimits(np.zeros(3), np.ones(3), np.ones(2))),
-        (sk.SolverError, lambda: step_bounds(np.zeros(2), wide, 0.01)),
+        (sk.SolverError, lambda: wide.step_bounds(np.zeros(2), 0.01)),
         (sk.SolverError, lambda: QpSolver().solve(np.eye(3), np.zeros(2), np.zeros(3), wide, 0.01)),
     ]
     bad_prev = EllipsoidFit(np.zeros(3), np.ones(2), np.eye(2), 3, 0, np.ones(4) / 4, 0.0, True)

@@ -68,7 +68,7 @@ def test_readme_own_hand_commands_run_on_a_third_party_urdf(tmp_path):
     """The three commands of "Your own hand", on a URDF that is not the project's."""
     import shutil
 
-    from synergy_kin.hands.builtin import example_robot_data_dir
+    from synergy_kin.hands import example_robot_data_dir
 
     allegro = (
         example_robot_data_dir()

@@ -447,8 +447,9 @@ class Hand:
         pin.computeJointJacobians(model, data, qp)  # also runs forward kinematics
         upd = pin.updateFramePlacement
         world = np.array([upd(model, data, fid).translation for fid in self._ref_ids])
+        # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
         return point_kinematics(
-            data.J, world, self._supports, self._coupling_rows, self._coupling_cols,
+            data.J.reshape(6, -1), world, self._supports, self._coupling_rows, self._coupling_cols,
             self._coupling_gains, self._base_rot, self._base_pos, self.nq,
         )  # fmt: skip
 

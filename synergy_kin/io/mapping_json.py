@@ -26,8 +26,7 @@ import numpy as np
 
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
 from synergy_kin.io.plots import plot_joints, plot_object_centres
-from synergy_kin.mapping import Mapper
-from synergy_kin.mapping import Trajectory
+from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import VirtualObject
 
 __all__ = ["map_to_directory", "versions"]

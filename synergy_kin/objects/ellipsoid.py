@@ -94,6 +94,7 @@ def affine_hull(
 
 
 
+@dataclass(frozen=True, eq=False)
 class EllipsoidFit:
     """An enclosing ellipsoid ``{x : (x - center)^T M (x - center) <= 1}``.
 
@@ -145,8 +146,9 @@ class EllipsoidFit:
     def _fresh(
         cls, buf: FloatArray, rank: int, iterations: int, gap: float, converged: bool
     ) -> EllipsoidFit:
-        """Build from the kernel's fit buffer (:mod:`synergy_kin._kernels.layout`) without the defensive copies of the public constructor: the four arrays are read-only
-        views of ``buf``."""
+        """Build from the kernel's fit buffer (:mod:`synergy_kin._kernels.layout`) without the
+        defensive copies of the public constructor: the four arrays are read-only views of
+        ``buf``."""
         buf.flags.writeable = False
         fit = object.__new__(cls)
         attrs = fit.__dict__

@@ -56,7 +56,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from synergy_kin.errors import GeometryError, MappingError
 from synergy_kin.hands import Hand, load_hand
-from synergy_kin.mapping import Mapper
+from synergy_kin.mapping import Fingertip
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper.basis import resolve_synergies
 from synergy_kin.paper.objects import OBJECT_KINDS, GraspObject
@@ -294,27 +294,9 @@ def _hand_grasp(
     )
 
 
-def _fingertip_pairs(mapper: Mapper) -> np.ndarray | None:
-    """The point pairs of a fingertip mapper (robot point -> human point index)."""
-    # transitional: Mapper.point_pairs moves to the fingertip method
-    return (
-        mapper.method.point_pairs if hasattr(mapper.method, "point_pairs") else mapper.point_pairs
-    )
-
-
-def _pairs(human: Hand, robot: Hand, S: FloatArray) -> tuple[int, ...]:
-    """The fingertip baseline's pairing (robot contact -> human contact), from the Mapper."""
-    mapper = Mapper(
-        human,
-        robot,
-        "fingertip",
-        "pinv",
-        S[:, :1],
-        human_q0=human.start,  # type: ignore[arg-type]  # Mapper's q0: Sequence[float]
-    )
-    pairs = _fingertip_pairs(mapper)
-    assert pairs is not None
-    return tuple(int(i) for i in pairs)
+def _pairs(human: Hand, robot: Hand) -> tuple[int, ...]:
+    """The fingertip baseline's pairing (robot contact -> human contact index)."""
+    return tuple(int(i) for i in Fingertip(human, robot, np.eye(3)).point_pairs)
 
 
 def grasp_setup(
@@ -380,7 +362,7 @@ def grasp_setup(
     r_h = min_enclosing_sphere(ph0)[1]
     r_r = min_enclosing_sphere(pr0)[1]
     k_sc = r_r / r_h
-    pairs = _pairs(h, r, S)
+    pairs = _pairs(h, r)
     human_thumb = [i == 0 for i in range(h.n_points)]
     robot_thumb = [human_thumb[j] for j in pairs]
 

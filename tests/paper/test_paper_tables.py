@@ -96,7 +96,7 @@ def test_table_layout_and_dashes_exactly_where_force_closure_fails(setups, basis
     r, h = setup.robot_hand, setup.human_hand
     for col, mat in table.synergy_matrices.items():
         assert mat.shape == ((h if col == "P" else r).nq, basis[0].shape[1])
-    C = Mapper(h, r, "joint_to_joint", "pinv", basis[0]).C
+    C = Mapper(h, r, "joint_to_joint", "pinv", basis[0]).method.C
     assert np.allclose(table.synergy_matrices["JtJ"], C @ basis[0])
 
 
