@@ -149,7 +149,7 @@ class EllipsoidFit:
         """Build from the kernel's fit buffer (:mod:`synergy_kin._kernels.layout`) without the
         defensive copies of the public constructor: the four arrays are read-only views of
         ``buf``."""
-        buf.flags.writeable = False
+        buf.setflags(write=False)
         fit = object.__new__(cls)
         attrs = fit.__dict__
         attrs["center"] = buf[layout.CENTER : layout.CENTER + 3]
