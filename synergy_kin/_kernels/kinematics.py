@@ -14,7 +14,20 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["point_kinematics"]
+__all__ = ["configuration", "point_kinematics"]
+
+
+@njit(cache=True)
+def configuration(q, neutral, q_index, offset, rows, cols, gains):
+    """Pinocchio's configuration vector from the hand's independent joints ``q``: ``neutral``
+    with each movable joint ``r`` (at ``q_index[r]``) set to ``offset[r] + sum M[r, k] q[k]``,
+    the coupling M given by its non-zeros ``M[rows[e], cols[e]] = gains[e]``."""
+    qp = neutral.copy()
+    for r in range(q_index.shape[0]):
+        qp[q_index[r]] = offset[r]
+    for e in range(rows.shape[0]):
+        qp[q_index[rows[e]]] += gains[e] * q[cols[e]]
+    return qp
 
 
 @njit(cache=True)

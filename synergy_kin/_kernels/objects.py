@@ -13,7 +13,15 @@ import numpy as np
 from numba import njit
 
 from synergy_kin._kernels import mvee, sphere
-from synergy_kin._kernels.layout import AXES, CENTER, ROTATION, STRAIN, TRANSLATION
+from synergy_kin._kernels.layout import (
+    AXES,
+    CENTER,
+    ROTATION,
+    SEMI_AXES,
+    STRAIN,
+    TRANSLATION,
+    WEIGHTS,
+)
 from synergy_kin._kernels.linalg import cholesky_solve
 
 __all__ = [
@@ -73,27 +81,44 @@ def observable_strains(A: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
+def _usable_hint(hint: np.ndarray, n: int) -> np.ndarray:
+    """The previous support as a warm start, if its indices fit n points (else none)."""
+    k = hint.shape[0]
+    return hint if 0 < k <= 4 and hint[k - 1] < n else hint[:0]
+
+
+@njit(cache=True)
 def fit_ellipsoid_object(
-    points, tol, rank_tol, thickness, degenerate, max_iter,
-    prev_axes, prev_semi, prev_weights, prev_rank, has_prev, hint, buf,
+    points, tol, rank_tol, thickness, degenerate, max_iter, prev, prev_rank, has_prev, hint, buf,
 ):  # fmt: skip
-    """The MVEE of ``points`` (:func:`synergy_kin._kernels.mvee.fit`, written to ``buf``), the
-    minimum enclosing sphere's radius and support (its warm start), A at the points and the
-    observable strains: what a virtual ellipsoid needs at every step of a motion."""
+    """The MVEE of ``points`` (:func:`synergy_kin._kernels.mvee.fit`) written to the fit buffer
+    ``buf``, warm started from the previous fit's buffer ``prev`` (when ``has_prev``); the minimum
+    enclosing sphere's radius and support (warm started from the previous ``hint``); A at the
+    points and the observable strains: what a virtual ellipsoid needs at every step of a motion.
+    Returns ``(rank, iterations, gap, converged, radius, support, A, observable)``."""
+    prev_axes = prev[AXES : AXES + 9].reshape(3, 3)
     rank, iterations, gap, converged = mvee.fit(
         points, tol, rank_tol, thickness, degenerate, max_iter,
-        prev_axes, prev_semi, prev_weights, prev_rank, has_prev, buf,
+        prev_axes, prev[SEMI_AXES : SEMI_AXES + 3], prev[WEIGHTS:], prev_rank, has_prev, buf,
     )  # fmt: skip
-    _, radius, support, _ = sphere.meb(points, hint)
+    _, radius, support, _ = sphere.meb(points, _usable_hint(hint, points.shape[0]))
     A = object_matrix(points, buf[CENTER : CENTER + 3], buf[AXES : AXES + 9].reshape(3, 3), True)
     return rank, iterations, gap, converged, radius, support, A, observable_strains(A)
 
 
 @njit(cache=True)
-def fit_sphere_object(points, hint, no_axes):
-    """The minimum enclosing sphere of ``points`` (centre, radius, support) and its A."""
-    center, radius, support, _ = sphere.meb(points, hint)
-    return center, radius, support, object_matrix(points, center, no_axes, False)
+def fit_sphere_object(points, hint, buf):
+    """The minimum enclosing sphere of ``points`` written to the fit buffer ``buf`` (centre,
+    semi-axes r, identity axes), warm started from the previous ``hint``; returns the radius, the
+    support and A."""
+    center, radius, support, _ = sphere.meb(points, _usable_hint(hint, points.shape[0]))
+    buf[CENTER : CENTER + 3] = center
+    buf[SEMI_AXES : SEMI_AXES + 3] = radius
+    axes = buf[AXES : AXES + 9].reshape(3, 3)
+    axes[:, :] = 0.0
+    for k in range(3):
+        axes[k, k] = 1.0
+    return radius, support, object_matrix(points, center, axes, False)
 
 
 @njit(cache=True)

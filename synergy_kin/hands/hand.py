@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from synergy_kin._kernels.kinematics import point_kinematics
+from synergy_kin._kernels.kinematics import configuration, point_kinematics
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
 from synergy_kin.hands.description import load_structure, missing_meshes, subtree_joints
@@ -218,8 +218,9 @@ class Hand:
         self._q_all = np.array(idx_q, dtype=np.int64)
         M = self.coupling.matrix
         rows, cols = np.nonzero(M)
-        # the coupling in Pinocchio's velocity order: q̇_pin[v] = sum M[v, k] q̇[k]
-        self._coupling_rows = np.array(idx_v, dtype=np.int64)[rows]
+        # the coupling's non-zeros, by movable joint (row) and in Pinocchio's velocity order
+        self._coupling_rows = rows.astype(np.int64)
+        self._coupling_v = np.array(idx_v, dtype=np.int64)[rows]
         self._coupling_cols = cols.astype(np.int64)
         self._coupling_gains = M[rows, cols].copy()
         self.pin_joint_names: tuple[str, ...] = tuple(
@@ -401,9 +402,10 @@ class Hand:
         return self._to_pinocchio(self.as_configuration(q))
 
     def _to_pinocchio(self, q: np.ndarray) -> np.ndarray:
-        qp = self._neutral.copy()
-        qp[self._q_all] = self.coupling.matrix @ q + self.coupling.offset
-        return qp
+        return configuration(
+            q, self._neutral, self._q_all, self.coupling.offset,
+            self._coupling_rows, self._coupling_cols, self._coupling_gains,
+        )  # fmt: skip
 
     def from_pinocchio(self, q_pin: np.ndarray) -> np.ndarray:
         """Map a Pinocchio configuration vector to the hand's joint order."""
@@ -449,7 +451,7 @@ class Hand:
         world = np.array([upd(model, data, fid).translation for fid in self._ref_ids])
         # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
         return point_kinematics(
-            data.J.reshape(6, -1), world, self._supports, self._coupling_rows, self._coupling_cols,
+            data.J.reshape(6, -1), world, self._supports, self._coupling_v, self._coupling_cols,
             self._coupling_gains, self._base_rot, self._base_pos, self.nq,
         )  # fmt: skip
 

@@ -186,9 +186,10 @@ class Mapper:
                 "distinct reference frames"
             )
         k_sc = self.fixed_k_sc if self.fixed_k_sc is not None else obj_r.radius / obj_h.radius
-        return MappingState._fresh(
-            q_h=self.q_h.copy(), q_r=self.q_r.copy(), p_h=p_h, p_r=p_r, J_h=J_h, J_r=J_r,
-            object_h=obj_h, object_r=obj_r, k_sc=float(k_sc), A_h=obj_h.matrix, A_r=obj_r.matrix,
+        # q_h, q_r are replaced, never changed in place, by a step: the state may hold them
+        return MappingState(
+            self.q_h, self.q_r, p_h, p_r, J_h, J_r, obj_h, obj_r, float(k_sc),
+            obj_h.matrix, obj_r.matrix,
         )  # fmt: skip
 
     # ------------------------------------------------------------------------------- the map
@@ -243,7 +244,8 @@ class Mapper:
                     f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
                     "per mapped synergy"
                 )
-        if not np.isfinite(arr).all():
+        # a finite sum of squares proves every entry finite; only otherwise look closer
+        if not math.isfinite(arr @ arr) and not np.isfinite(arr).all():
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
         return arr
 

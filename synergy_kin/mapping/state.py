@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -11,9 +11,9 @@ from synergy_kin.objects import VirtualObject
 __all__ = ["MappingState"]
 
 
-@dataclass(frozen=True)
-class MappingState:
-    """Both hands at one instant, and the map between them.
+class MappingState(NamedTuple):
+    """Both hands at one instant, and the map between them (immutable; its arrays are not
+    changed by the library after the state is made).
 
     Attributes
     ----------
@@ -43,10 +43,3 @@ class MappingState:
     k_sc: float
     A_h: np.ndarray
     A_r: np.ndarray
-
-    @classmethod
-    def _fresh(cls, **attrs: object) -> MappingState:
-        """Build without the frozen constructor's per-field setattr (once per control step)."""
-        state = object.__new__(cls)
-        state.__dict__.update(attrs)
-        return state

@@ -9,9 +9,6 @@ fit carries A at the points it was fitted to and the mask of the strains those p
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import cached_property
-
 import numpy as np
 
 from synergy_kin._kernels import layout
@@ -24,9 +21,7 @@ from synergy_kin.objects.ellipsoid import (
     RANK_TOL,
     THICKNESS_FRACTION,
     EllipsoidFit,
-    previous_fit_arrays,
 )
-from synergy_kin.objects.sphere import support_hint
 
 __all__ = [
     "OBJECT_KINDS",
@@ -42,10 +37,17 @@ OBJECT_KINDS: tuple[str, ...] = ("ellipsoid", "sphere")
 #: MVEE tolerance of the virtual ellipsoid (see :func:`synergy_kin.objects.mvee`).
 _MVEE_TOL = 1e-6
 
+# "No previous fit": an empty fit buffer, read-only like a fit's own (one kernel compilation).
+_NO_PREVIOUS = np.zeros(layout.fit_buffer_size(0))
+_NO_PREVIOUS.flags.writeable = False
 
-@dataclass(frozen=True)
+
 class VirtualObject:
     """A virtual sphere or ellipsoid fitted to reference points.
+
+    Made by :func:`fit_sphere`, :func:`fit_ellipsoid` or :func:`fit_virtual_object`, and not
+    changed afterwards: its arrays are read-only (views of the fit's buffer,
+    :mod:`synergy_kin._kernels.layout`).
 
     Attributes
     ----------
@@ -70,33 +72,65 @@ class VirtualObject:
         A (eq. 11) at the points the object was fitted to, (3n, n_params).
     """
 
-    kind: str
-    center: np.ndarray
-    semi_axes: np.ndarray
-    axes: np.ndarray
-    radius: float
-    observable: np.ndarray
-    fit: EllipsoidFit | None = field(default=None, repr=False)
-    support: tuple[int, ...] = ()
-    matrix: np.ndarray | None = field(default=None, repr=False)
+    __slots__ = ("kind", "radius", "observable", "matrix", "_buf", "_support", "_fit_stats")
 
-    @classmethod
-    def _fresh(cls, **attrs: object) -> VirtualObject:
-        """Build from a kernel's results without the frozen constructor's per-field setattr
-        (a virtual object is made twice per step of a control loop)."""
-        obj = object.__new__(cls)
-        obj.__dict__.update(attrs)
-        return obj
+    def __init__(
+        self,
+        kind: str,
+        buf: np.ndarray,
+        radius: float,
+        observable: np.ndarray,
+        matrix: np.ndarray,
+        support: np.ndarray,
+        fit_stats: tuple[int, int, float, bool] | None,
+    ) -> None:
+        buf.setflags(write=False)
+        observable.setflags(write=False)
+        matrix.setflags(write=False)
+        self.kind, self.radius, self.observable, self.matrix = kind, radius, observable, matrix
+        self._buf, self._support, self._fit_stats = buf, support, fit_stats
+
+    @property
+    def center(self) -> np.ndarray:
+        """Centre [m] (3,)."""
+        return self._buf[layout.CENTER : layout.CENTER + 3]
+
+    @property
+    def semi_axes(self) -> np.ndarray:
+        """Semi-axis lengths [m] (3,)."""
+        return self._buf[layout.SEMI_AXES : layout.SEMI_AXES + 3]
+
+    @property
+    def axes(self) -> np.ndarray:
+        """Unit axes as columns (3, 3)."""
+        return self._buf[layout.AXES : layout.AXES + 9].reshape(3, 3)
+
+    @property
+    def support(self) -> tuple[int, ...]:
+        """Indices of the points on the minimum enclosing sphere."""
+        return tuple(self._support.tolist())
+
+    @property
+    def fit(self) -> EllipsoidFit | None:
+        """The ellipsoid fit (rank, iterations, weights, ...), None for a sphere."""
+        if self._fit_stats is None:
+            return None
+        return EllipsoidFit._fresh(self._buf, *self._fit_stats)
 
     @property
     def n_params(self) -> int:
         """Number of motion parameters: 7 for a sphere, 9 for an ellipsoid."""
         return layout.SPHERE_PARAMS if self.kind == "sphere" else layout.ELLIPSOID_PARAMS
 
-    @cached_property
+    @property
     def param_mask(self) -> np.ndarray:
         """Mask over all parameters: rigid motion always observable, strains per ``observable``."""
         return np.concatenate([np.ones(layout.STRAIN, dtype=bool), self.observable])
+
+    def __repr__(self) -> str:
+        center = ", ".join(f"{c:.4g}" for c in self.center)
+        semi = ", ".join(f"{s:.4g}" for s in self.semi_axes)
+        return f"VirtualObject({self.kind}, center=({center}), semi_axes=({semi}))"
 
 
 def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> VirtualObject:
@@ -108,20 +142,11 @@ def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> Vir
 
 
 def _fit_sphere(pts: np.ndarray, previous: VirtualObject | None) -> VirtualObject:
-    center, radius, support, A = kernels.fit_sphere_object(
-        pts, _hint(previous, pts.shape[0]), layout.IDENTITY_AXES
-    )
-    return VirtualObject._fresh(
-        kind="sphere",
-        center=center,
-        semi_axes=np.full(3, radius),
-        axes=np.eye(3),
-        radius=float(radius),
-        observable=np.array([radius > 0.0]),
-        fit=None,
-        support=tuple(support.tolist()),
-        matrix=A,
-    )
+    buf = np.empty(layout.WEIGHTS)
+    hint = previous._support if previous is not None else layout.NO_SUPPORT
+    radius, support, A = kernels.fit_sphere_object(pts, hint, buf)
+    observable = np.array([radius > 0.0])
+    return VirtualObject("sphere", buf, float(radius), observable, A, support, None)
 
 
 def fit_ellipsoid(
@@ -143,32 +168,20 @@ def fit_ellipsoid(
 
 
 def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
-    n = pts.shape[0]
-    buf = np.empty(layout.fit_buffer_size(n))
-    prev_fit = previous.fit if previous is not None else None
+    buf = np.empty(layout.fit_buffer_size(pts.shape[0]))
+    if previous is not None and previous._fit_stats is not None:
+        prev, prev_rank, has_prev = previous._buf, previous._fit_stats[0], True
+    else:
+        prev, prev_rank, has_prev = _NO_PREVIOUS, -1, False
+    hint = previous._support if previous is not None else layout.NO_SUPPORT
     rank, iterations, gap, converged, radius, support, A, observable = (
         kernels.fit_ellipsoid_object(
             pts, tol, RANK_TOL, THICKNESS_FRACTION, DEGENERATE_RADIUS, MAX_ITERATIONS,
-            *previous_fit_arrays(prev_fit), _hint(previous, n), buf,
+            prev, prev_rank, has_prev, hint, buf,
         )
     )  # fmt: skip
-    fit = EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
-    return VirtualObject._fresh(
-        kind="ellipsoid",
-        center=fit.center,
-        semi_axes=fit.semi_axes,
-        axes=fit.axes,
-        radius=float(radius),
-        observable=observable,
-        fit=fit,
-        support=tuple(support.tolist()),
-        matrix=A,
-    )
-
-
-def _hint(previous: VirtualObject | None, n: int) -> np.ndarray:
-    """The sphere's warm start: the previous object's support, if it fits n points."""
-    return support_hint(previous.support if previous is not None else None, n)
+    stats = (int(rank), int(iterations), float(gap), bool(converged))
+    return VirtualObject("ellipsoid", buf, float(radius), observable, A, support, stats)
 
 
 def fit_virtual_object(
@@ -187,4 +200,3 @@ def fit_virtual_object(
     raise MappingError(
         f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}"
     )
-

@@ -10,9 +10,11 @@ backend's tolerance never leaks out as a limit violation.
 
 from __future__ import annotations
 
+import math
 from ctypes import c_int
 from typing import Any
 
+import daqp
 import numpy as np
 import qpsolvers
 
@@ -48,14 +50,24 @@ def qp_backends() -> tuple[str, ...]:
     )
 
 
-def _solve_daqp(P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray | None:
+class _Daqp:
     """A box-constrained QP through daqp's own interface: the first ``len(ub)`` constraints of
-    daqp are simple bounds when its constraint matrix has no rows."""
-    import daqp
+    daqp are simple bounds when its constraint matrix has no rows. The empty matrix and the
+    constraint senses are made once per problem size."""
 
-    sense = np.zeros(ub.shape[0], dtype=c_int)
-    x, _, exitflag, _ = daqp.solve(P, c, np.zeros((0, c.shape[0])), ub, lb, sense)
-    return np.asarray(x) if exitflag > 0 else None
+    def __init__(self) -> None:
+        self._n = -1
+        self._no_rows = np.zeros((0, 0))
+        self._sense = np.zeros(0, dtype=c_int)
+
+    def __call__(
+        self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
+    ) -> np.ndarray | None:
+        n = c.shape[0]
+        if n != self._n:
+            self._n, self._no_rows, self._sense = n, np.zeros((0, n)), np.zeros(n, dtype=c_int)
+        x, _, exitflag, _ = daqp.solve(P, c, self._no_rows, ub, lb, self._sense)
+        return np.asarray(x) if exitflag > 0 else None
 
 
 @register_solver
@@ -90,12 +102,13 @@ class QpSolver(DlsSolver):
             raise SolverError(f"unknown QP backend {backend!r}; choose one of {known}")
         self.backend = backend
         self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
+        self._daqp = _Daqp() if backend == "daqp" else None
 
     def _solve_box(
         self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
     ) -> np.ndarray | None:
-        if self.backend == "daqp":
-            return _solve_daqp(P, c, lb, ub)
+        if self._daqp is not None:
+            return self._daqp(P, c, lb, ub)
         return qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
 
     def solve(
@@ -117,8 +130,9 @@ class QpSolver(DlsSolver):
             raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
         lb, ub = limits.step_bounds(q, dt)
         x = self._solve_box(P, c, lb, ub)
-        if x is None or not np.all(np.isfinite(x)):
+        # a finite sum of squares proves every entry finite; only otherwise look closer
+        if x is None or (not math.isfinite(x @ x) and not np.isfinite(x).all()):
             raise SolverError(
                 f"QP backend {self.backend} found no solution; try another backend or dls"
             )
-        return np.clip(x, lb, ub)
+        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
