@@ -3,9 +3,9 @@
 At this size LAPACK's call overhead through numba (finiteness checks, copies, workspace queries)
 costs more than the arithmetic, so the two factorizations the kernels need most often are here:
 a one-sided Jacobi SVD of tall matrices with at most three columns (the point sets of
-:mod:`synergy_kin._kernels.mvee`) and the triangular solves after a Cholesky factor (LAPACK's,
-through ``np.linalg.cholesky``) for the normal equations of the object rates and of the
-damped least-squares solve.
+:mod:`synergy_kin._kernels.mvee`) and a Cholesky factorisation with its triangular solves for the
+normal equations of the object rates and of the damped least-squares solve. (Numba's LAPACK
+wrappers also cost compile time: every kernel that uses one compiles it.)
 """
 
 from __future__ import annotations
@@ -15,7 +15,16 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["EPS", "svd_columns", "cholesky_solve"]
+__all__ = [
+    "EPS",
+    "svd_columns",
+    "cholesky_factor",
+    "cholesky_solve",
+    "matvec",
+    "rmatvec",
+    "gram_rows",
+    "gram_cols",
+]
 
 #: Machine epsilon of float64 (a literal: numba folds module constants into the kernels).
 EPS = 2.220446049250313e-16
@@ -85,13 +94,33 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
+def cholesky_factor(a: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Lower Cholesky factor L of a symmetric ``a`` (k x k, its lower triangle is read), and
+    whether ``a`` is positive definite (L is only partly filled when not)."""
+    k = a.shape[0]
+    low = np.zeros((k, k))
+    for j in range(k):
+        acc = a[j, j]
+        for m in range(j):
+            acc -= low[j, m] * low[j, m]
+        if not acc > 0.0:  # not definite (or NaN)
+            return low, False
+        low[j, j] = math.sqrt(acc)
+        for i in range(j + 1, k):
+            acc = a[i, j]
+            for m in range(j):
+                acc -= low[i, m] * low[j, m]
+            low[i, j] = acc / low[j, j]
+    return low, True
+
+
+@njit(cache=True)
 def cholesky_solve(gram: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, bool]:
     """Solve ``gram x = b`` for a symmetric positive definite ``gram`` (k x k, b of length k);
     ok flag False, and ``b`` returned, when the Cholesky factorization fails (not definite)."""
     k = gram.shape[0]
-    try:
-        low = np.linalg.cholesky(gram)
-    except Exception:  # numba raises LinAlgError when not definite
+    low, ok = cholesky_factor(gram)
+    if not ok:
         return b, False
     x = b.copy()
     for i in range(k):  # L y = b, then L^T x = y
@@ -105,3 +134,60 @@ def cholesky_solve(gram: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, bool]:
             acc -= low[j, i] * x[j]
         x[i] = acc / low[i, i]
     return x, True
+
+
+# Small products as loops: numba's ``@`` goes through BLAS wrappers that every kernel using one
+# compiles, and at these sizes their call costs more than the arithmetic.
+@njit(cache=True)
+def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``a @ x`` for a (m, n) matrix and an (n,) vector."""
+    m, n = a.shape
+    out = np.zeros(m)
+    for i in range(m):
+        acc = 0.0
+        for j in range(n):
+            acc += a[i, j] * x[j]
+        out[i] = acc
+    return out
+
+
+@njit(cache=True)
+def rmatvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``a.T @ x`` for a (m, n) matrix and an (m,) vector."""
+    m, n = a.shape
+    out = np.zeros(n)
+    for i in range(m):
+        xi = x[i]
+        for j in range(n):
+            out[j] += a[i, j] * xi
+    return out
+
+
+@njit(cache=True)
+def gram_rows(a: np.ndarray) -> np.ndarray:
+    """``a @ a.T``, symmetric."""
+    m, n = a.shape
+    out = np.empty((m, m))
+    for i in range(m):
+        for j in range(i + 1):
+            acc = 0.0
+            for c in range(n):
+                acc += a[i, c] * a[j, c]
+            out[i, j] = out[j, i] = acc
+    return out
+
+
+@njit(cache=True)
+def gram_cols(a: np.ndarray) -> np.ndarray:
+    """``a.T @ a``, symmetric."""
+    m, n = a.shape
+    out = np.zeros((n, n))
+    for r in range(m):
+        for i in range(n):
+            ari = a[r, i]
+            for j in range(i + 1):
+                out[i, j] += ari * a[r, j]
+    for i in range(n):
+        for j in range(i):
+            out[j, i] = out[i, j]
+    return out

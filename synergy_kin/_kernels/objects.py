@@ -1,8 +1,7 @@
-"""Compiled virtual objects: a fit and its A matrix (eq. 11) in one call, and the object rates.
+"""Compiled virtual objects: the A matrix (eq. 11) with its observable strains, the sphere's fit
+with its A in one call, and the object rates.
 
-A virtual object is fitted at every step of a motion, to 3-20 points: one compiled call does the
-enclosing fits and builds A with its observable strains, so that the interpreter is crossed once
-per object. :mod:`synergy_kin.objects.virtual_object` checks the inputs and wraps the buffers.
+:mod:`synergy_kin.objects.virtual_object` checks the inputs and wraps the buffers.
 """
 
 from __future__ import annotations
@@ -12,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from synergy_kin._kernels import mvee, sphere
+from synergy_kin._kernels import sphere
 from synergy_kin._kernels.layout import (
     AXES,
     CENTER,
@@ -20,15 +19,14 @@ from synergy_kin._kernels.layout import (
     SEMI_AXES,
     STRAIN,
     TRANSLATION,
-    WEIGHTS,
 )
-from synergy_kin._kernels.linalg import cholesky_solve
+from synergy_kin._kernels.linalg import cholesky_solve, gram_cols, rmatvec
 
 __all__ = [
     "MIN_AXIS_RATIO",
     "object_matrix",
     "observable_strains",
-    "fit_ellipsoid_object",
+    "ellipsoid_matrix",
     "fit_sphere_object",
     "normal_rates",
 ]
@@ -81,29 +79,13 @@ def observable_strains(A: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _usable_hint(hint: np.ndarray, n: int) -> np.ndarray:
-    """The previous support as a warm start, if its indices fit n points (else none)."""
-    k = hint.shape[0]
-    return hint if 0 < k <= 4 and hint[k - 1] < n else hint[:0]
+def ellipsoid_matrix(points, buf):
+    """A of the ellipsoid in the fit buffer ``buf`` at ``points``, and its observable strains.
 
-
-@njit(cache=True)
-def fit_ellipsoid_object(
-    points, tol, rank_tol, thickness, degenerate, max_iter, prev, prev_rank, has_prev, hint, buf,
-):  # fmt: skip
-    """The MVEE of ``points`` (:func:`synergy_kin._kernels.mvee.fit`) written to the fit buffer
-    ``buf``, warm started from the previous fit's buffer ``prev`` (when ``has_prev``); the minimum
-    enclosing sphere's radius and support (warm started from the previous ``hint``); A at the
-    points and the observable strains: what a virtual ellipsoid needs at every step of a motion.
-    Returns ``(rank, iterations, gap, converged, radius, support, A, observable)``."""
-    prev_axes = prev[AXES : AXES + 9].reshape(3, 3)
-    rank, iterations, gap, converged = mvee.fit(
-        points, tol, rank_tol, thickness, degenerate, max_iter,
-        prev_axes, prev[SEMI_AXES : SEMI_AXES + 3], prev[WEIGHTS:], prev_rank, has_prev, buf,
-    )  # fmt: skip
-    _, radius, support, _ = sphere.meb(points, _usable_hint(hint, points.shape[0]))
+    A separate call from the fit (:mod:`synergy_kin._kernels.mvee`): fused into one kernel, the
+    fit's code would be compiled a second time."""
     A = object_matrix(points, buf[CENTER : CENTER + 3], buf[AXES : AXES + 9].reshape(3, 3), True)
-    return rank, iterations, gap, converged, radius, support, A, observable_strains(A)
+    return A, observable_strains(A)
 
 
 @njit(cache=True)
@@ -111,7 +93,7 @@ def fit_sphere_object(points, hint, buf):
     """The minimum enclosing sphere of ``points`` written to the fit buffer ``buf`` (centre,
     semi-axes r, identity axes), warm started from the previous ``hint``; returns the radius, the
     support and A."""
-    center, radius, support, _ = sphere.meb(points, _usable_hint(hint, points.shape[0]))
+    center, radius, support, _ = sphere.meb(points, hint)
     buf[CENTER : CENTER + 3] = center
     buf[SEMI_AXES : SEMI_AXES + 3] = radius
     axes = buf[AXES : AXES + 9].reshape(3, 3)
@@ -143,7 +125,7 @@ def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> tuple[np.
         scale[j] = 1.0 / math.sqrt(acc)
         for i in range(rows):
             As[i, j] = A[i, cols[j]] * scale[j]
-    y, ok = cholesky_solve(As.T @ As, As.T @ pdot)
+    y, ok = cholesky_solve(gram_cols(As), rmatvec(As, pdot))
     if not ok:
         return out, False
     for j in range(k):

@@ -299,7 +299,10 @@ def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.nda
     for i in range(n):
         for c in range(3):
             rel[i, c] = points[i, c] - points[0, c]
-    far2, pivot = 0.0, 0
+    # Counters start as np.int64 rather than literal ints: numba would otherwise compile the
+    # helpers they are passed to once for the literal and once for int64.
+    origin = np.int64(0)
+    far2, pivot = 0.0, origin
     for p in range(n):
         d2 = rel[p, 0] * rel[p, 0] + rel[p, 1] * rel[p, 1] + rel[p, 2] * rel[p, 2]
         if d2 > far2:
@@ -325,8 +328,8 @@ def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.nda
         # farthest from p0 (found above), gives the ball on the segment from it to p0.
         front = np.zeros(n + 1, dtype=np.int64)
         front[0], front[1] = pivot, 0
-        size = 2
-        cx, cy, cz, r2 = _diametral(rel, 0, pivot)
+        size = np.int64(2)
+        cx, cy, cz, r2 = _diametral(rel, origin, pivot)
         support[0], support[1], k = 0, pivot, 2
         done = False
         for _ in range(n - 1):

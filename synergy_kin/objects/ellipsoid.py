@@ -31,7 +31,7 @@ __all__ = [
     "mvee",
     "fit_unchecked",
     "ellipsoid_contains",
-    "previous_fit_arrays",
+    "previous_fit_buffer",
 ]
 
 RANK_TOL: float = 1e-9
@@ -295,20 +295,29 @@ def fit_unchecked(
     """:func:`mvee` without input validation, for a control loop that already holds a finite
     C-contiguous float64 (n, 3) array and valid options."""
     buf = np.empty(layout.fit_buffer_size(points.shape[0]))
-    rank, iterations, gap, converged = kernel.fit(
-        points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
-        *previous_fit_arrays(previous), buf,
-    )  # fmt: skip
+    prev = previous_fit_buffer(previous)
+    rank, iterations, gap, converged, solved = kernel.fit_direct(
+        points, tol, RANK_TOL, thickness_fraction, *prev, buf
+    )
+    if not solved:  # no closed form: iterate (the solver is compiled on first need)
+        rank, iterations, gap, converged = kernel.fit(
+            points, tol, RANK_TOL, thickness_fraction, DEGENERATE_RADIUS, MAX_ITERATIONS,
+            *prev, buf,
+        )  # fmt: skip
     return EllipsoidFit._fresh(buf, rank, iterations, gap, converged)
 
 
+_NO_PREVIOUS = np.zeros(layout.fit_buffer_size(0))
+_NO_PREVIOUS.flags.writeable = False
 
-def previous_fit_arrays(
-    previous: EllipsoidFit | None,
-) -> tuple[FloatArray, FloatArray, FloatArray, int, bool]:
-    """The kernel's view of the previous fit: axes, semi-axes, weights, rank, whether given."""
+
+def previous_fit_buffer(previous: EllipsoidFit | None) -> tuple[FloatArray, int, bool]:
+    """The kernels' view of a previous fit: its fit buffer (:mod:`synergy_kin._kernels.layout`),
+    its rank, and whether there is one."""
     if previous is None:
-        return layout.IDENTITY_AXES, layout.NO_SEMI_AXES, layout.NO_WEIGHTS, -1, False
-    return previous.axes, previous.semi_axes, previous.weights, previous.rank, True
-
-
+        return _NO_PREVIOUS, -1, False
+    buf = np.concatenate(
+        [previous.center, previous.semi_axes, previous.axes.reshape(-1), previous.weights]
+    )
+    buf.setflags(write=False)  # as a fit's own buffer: one kernel compilation
+    return buf, previous.rank, True

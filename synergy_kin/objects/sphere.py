@@ -127,8 +127,7 @@ def sphere_unchecked(
 def support_hint(previous_support: tuple[int, ...] | None, n: int) -> np.ndarray:
     """The kernel's warm-start support: the previous one if it fits n points, else none."""
     if previous_support and len(previous_support) <= 4 and previous_support[-1] < n:
-        return np.array(previous_support, dtype=np.int64)
+        hint = np.array(previous_support, dtype=np.int64)
+        hint.setflags(write=False)  # as NO_SUPPORT: one kernel compilation for both
+        return hint
     return NO_SUPPORT
-
-
-# --------------------------------------------------------------------------------------------

@@ -12,7 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from synergy_kin._kernels import layout
+from synergy_kin._kernels import mvee as mvee_kernel
 from synergy_kin._kernels import objects as kernels
+from synergy_kin._kernels import sphere as sphere_kernel
 from synergy_kin.errors import MappingError
 from synergy_kin.objects._checks import as_points, positive_float
 from synergy_kin.objects.ellipsoid import (
@@ -21,6 +23,7 @@ from synergy_kin.objects.ellipsoid import (
     RANK_TOL,
     THICKNESS_FRACTION,
     EllipsoidFit,
+    previous_fit_buffer,
 )
 
 __all__ = [
@@ -36,10 +39,6 @@ OBJECT_KINDS: tuple[str, ...] = ("ellipsoid", "sphere")
 
 #: MVEE tolerance of the virtual ellipsoid (see :func:`synergy_kin.objects.mvee`).
 _MVEE_TOL = 1e-6
-
-# "No previous fit": an empty fit buffer, read-only like a fit's own (one kernel compilation).
-_NO_PREVIOUS = np.zeros(layout.fit_buffer_size(0))
-_NO_PREVIOUS.flags.writeable = False
 
 
 class VirtualObject:
@@ -84,9 +83,9 @@ class VirtualObject:
         support: np.ndarray,
         fit_stats: tuple[int, int, float, bool] | None,
     ) -> None:
-        buf.setflags(write=False)
-        observable.setflags(write=False)
-        matrix.setflags(write=False)
+        for arr in (buf, observable, matrix, support):
+            # read-only also keeps one array type, so one compilation, for every kernel input
+            arr.setflags(write=False)
         self.kind, self.radius, self.observable, self.matrix = kind, radius, observable, matrix
         self._buf, self._support, self._fit_stats = buf, support, fit_stats
 
@@ -172,14 +171,18 @@ def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) 
     if previous is not None and previous._fit_stats is not None:
         prev, prev_rank, has_prev = previous._buf, previous._fit_stats[0], True
     else:
-        prev, prev_rank, has_prev = _NO_PREVIOUS, -1, False
-    hint = previous._support if previous is not None else layout.NO_SUPPORT
-    rank, iterations, gap, converged, radius, support, A, observable = (
-        kernels.fit_ellipsoid_object(
+        prev, prev_rank, has_prev = previous_fit_buffer(None)
+    rank, iterations, gap, converged, solved = mvee_kernel.fit_direct(
+        pts, tol, RANK_TOL, THICKNESS_FRACTION, prev, prev_rank, has_prev, buf
+    )
+    if not solved:  # no closed form: the iterative MVEE (compiled on first need)
+        rank, iterations, gap, converged = mvee_kernel.fit(
             pts, tol, RANK_TOL, THICKNESS_FRACTION, DEGENERATE_RADIUS, MAX_ITERATIONS,
-            prev, prev_rank, has_prev, hint, buf,
-        )
-    )  # fmt: skip
+            prev, prev_rank, has_prev, buf,
+        )  # fmt: skip
+    A, observable = kernels.ellipsoid_matrix(pts, buf)
+    hint = previous._support if previous is not None else layout.NO_SUPPORT
+    _, radius, support, _ = sphere_kernel.meb(pts, hint)
     stats = (int(rank), int(iterations), float(gap), bool(converged))
     return VirtualObject("ellipsoid", buf, float(radius), observable, A, support, stats)
 

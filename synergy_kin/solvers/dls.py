@@ -23,6 +23,7 @@ __all__ = [
     "DEFAULT_SINGULAR_THRESHOLD",
     "DEFAULT_MAX_DAMPING",
     "DlsSolver",
+    "damping_squared",
     "smallest_singular_value",
     "check_jacobian",
     "check_system",
@@ -63,6 +64,15 @@ def check_system(J: np.ndarray, target: np.ndarray, columns: bool) -> tuple[np.n
 def rank_arg(rank: int | None) -> int:
     """The kernels' rank argument: 0 for "all singular values"."""
     return 0 if rank is None else max(1, int(rank))
+
+
+def damping_squared(sigma: float, damping: float, threshold: float, max_damping: float) -> float:
+    """λ² [m²]: ``damping²``, raised by ``max_damping² (1 - (σ/ε)²)`` when σ < ε = ``threshold``
+    (σ: the smallest singular value of J at its generic rank [m])."""
+    lam2 = damping * damping
+    if threshold > 0 and sigma < threshold:
+        lam2 += max_damping * max_damping * (1.0 - (sigma / threshold) ** 2)
+    return lam2
 
 
 def smallest_singular_value(J: np.ndarray, rank: int | None = None) -> float:
@@ -114,21 +124,28 @@ class DlsSolver(Solver):
         self.singular_threshold = float(singular_threshold)
         self.max_damping = float(max_damping)
 
+    def lam2(self, J: np.ndarray, rank: int) -> float:
+        """λ² [m²] at J from σ_rank(J) (the eigenvalues; the kernels need them only near a
+        singular configuration)."""
+        sigma = float(kernels.gram_sigma(J, rank)[1])
+        if not math.isfinite(sigma):
+            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
+        return damping_squared(sigma, self.damping, self.singular_threshold, self.max_damping)
+
     def _gram_solve(self, J: np.ndarray, rhs: np.ndarray, rank: int | None) -> np.ndarray:
         """``J^T (J J^T + λ² I)^-1 rhs`` through the smaller Gram matrix (Cholesky); ``rhs`` a
         vector, or a matrix solved column by column."""
         J, rhs = check_system(J, rhs, columns=True)
         if rhs.ndim == 2:
             return np.column_stack([self._gram_solve(J, col, rank) for col in rhs.T])
-        x, status = kernels.dls(
-            J, rhs, rank_arg(rank), self.damping, self.singular_threshold, self.max_damping
-        )
+        r = rank_arg(rank)
+        x, status = kernels.dls(J, rhs, r, self.damping, self.singular_threshold, -1.0)
+        if status == kernels.DLS_NEEDS_SIGMA:
+            x, status = kernels.dls(J, rhs, r, self.damping, 0.0, self.lam2(J, r))
         if status == kernels.DLS_UNDAMPED:
             return pinv(J) @ rhs
         if status == kernels.DLS_NOT_DEFINITE:
             raise SolverError("damped least-squares system is not positive definite; raise damping")
-        if status == kernels.DLS_NO_EIGENVALUES:
-            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
         return x
 
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:

@@ -123,11 +123,12 @@ class QpSolver(DlsSolver):
         if q is None or limits is None or dt is None:
             raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
         J, target = check_system(J, target, columns=False)
-        P, c, ok = kernels.qp_objective(
-            J, target, rank_arg(rank), self.damping, self.singular_threshold, self.max_damping
+        r = rank_arg(rank)
+        P, c, status = kernels.qp_objective(
+            J, target, r, self.damping, self.singular_threshold, -1.0
         )
-        if not ok:
-            raise SolverError("eigenvalues of J J^T did not converge; check J for NaN or inf")
+        if status == kernels.DLS_NEEDS_SIGMA:
+            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
         lb, ub = limits.step_bounds(q, dt)
         x = self._solve_box(P, c, lb, ub)
         # a finite sum of squares proves every entry finite; only otherwise look closer
