@@ -339,9 +339,9 @@ def test_sphere_warm_start_gives_the_cold_sphere_bit_for_bit(n: int, seed: int) 
     changes = 0
     for pts in sphere_motion(n, 150, seed):
         centre, radius, new_support = min_enclosing_sphere_warm(pts, support)
-        # the kernel reports whether it accepted the hinted support without running Welzl
+        # the kernel reports whether it accepted the hinted support without searching again
         hint = np.array(support if support is not None else (), dtype=np.int64)
-        accepted = sphere_kernel.meb(np.ascontiguousarray(pts), hint)[3]
+        accepted = sphere_kernel.enclosing_ball(np.ascontiguousarray(pts), hint)[3]
         cold_centre, cold_radius, cold_support = min_enclosing_sphere_warm(pts)
         plain_centre, plain_radius = min_enclosing_sphere(pts)
         np.testing.assert_array_equal(centre, cold_centre)

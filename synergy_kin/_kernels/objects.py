@@ -1,5 +1,5 @@
-"""Compiled virtual objects: the A matrix (eq. 11) with its observable strains, the sphere's fit
-with its A in one call, and the object rates.
+"""Compiled virtual objects: the A matrix (eq. 11) with its observable strains, and the object
+rates.
 
 :mod:`synergy_kin.objects.virtual_object` checks the inputs and wraps the buffers.
 """
@@ -11,12 +11,10 @@ import math
 import numpy as np
 from numba import njit
 
-from synergy_kin._kernels import sphere
 from synergy_kin._kernels.layout import (
     AXES,
     CENTER,
     ROTATION,
-    SEMI_AXES,
     STRAIN,
     TRANSLATION,
 )
@@ -27,7 +25,6 @@ __all__ = [
     "object_matrix",
     "observable_strains",
     "ellipsoid_matrix",
-    "fit_sphere_object",
     "normal_rates",
 ]
 
@@ -86,21 +83,6 @@ def ellipsoid_matrix(points, buf):
     fit's code would be compiled a second time."""
     A = object_matrix(points, buf[CENTER : CENTER + 3], buf[AXES : AXES + 9].reshape(3, 3), True)
     return A, observable_strains(A)
-
-
-@njit(cache=True)
-def fit_sphere_object(points, hint, buf):
-    """The minimum enclosing sphere of ``points`` written to the fit buffer ``buf`` (centre,
-    semi-axes r, identity axes), warm started from the previous ``hint``; returns the radius, the
-    support and A."""
-    center, radius, support, _ = sphere.meb(points, hint)
-    buf[CENTER : CENTER + 3] = center
-    buf[SEMI_AXES : SEMI_AXES + 3] = radius
-    axes = buf[AXES : AXES + 9].reshape(3, 3)
-    axes[:, :] = 0.0
-    for k in range(3):
-        axes[k, k] = 1.0
-    return radius, support, object_matrix(points, center, axes, False)
 
 
 @njit(cache=True)

@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["meb"]
+__all__ = ["FEW_POINTS", "meb_few", "meb", "enclosing_ball"]
 
 # Relative slack on squared distances in Welzl's in-ball test: points on the boundary (cospherical
 # sets) must not be re-inserted because of rounding, which would create degenerate supports. The
@@ -280,13 +280,94 @@ def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
             cx, cy, cz, r2, ok = _circumsphere(rel, support[0], support[1], support[2], support[3])
         if not ok or r2 > r2_max or not _barycentric_ok(rel, support, k):
             return 0.0, 0.0, 0.0, 0.0, False
+    elif k == 2:
+        cx, cy, cz, r2 = _diametral(rel, support[0], support[1])
     else:
-        cx, cy, cz, r2 = _support_ball(rel, support, k, r2_max)
+        cx, cy, cz, r2 = rel[support[0], 0], rel[support[0], 1], rel[support[0], 2], 0.0
     # The same formulas on the same (index-ordered) support as in Welzl's run: the same bits.
     worst, _ = _farthest(rel, cx, cy, cz)
     if not 0.0 <= worst <= r2 * (1.0 + SPHERE_SLACK):  # NaN (overflowing coordinates) included
         return 0.0, 0.0, 0.0, 0.0, False
     return cx, cy, cz, worst, True
+
+
+@njit(cache=True)
+def _encloses(rel: np.ndarray, cx: float, cy: float, cz: float, r2: float) -> bool:
+    """Whether every point is in the ball, to Welzl's in-ball slack."""
+    bound = r2 * (1.0 + SPHERE_SLACK)
+    for p in range(rel.shape[0]):
+        dx, dy, dz = rel[p, 0] - cx, rel[p, 1] - cy, rel[p, 2] - cz
+        if not dx * dx + dy * dy + dz * dz <= bound:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _smallest_over_supports(rel: np.ndarray, support: np.ndarray, r2_max: float):
+    """The smallest ball, among those through 2, 3 or 4 points (their minimum ball in their
+    affine hull, the formulas of Welzl's supports), that encloses every point: the minimum
+    enclosing ball, which is such a ball for its support. Writes the support (index order) and
+    returns the centre, the squared radius and the support size. For few points only:
+    C(n, 2) + C(n, 3) + C(n, 4) candidates."""
+    n = rel.shape[0]
+    best, bx, by, bz, size = math.inf, 0.0, 0.0, 0.0, 0
+    for a in range(n):
+        for b in range(a + 1, n):
+            cx, cy, cz, r2 = _diametral(rel, a, b)
+            if r2 < best and _encloses(rel, cx, cy, cz, r2):
+                best, bx, by, bz, size = r2, cx, cy, cz, 2
+                support[0], support[1] = a, b
+            for c in range(b + 1, n):
+                cx, cy, cz, r2, ok = _circumcircle(rel, a, b, c)
+                if ok and r2 < best and r2 <= r2_max and _encloses(rel, cx, cy, cz, r2):
+                    best, bx, by, bz, size = r2, cx, cy, cz, 3
+                    support[0], support[1], support[2] = a, b, c
+                for d in range(c + 1, n):
+                    cx, cy, cz, r2, ok = _circumsphere(rel, a, b, c, d)
+                    if ok and r2 < best and r2 <= r2_max and _encloses(rel, cx, cy, cz, r2):
+                        best, bx, by, bz, size = r2, cx, cy, cz, 4
+                        support[0], support[1], support[2], support[3] = a, b, c, d
+    return bx, by, bz, size
+
+
+#: Up to this many points :func:`meb_few` enumerates the supports; beyond, :func:`meb` runs
+#: Welzl's algorithm (compiled on first need).
+FEW_POINTS = 8
+
+
+@njit(cache=True)
+def meb_few(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, bool]:
+    """:func:`meb` for at most :data:`FEW_POINTS` points, by enumerating the supports (exact;
+    ~30 candidates for a hand's five fingertips) after the same warm start."""
+    n = points.shape[0]
+    rel = np.empty((n, 3))
+    far2 = 0.0
+    for i in range(n):
+        for c in range(3):
+            rel[i, c] = points[i, c] - points[0, c]
+        far2 = max(far2, rel[i, 0] * rel[i, 0] + rel[i, 1] * rel[i, 1] + rel[i, 2] * rel[i, 2])
+    r2_max = 16.0 * far2 + 1e-300  # as in meb
+    support = np.zeros(4, dtype=np.int64)
+    k = hint.shape[0]
+    if k > 4 or (k > 0 and hint[k - 1] >= n):  # a support of other points: no warm start
+        k = 0
+    warm = False
+    for s in range(k):
+        support[s] = hint[s]
+    if k > 0:
+        cx, cy, cz, worst, warm = _warm_ball(rel, support, k, r2_max)
+    if warm:
+        pass
+    elif far2 == 0.0:
+        cx, cy, cz, worst = 0.0, 0.0, 0.0, 0.0  # all points coincide
+        support[0], k = 0, 1
+    else:
+        cx, cy, cz, k = _smallest_over_supports(rel, support, r2_max)
+        worst, _ = _farthest(rel, cx, cy, cz)
+    centre = np.empty(3)
+    centre[0], centre[1], centre[2] = points[0, 0] + cx, points[0, 1] + cy, points[0, 2] + cz
+    radius = math.sqrt(worst) if worst >= 0.0 else math.nan
+    return centre, radius, support[:k].copy(), warm
 
 
 @njit(cache=True)
@@ -348,3 +429,13 @@ def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.nda
     # worst < 0 only if every distance is NaN (coordinates whose squares overflow).
     radius = math.sqrt(worst) if worst >= 0.0 else math.nan
     return centre, radius, support[:k].copy(), warm
+
+
+def enclosing_ball(
+    points: np.ndarray, hint: np.ndarray
+) -> tuple[np.ndarray, float, np.ndarray, bool]:
+    """:func:`meb_few` or :func:`meb` by the number of points (so that a hand's few reference
+    points never compile Welzl's algorithm): centre, radius, support, whether the hint held."""
+    if points.shape[0] <= FEW_POINTS:
+        return meb_few(points, hint)
+    return meb(points, hint)

@@ -120,7 +120,9 @@ def sphere_unchecked(
     """:func:`min_enclosing_sphere_warm` without input validation, for a control loop that
     already holds a finite float (n, 3) array and the support the previous call returned (a hint
     that does not fit the points is ignored, as there)."""
-    centre, radius, support, _ = kernel.meb(points, support_hint(previous_support, len(points)))
+    centre, radius, support, _ = kernel.enclosing_ball(
+        points, support_hint(previous_support, len(points))
+    )
     return centre, float(radius), tuple(support.tolist())
 
 

@@ -141,9 +141,13 @@ def fit_sphere(points: np.ndarray, previous: VirtualObject | None = None) -> Vir
 
 
 def _fit_sphere(pts: np.ndarray, previous: VirtualObject | None) -> VirtualObject:
-    buf = np.empty(layout.WEIGHTS)
     hint = previous._support if previous is not None else layout.NO_SUPPORT
-    radius, support, A = kernels.fit_sphere_object(pts, hint, buf)
+    center, radius, support, _ = sphere_kernel.enclosing_ball(pts, hint)
+    buf = np.empty(layout.WEIGHTS)
+    buf[layout.CENTER : layout.CENTER + 3] = center
+    buf[layout.SEMI_AXES : layout.SEMI_AXES + 3] = radius
+    buf[layout.AXES : layout.AXES + 9] = layout.IDENTITY_AXES.reshape(-1)
+    A = kernels.object_matrix(pts, center, layout.IDENTITY_AXES, False)
     observable = np.array([radius > 0.0])
     return VirtualObject("sphere", buf, float(radius), observable, A, support, None)
 
@@ -182,7 +186,7 @@ def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) 
         )  # fmt: skip
     A, observable = kernels.ellipsoid_matrix(pts, buf)
     hint = previous._support if previous is not None else layout.NO_SUPPORT
-    _, radius, support, _ = sphere_kernel.meb(pts, hint)
+    _, radius, support, _ = sphere_kernel.enclosing_ball(pts, hint)
     stats = (int(rank), int(iterations), float(gap), bool(converged))
     return VirtualObject("ellipsoid", buf, float(radius), observable, A, support, stats)
 
