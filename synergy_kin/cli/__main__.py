@@ -1,5 +1,8 @@
+"""``python -m synergy_kin.cli``: the ``synergy-kin`` command."""
+
 import sys
 
 from synergy_kin.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":
+    sys.exit(main())

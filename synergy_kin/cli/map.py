@@ -179,11 +179,11 @@ def register(sub: Any) -> None:
         help="output directory (mapping.json, trajectory.npz, trajectory.png, joints.png)",
     )
     p.add_argument("--html", help="also write a self-contained meshcat HTML view here")
-    p.set_defaults(func=_cmd_map)
+    p.set_defaults(func=_cmd_map, kernels=True)
 
     p = sub.add_parser("view", help="map, then show the motion in the browser (meshcat)")
     _add_map_options(p)
     p.add_argument("--out", default="synergy_kin_view", help="directory for the plots and data")
     p.add_argument("--html", help="write a self-contained HTML file instead of serving live")
     p.add_argument("--open", action="store_true", help="open the live view in a browser")
-    p.set_defaults(func=_cmd_view)
+    p.set_defaults(func=_cmd_view, kernels=True)

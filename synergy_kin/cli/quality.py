@@ -36,4 +36,4 @@ def register(sub: Any) -> None:
     p.add_argument("--mean", help="mean posture file for --synergies")
     p.add_argument("--solver", choices=solver_names(), default="pinv", help="J_r^# (default: pinv)")
     p.add_argument("--no-fig4", action="store_true", help="skip the rigid-body experiment")
-    p.set_defaults(func=_cmd_quality)
+    p.set_defaults(func=_cmd_quality, kernels=True)
