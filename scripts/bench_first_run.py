@@ -35,7 +35,8 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--robot", default="modular")
     args = parser.parse_args()
-    times: dict[str, list[float]] = {"cold, parallel warm-up": [], "cold, on demand": [], "warm": []}
+    cases = ("cold, parallel warm-up", "cold, on demand", "warm")
+    times: dict[str, list[float]] = {label: [] for label in cases}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(args.runs):
             for label, precompile in (("cold, parallel warm-up", True), ("cold, on demand", False)):
@@ -43,7 +44,8 @@ def main() -> None:
                 times[label].append(_run(args.robot, cache, tmp, precompile))
                 times["warm"].append(_run(args.robot, cache, tmp, precompile))
     warm = statistics.median(times["warm"])
-    print(f"synergy-kin map --robot {args.robot} --zdot 1,0.5 --duration 0.2, {args.runs} runs each")
+    command = f"synergy-kin map --robot {args.robot} --zdot 1,0.5 --duration 0.2"
+    print(f"{command}, {args.runs} runs each")
     print(f"{'case':<24s} {'median s':>9s} {'min s':>7s} {'x warm':>7s}")
     for label, samples in times.items():
         med = statistics.median(samples)

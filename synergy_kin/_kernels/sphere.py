@@ -27,7 +27,7 @@ SPHERE_SLACK = 1e-10
 
 
 @njit(cache=True)
-def _diametral(rel: np.ndarray, a: int, b: int):
+def _diametral(rel: np.ndarray, a: int | np.int64, b: int | np.int64):
     cx = 0.5 * (rel[a, 0] + rel[b, 0])
     cy = 0.5 * (rel[a, 1] + rel[b, 1])
     cz = 0.5 * (rel[a, 2] + rel[b, 2])
@@ -387,7 +387,7 @@ def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.nda
     for p in range(n):
         d2 = rel[p, 0] * rel[p, 0] + rel[p, 1] * rel[p, 1] + rel[p, 2] * rel[p, 2]
         if d2 > far2:
-            far2, pivot = d2, p
+            far2, pivot = d2, np.int64(p)
     # (2 * max |p - p0|)^2 bounds the squared diameter, and so any legitimate ball (slack x4).
     r2_max = 16.0 * far2 + 1e-300
     support = np.zeros(4, dtype=np.int64)

@@ -10,7 +10,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import announce_compilation
 from synergy_kin.cli.parser import build_parser
 from synergy_kin.errors import SynergyKinError
@@ -28,8 +27,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     np.set_printoptions(precision=4, suppress=True)
     announce_compilation()
     try:
-        if getattr(args, "kernels", False):  # a command that runs the per-step kernels
-            precompile()
         return int(args.func(args))
     except SynergyKinError as exc:
         print(f"synergy-kin: error: {exc}", file=sys.stderr)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import contextlib
 import sys
-import time
 import warnings
 from collections.abc import Iterator
 
 from numba.core import event as numba_event
+from tqdm import tqdm
 
 from synergy_kin.errors import SynergyKinWarning
 
@@ -31,22 +31,29 @@ def warnings_to_stderr() -> Iterator[None]:
 
 
 class Progress:
-    """A progress bar on stderr, shown only once a run has taken more than a second."""
+    """A progress bar (tqdm) on stderr, only when stderr is an interactive terminal and not
+    ``quiet``: a log or a pipe gets no bar updates. A context manager; the instance is the
+    ``progress(step, total)`` callback of :meth:`synergy_kin.Mapper.run`."""
 
-    def __init__(self, label: str, delay: float = 1.0) -> None:
-        self.label, self.delay, self.start, self.shown = label, delay, time.perf_counter(), False
+    def __init__(self, label: str, quiet: bool = False) -> None:
+        self.label = label
+        self.enabled = not quiet and sys.stderr.isatty()
+        self._bar: tqdm | None = None
+
+    def __enter__(self) -> Progress:
+        return self
 
     def __call__(self, step: int, total: int) -> None:
-        if time.perf_counter() - self.start < self.delay:
+        if not self.enabled:
             return
-        if step < total and step % max(1, total // 100):
-            return
-        done = int(30 * step / total)
-        sys.stderr.write(f"\r{self.label} [{'#' * done}{'.' * (30 - done)}] {step}/{total}")
-        self.shown = True
-        if step == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        if self._bar is None:
+            # shown only once a run has lasted a second (short runs print nothing)
+            self._bar = tqdm(total=total, desc=self.label, file=sys.stderr, delay=1.0, leave=False)
+        self._bar.update(step - self._bar.n)
+
+    def __exit__(self, *exc: object) -> None:
+        if self._bar is not None:
+            self._bar.close()
 
 
 class CompileNotice(numba_event.Listener):

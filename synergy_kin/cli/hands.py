@@ -24,14 +24,18 @@ def add_hand_options(p: argparse.ArgumentParser) -> None:
 
 
 def load(
-    source: str, args: argparse.Namespace, points: str | None, root_link: str | None, quiet: bool
+    source: str,
+    args: argparse.Namespace,
+    points: list[str] | None,
+    root_link: str | None,
+    quiet: bool,
 ) -> Hand:
     """The hand ``source`` with the command line's reference points, root link and xacro
     arguments; the choices made for a hand that is not built in are printed on stderr."""
     with warnings_to_stderr():
         hand = load_hand(
             source,
-            reference_points=names(points),
+            reference_points=points,
             root_link=root_link,
             xacro_args=xacro_args(args.xacro_arg),
         )
@@ -59,7 +63,7 @@ def _cmd_hands(args: argparse.Namespace) -> int:
 def _cmd_inspect(args: argparse.Namespace) -> int:
     from synergy_kin.hands.inspect import describe_hand, write_config
 
-    hand = load(args.source, args, args.points, args.root_link, quiet=True)
+    hand = load(args.source, args, names(args.points, "--points"), args.root_link, quiet=True)
     print(describe_hand(hand))
     if args.write_config:
         print(f"wrote {write_config(hand, args.write_config)}")

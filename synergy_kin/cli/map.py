@@ -4,14 +4,22 @@ write the run's directory, show it in the browser."""
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import Progress, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load
-from synergy_kin.cli.values import floats, positive_int
+from synergy_kin.cli.values import (
+    finite_float,
+    float_rows,
+    floats,
+    names,
+    nonnegative_float,
+    positive_float,
+    positive_int,
+)
 from synergy_kin.errors import UsageError
 from synergy_kin.mapping import Mapper, Trajectory, method_names
 from synergy_kin.solvers import qp_backends, solver_names
@@ -31,14 +39,16 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
     robot_source = args.config or args.robot
     if robot_source is None:
         raise UsageError("no robot hand given; pass --robot NAME|PATH or --config FILE")
-    human = load(args.human, args, args.human_points, None, args.quiet)
-    robot = load(robot_source, args, args.robot_points, args.root_link, args.quiet)
     if args.synergy is not None and args.zdot is not None:
         raise UsageError("give --synergy K or --zdot v1,v2,..., not both")
-    if args.zdot is not None and Path(args.zdot).is_file():  # a time series, one row per step
-        series = np.loadtxt(
-            args.zdot, delimiter="," if args.zdot.endswith(".csv") else None, comments="#", ndmin=2
-        )
+    human_q0 = floats(args.human_q0, "--human-q0") if args.human_q0 is not None else None
+    robot_q0 = floats(args.robot_q0, "--robot-q0") if args.robot_q0 is not None else None
+    human_points = names(args.human_points, "--human-points")
+    robot_points = names(args.robot_points, "--robot-points")
+    human = load(args.human, args, human_points, None, args.quiet)
+    robot = load(robot_source, args, robot_points, args.root_link, args.quiet)
+    series = float_rows(args.zdot, "--zdot") if args.zdot is not None else None
+    if series is not None:  # a time series, one row per step
         indices, zdot = list(range(series.shape[1])), series
     elif args.zdot is not None:
         zdot = floats(args.zdot, "--zdot")
@@ -58,10 +68,8 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
         options["backend"] = args.qp_backend
     mapper = Mapper(
         human, robot, args.method, args.solver, basis,
-        synergy_indices=indices,
-        human_q0=floats(args.human_q0, "--human-q0") if args.human_q0 else None,
-        robot_q0=floats(args.robot_q0, "--robot-q0") if args.robot_q0 else None,
-        k_sc=args.k_sc,
+        synergy_indices=indices, human_q0=human_q0, robot_q0=robot_q0, k_sc=args.k_sc,
+        align_frames=not args.no_align_frames,
         **options,
     )  # fmt: skip
     inputs = {
@@ -70,6 +78,7 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
         "synergies": args.synergies or "default", "synergy_indices": indices,
         "zdot": np.asarray(zdot).tolist(), "duration": args.duration, "dt": args.dt,
         "k_sc": args.k_sc if args.k_sc is not None else "r_robot / r_human at every step",
+        "align_frames": not args.no_align_frames,
     }  # fmt: skip
     return mapper, zdot, inputs
 
@@ -86,16 +95,12 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     if view or args.html:  # a view needs the meshes: fail before anything is written
         for hand in (mapper.human, mapper.robot):
             hand.geometry_model("visual")
+    precompile()  # the inputs hold: compile the step's kernels now if this is a first run
     duration = args.duration if args.duration is not None else (None if np.ndim(zdot) == 2 else 1.0)
-    out, traj = map_to_directory(
-        mapper,
-        zdot,
-        duration,
-        args.dt,
-        args.out,
-        inputs,
-        progress=Progress(f"mapping onto {mapper.robot.name}"),
-    )
+    with Progress(f"mapping onto {mapper.robot.name}", quiet=args.quiet) as progress:
+        out, traj = map_to_directory(
+            mapper, zdot, duration, args.dt, args.out, inputs, progress=progress
+        )
     print(
         f"{mapper.human.name} -> {mapper.robot.name} ({args.method}, {args.solver}): "
         f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples; outputs in {out}/"
@@ -137,24 +142,24 @@ def _add_map_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--qp-backend", choices=qp_backends(), default=None, help="QP backend (default: daqp)"
     )
-    p.add_argument("--damping", type=float, help="DLS/QP damping [m] (default 1e-3)")
+    p.add_argument("--damping", type=nonnegative_float, help="DLS/QP damping [m] (default 1e-3)")
     p.add_argument(
         "--synergy",
         type=positive_int,
         metavar="K",
         help="move along synergy K alone (1-based; default 1) at --rate",
     )
-    p.add_argument("--rate", type=float, default=1.0, help="rate of --synergy K [1/s]")
+    p.add_argument("--rate", type=finite_float, default=1.0, help="rate of --synergy K [1/s]")
     p.add_argument(
         "--zdot",
         metavar="V1,V2,...|FILE",
         help="rates of synergies 1..m [1/s], or a file with one row per step",
     )
-    p.add_argument("--duration", type=float, default=None, help="[s] (default 1)")
-    p.add_argument("--dt", type=float, default=0.01, help="step [s] (default 0.01)")
+    p.add_argument("--duration", type=positive_float, default=None, help="[s] (default 1)")
+    p.add_argument("--dt", type=positive_float, default=0.01, help="step [s] (default 0.01)")
     p.add_argument(
         "--k-sc",
-        type=float,
+        type=positive_float,
         default=None,
         help="fixed scaling factor (default: r_robot / r_human, every step)",
     )
@@ -165,7 +170,15 @@ def _add_map_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--human-points", help="human reference frames, comma list (default: tips)")
     p.add_argument("--robot-points", help="robot reference frames, comma list (default: tips)")
     p.add_argument("--root-link", help="cut the robot hand out of a bigger model at this link")
-    p.add_argument("--quiet", action="store_true", help="do not list the choices made")
+    p.add_argument(
+        "--no-align-frames",
+        action="store_true",
+        help="impose the human object's motion in the robot's base frame as it is (SynGrasp), "
+        "not through the hands' common frames",
+    )
+    p.add_argument(
+        "--quiet", action="store_true", help="do not list the choices made, no progress bar"
+    )
     add_hand_options(p)
 
 
@@ -179,11 +192,11 @@ def register(sub: Any) -> None:
         help="output directory (mapping.json, trajectory.npz, trajectory.png, joints.png)",
     )
     p.add_argument("--html", help="also write a self-contained meshcat HTML view here")
-    p.set_defaults(func=_cmd_map, kernels=True)
+    p.set_defaults(func=_cmd_map)
 
     p = sub.add_parser("view", help="map, then show the motion in the browser (meshcat)")
     _add_map_options(p)
     p.add_argument("--out", default="synergy_kin_view", help="directory for the plots and data")
     p.add_argument("--html", help="write a self-contained HTML file instead of serving live")
     p.add_argument("--open", action="store_true", help="open the live view in a browser")
-    p.set_defaults(func=_cmd_view, kernels=True)
+    p.set_defaults(func=_cmd_view)

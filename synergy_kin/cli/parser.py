@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import NoReturn
 
+from synergy_kin import __version__
 from synergy_kin.cli import hands, map, quality, synergies
 
 __all__ = ["build_parser"]
@@ -23,6 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="synergy-kin",
         description="Map human-hand postural synergies onto robotic hands of any kinematics.",
     )
+    parser.add_argument("--version", action="version", version=f"synergy-kin {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     map.register(sub)
     quality.register(sub)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import warnings_to_stderr
 from synergy_kin.solvers import solver_names
 from synergy_kin.synergies import SynergyBasis
@@ -19,6 +20,7 @@ def _cmd_quality(args: argparse.Namespace) -> int:
 
     with warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
+    precompile()  # a first run: the mapping kernels, in parallel
     out = write_quality_report(
         args.out, synergies=basis, synergy_name=args.synergies, solver=args.solver,
         rigid_body=not args.no_fig4,
@@ -36,4 +38,4 @@ def register(sub: Any) -> None:
     p.add_argument("--mean", help="mean posture file for --synergies")
     p.add_argument("--solver", choices=solver_names(), default="pinv", help="J_r^# (default: pinv)")
     p.add_argument("--no-fig4", action="store_true", help="skip the rigid-body experiment")
-    p.set_defaults(func=_cmd_quality, kernels=True)
+    p.set_defaults(func=_cmd_quality)

@@ -26,6 +26,7 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
         basis = learn_synergies(args.postures, hand, args.components)
         basis.save(args.out)
     ratio = basis.explained_variance_ratio
+    assert ratio is not None  # a learnt basis has one
     print(f"{basis.source}: {basis.nz} synergies of {hand.name} ({basis.nq} joints)")
     print(f"  explained variance ratio: {_ratios(ratio)}")
     print(f"  cumulative:               {_ratios(np.cumsum(ratio))}")

@@ -3,19 +3,22 @@
 Each built-in hand is a TOML config file under ``synergy_kin/data/hands/`` (the format of
 :mod:`synergy_kin.hands.config`). Their ``urdf`` entries use two prefixes that this module resolves:
 
-- ``project:`` a path under the project's own ``urdf/`` directory (generated from ``xacro/``);
+- ``project:`` a path under the project's own URDFs (the checkout's ``urdf/``, generated from
+  ``xacro/``; an installed package carries both as ``synergy_kin/urdf`` and ``synergy_kin/xacro``);
 - ``example-robot-data:`` a path under the installed ``example-robot-data`` package's ``robots/``.
 """
 
 from __future__ import annotations
 
-from importlib import metadata
+import functools
+from importlib import metadata, util
 from pathlib import Path
 
 from synergy_kin.errors import HandError
 
 __all__ = [
     "BUILTIN_HANDS",
+    "project_sources",
     "builtin_config_path",
     "resolve_source",
     "example_robot_data_dir",
@@ -24,6 +27,16 @@ __all__ = [
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "hands"
 _PROJECT_ROOT = Path(__file__).resolve().parents[2]
+
+
+@functools.cache
+def project_sources(kind: str) -> Path:
+    """The directory of the project's own hand sources, ``kind`` ``"urdf"`` or ``"xacro"``: in
+    the installed package (a wheel, or an editable install mapping it to the checkout), else the
+    checkout's top-level directory (a source tree on ``sys.path``)."""
+    spec = util.find_spec(f"synergy_kin.{kind}")  # a namespace package: no __init__.py
+    locations = list(spec.submodule_search_locations or ()) if spec is not None else []
+    return Path(locations[0]) if locations else _PROJECT_ROOT / kind
 
 #: Names accepted by :func:`synergy_kin.load_hand` in place of a path.
 BUILTIN_HANDS: tuple[str, ...] = (
@@ -66,11 +79,11 @@ def resolve_source(source: str, base: Path) -> tuple[Path, list[Path]]:
     Plain relative paths are relative to ``base`` (the config file's directory).
     """
     if source.startswith("project:"):
-        path = _PROJECT_ROOT / "urdf" / source.removeprefix("project:")
+        path = project_sources("urdf") / source.removeprefix("project:")
         if not path.exists():
             raise HandError(
-                f"built-in URDF {path.name} is missing from {path.parent}; "
-                "run python scripts/build_urdf.py in the project checkout"
+                f"built-in URDF {path.name} is missing from {path.parent}; reinstall synergy_kin "
+                "(or run python scripts/build_urdf.py in the project checkout)"
             )
         return path, []
     if source.startswith("example-robot-data:"):

@@ -45,7 +45,8 @@ def expand_xacro(path: str | Path, args: Mapping[str, str] | None = None) -> str
     if not path.is_file():
         raise HandError(f"xacro file {str(path)!r} not found; check the path")
     try:
-        doc = xacro.process_file(str(path), mappings={k: str(v) for k, v in (args or {}).items()})
+        mappings = {k: str(v) for k, v in (args or {}).items()}
+        doc = xacro.process_file(str(path), mappings=mappings)  # type: ignore[attr-defined]
     except Exception as exc:  # xacro raises XacroException, XML and name errors alike
         msg = " ".join(str(exc).split()) or type(exc).__name__
         hint = (

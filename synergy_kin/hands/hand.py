@@ -246,7 +246,7 @@ class Hand:
                 "give each a <limit lower=... upper=...>"
             )
 
-    def _expand_mimic(self, q_coupled: Sequence[float]) -> list[float]:
+    def _expand_mimic(self, q_coupled: Sequence[float] | np.ndarray) -> list[float]:
         """Values for every joint from values for the non-mimic ones (declared order)."""
         coupled = [n for n in self.joint_names if n not in self._mimic_tags]
         by_name = dict(zip(coupled, (float(v) for v in q_coupled), strict=True))

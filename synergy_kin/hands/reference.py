@@ -54,7 +54,7 @@ class ReferencePoint:
             raise FrameError(
                 f"reference point offset {offset!r} of frame {frame!r} must be 3 finite numbers [m]"
             )
-        return ReferencePoint(str(frame), off)  # type: ignore[arg-type]
+        return ReferencePoint(str(frame), (off[0], off[1], off[2]))
 
 
 #: What the API accepts as a reference point: a frame name, a ``(frame, offset [m])`` pair or a

@@ -57,7 +57,7 @@ def _object_json(obj: VirtualObject) -> dict[str, Any]:
 def map_to_directory(
     mapper: Mapper,
     zdot: np.ndarray,
-    duration: float,
+    duration: float | None,
     dt: float,
     out: str | Path,
     inputs: dict[str, Any] | None = None,

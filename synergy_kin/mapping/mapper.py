@@ -28,7 +28,11 @@ from synergy_kin.mapping.trajectory import Trajectory
 from synergy_kin.objects import VirtualObject, fit_virtual_object
 from synergy_kin.solvers import JointLimits, Solver, make_solver
 
-__all__ = ["Mapper"]
+__all__ = ["MAX_STEPS", "Mapper"]
+
+#: The most steps one :meth:`Mapper.run` records (about 100 numbers each): a longer run is
+#: almost always a unit slip (dt in ms); split it, or drive :meth:`Mapper.step` yourself.
+MAX_STEPS = 1_000_000
 
 
 def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray | None]:
@@ -238,12 +242,13 @@ class Mapper:
         if type(zdot) is np.ndarray and zdot.shape == (self.nz,) and zdot.dtype == np.float64:
             arr = zdot  # the control loop's usual input: no conversion
         else:
-            arr = np.asarray(zdot, dtype=float).reshape(-1) if np.ndim(zdot) <= 1 else None
-            if arr is None or arr.shape != (self.nz,):
+            flat = np.asarray(zdot, dtype=float).reshape(-1) if np.ndim(zdot) <= 1 else None
+            if flat is None or flat.shape != (self.nz,):
                 raise MappingError(
                     f"zdot has shape {np.shape(zdot)}, expected ({self.nz},): one rate "
                     "per mapped synergy"
                 )
+            arr = flat
         # a finite sum of squares proves every entry finite; only otherwise look closer
         if not math.isfinite(arr @ arr) and not np.isfinite(arr).all():
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
@@ -336,6 +341,11 @@ class Mapper:
                 raise MappingError("give a duration [s] for a constant or function zdot")
             n_steps = int(round(duration / dt))
         n_steps = max(n_steps, 1)
+        if n_steps > MAX_STEPS:
+            raise MappingError(
+                f"the run would take {n_steps} steps (duration / dt), more than {MAX_STEPS}; "
+                "check dt and duration are in seconds, or run shorter pieces"
+            )
         rec = Recorder(self, n_steps + 1)
         for k in range(n_steps):
             zd = self._check_zdot(series[k] if series is not None else rate(self.time))

@@ -84,10 +84,11 @@ class Trajectory:
 
     def save_npz(self, path: str | Path) -> None:
         """Write the arrays, the name lists and ``meta`` (as JSON) to an ``.npz`` file."""
-        names = {k: np.array(getattr(self, k), dtype=str) for k in NAME_KEYS}
-        meta = np.array(json.dumps(self.meta))
+        arrays: dict[str, np.ndarray] = {**self.arrays}
+        arrays.update({k: np.array(getattr(self, k), dtype=str) for k in NAME_KEYS})
+        arrays["meta"] = np.array(json.dumps(self.meta))
         with open(path, "wb") as fh:
-            np.savez(fh, **self.arrays, **names, meta=meta)
+            np.savez(fh, **arrays)  # type: ignore[arg-type]  # numpy's stub types **kwds as bool
 
     @classmethod
     def load_npz(cls, path: str | Path) -> Trajectory:

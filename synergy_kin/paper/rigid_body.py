@@ -271,8 +271,8 @@ def rigid_body_experiment(
                 COLUMN_METHODS[col],
                 params.solver,
                 S_all[:, list(cols)],
-                human_q0=setup.human.q,  # type: ignore[arg-type]  # Mapper's q0: Sequence[float]
-                robot_q0=setup.robot.q,  # type: ignore[arg-type]  # Mapper's q0: Sequence[float]
+                human_q0=setup.human.q,
+                robot_q0=setup.robot.q,
                 k_sc=k_sc,
             )
             traj = mapper.run(zdot, duration, dt)

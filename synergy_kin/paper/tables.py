@@ -106,8 +106,8 @@ def mapped_synergy_matrices(
             COLUMN_METHODS[col],
             solver,
             S,
-            human_q0=setup.human.q,  # type: ignore[arg-type]  # Mapper's q0: Sequence[float]
-            robot_q0=setup.robot.q,  # type: ignore[arg-type]  # Mapper's q0: Sequence[float]
+            human_q0=setup.human.q,
+            robot_q0=setup.robot.q,
             k_sc=setup.k_sc if k_sc is None else k_sc,
         )
         out[col] = mapper.synergy_matrix()
