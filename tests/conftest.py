@@ -10,6 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# Helper modules of the test folders that hold asserts or are loaded as plugins: rewritten like
+# test modules (they must be registered before a test imports them).
+pytest.register_assert_rewrite("objects_cases", "mapping_cases")
+
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("SYNERGY_KIN_SHARED", ROOT.parent / "shared"))
 SYNGRASP = SHARED / "syngrasp"

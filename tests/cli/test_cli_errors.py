@@ -1,121 +1,13 @@
-"""The command line as a user runs it: the main job, inspect, quality, and every bad input."""
+"""The command line's errors: one line on stderr, exit code 2, no traceback, nothing left behind."""
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from conftest import ROOT
-
-from synergy_kin.cli import main
-
-GOOD_URDF = ROOT / "urdf" / "modular.urdf"
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def error_lines(err: str) -> list[str]:
-    return [ln for ln in err.splitlines() if "error:" in ln]
-
-
-def test_map_writes_the_documented_outputs(capsys, tmp_path):
-    out = tmp_path / "run"
-    code, stdout, err = run(
-        capsys,
-        "map",
-        "--robot",
-        "modular",
-        "--zdot",
-        "1.0,0.5",
-        "--duration",
-        "0.2",
-        "--dt",
-        "0.01",
-        "--out",
-        out,
-    )
-    assert code == 0, err
-    assert sorted(p.name for p in out.iterdir()) == [
-        "joints.png",
-        "mapping.json",
-        "trajectory.npz",
-        "trajectory.png",
-    ]
-    record = json.loads((out / "mapping.json").read_text())
-    assert record["method"] == "ellipsoid" and record["solver"] == "dls"
-    S_r = np.array(record["S_r"])
-    assert S_r.shape == (9, 2) and record["S_r_rows"][0] == "f1_j1"
-    assert record["k_sc"] > 0 and "versions" in record and "pin" in record["versions"]
-    assert record["virtual_object_robot"]["kind"] == "ellipsoid"
-    with np.load(out / "trajectory.npz") as data:
-        assert data["q_r"].shape == (21, 9) and data["t"][-1] == pytest.approx(0.2)
-    assert str(out) in stdout
-    assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary left behind
-
-
-def test_map_single_synergy_and_time_series(capsys, tmp_path):
-    code, _, err = run(
-        capsys,
-        "map",
-        "--robot",
-        "dlr_hit2",
-        "--synergy",
-        "2",
-        "--rate",
-        "0.5",
-        "--method",
-        "sphere",
-        "--solver",
-        "qp",
-        "--duration",
-        "0.1",
-        "--out",
-        tmp_path / "a",
-    )
-    assert code == 0, err
-    series = tmp_path / "zdot.csv"
-    np.savetxt(series, np.tile([0.5, 0.2, 0.1], (7, 1)), delimiter=",")
-    code, _, err = run(
-        capsys,
-        "map",
-        "--robot",
-        "allegro_right",
-        "--zdot",
-        series,
-        "--method",
-        "fingertip",
-        "--out",
-        tmp_path / "b",
-    )
-    assert code == 0, err
-    with np.load(tmp_path / "b" / "trajectory.npz") as data:
-        assert data["q_r"].shape == (8, 16)
-
-
-def test_inspect_and_write_config_round_trip(capsys, tmp_path):
-    cfg = tmp_path / "hand.toml"
-    code, stdout, err = run(capsys, "inspect", GOOD_URDF, "--write-config", cfg)
-    assert code == 0, err
-    assert "f1_tip" in stdout and "9 DoF" in stdout and "minimum enclosing sphere" in stdout
-    assert "f1_j1" in stdout and "[-1.571,  1.571]" in stdout
-    code, _, err = run(
-        capsys, "map", "--config", cfg, "--out", tmp_path / "m", "--duration", "0.05"
-    )
-    assert code == 0, err
-
-
-def test_quality_command_writes_the_report(capsys, tmp_path):
-    code, stdout, err = run(capsys, "quality", "--out", tmp_path / "q", "--no-fig4")
-    assert code == 0, err
-    text = (tmp_path / "q" / "quality_report.md").read_text()
-    assert "Syn [1-3]" in text and "mu" in text
+from cli_cases import GOOD_URDF, error_lines, run
 
 
 def test_errors_have_no_traceback_in_a_real_process(tmp_path):
@@ -142,7 +34,9 @@ def test_errors_have_no_traceback_in_a_real_process(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-# ---------------------------------------------------------------------------- bad inputs
+# ------------------------------------------------------------------------------- bad inputs
+
+
 def _files(tmp_path):
     f = {}
     f["not_xml"] = tmp_path / "hello.urdf"
@@ -241,22 +135,3 @@ def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_
     )
     assert code == 2 and len(error_lines(err)) == 1 and "package" in error_lines(err)[0]
     assert not (tmp_path / "v.html").exists() and not (tmp_path / "v").exists()
-
-
-def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch):
-    import io
-
-    from synergy_kin.cli import console as cli
-
-    class Terminal(io.StringIO):
-        def isatty(self) -> bool:
-            return True
-
-    for stream, lines in ((Terminal(), 1), (io.StringIO(), 0)):
-        monkeypatch.setattr(sys, "stderr", stream)
-        notice = cli.CompileNotice()
-        for _ in range(3):  # numba reports every function it compiles
-            notice.on_start(None)
-            notice.on_end(None)
-        assert stream.getvalue().count("\n") == lines
-        assert lines == 0 or "compiling" in stream.getvalue()
