@@ -32,7 +32,9 @@ def shell_blocks() -> list[str]:
     return re.findall(r"```sh\n(.*?)```", text, flags=re.S)
 
 
-def _run_commands(block: str, cwd) -> None:
+def _run_commands(block: str, cwd, python: str | None = None) -> None:
+    """Run each ``synergy-kin`` line of a README block as the command (with ``python``'s
+    installation of synergy_kin: the test's own by default)."""
     import shlex
     import subprocess
     import sys
@@ -46,7 +48,7 @@ def _run_commands(block: str, cwd) -> None:
         if argv[1] == "view" and "--html" not in argv:
             continue  # a live server runs until stopped; tests/viz/ covers it
         proc = subprocess.run(
-            [sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
+            [python or sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
             cwd=cwd,
             capture_output=True,
             text=True,

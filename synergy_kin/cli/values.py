@@ -87,7 +87,7 @@ def _finite(values: np.ndarray, what: str, text: str) -> np.ndarray:
     if values.size == 0:
         raise UsageError(f"{what} {_shown(text)} holds no numbers; give at least one")
     if not np.all(np.isfinite(values)):
-        raise UsageError(f"{what} {_shown(text)} contains nan or inf; give finite numbers")
+        raise UsageError(f"{what} {_shown(text)} contains NaN or inf; give finite numbers")
     return values
 
 

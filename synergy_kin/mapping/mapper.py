@@ -249,8 +249,7 @@ class Mapper:
                     "per mapped synergy"
                 )
             arr = flat
-        # a finite sum of squares proves every entry finite; only otherwise look closer
-        if not math.isfinite(arr @ arr) and not np.isfinite(arr).all():
+        if not np.isfinite(arr).all():
             raise MappingError("zdot contains NaN or inf; give finite synergy rates")
         return arr
 

@@ -10,7 +10,6 @@ backend's tolerance never leaks out as a limit violation.
 
 from __future__ import annotations
 
-import math
 from ctypes import c_int
 from typing import Any
 
@@ -131,8 +130,7 @@ class QpSolver(DlsSolver):
             P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
         lb, ub = limits.step_bounds(q, dt)
         x = self._solve_box(P, c, lb, ub)
-        # a finite sum of squares proves every entry finite; only otherwise look closer
-        if x is None or (not math.isfinite(x @ x) and not np.isfinite(x).all()):
+        if x is None or not np.isfinite(x).all():
             raise SolverError(
                 f"QP backend {self.backend} found no solution; try another backend or dls"
             )

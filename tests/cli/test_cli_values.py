@@ -89,9 +89,9 @@ def test_fuzzed_option_values_exit_0_or_2_in_one_line(capsys, tmp_path, case):
         ("--zdot", "", "holds no numbers"),
         ("--zdot", ",,", "holds no numbers"),
         ("--zdot", "1,two", "'two' is not a number"),
-        ("--zdot", "1,nan", "nan or inf"),
+        ("--zdot", "1,nan", "NaN or inf"),
         ("--human-q0", "0.1," * 3000, "human start"),  # > 255 chars: not a file name, a list
-        ("--robot-q0", "inf,0,0,0,0,0,0,0,0", "nan or inf"),
+        ("--robot-q0", "inf,0,0,0,0,0,0,0,0", "NaN or inf"),
         ("--human-points", ",", "names nothing"),
         ("--robot-points", "f1_tip,nope", "no frame 'nope'"),
         ("--dt", "nan", "--dt"),
