@@ -7,6 +7,7 @@ synergies, and the robot hand's virtual object is made to do the same, scaled.
 
 from importlib import metadata as _metadata
 
+from synergy_kin._kernels.warmup import precompile
 from synergy_kin.errors import (
     ConfigurationError,
     FrameError,
@@ -106,6 +107,7 @@ __all__ = [
     "make_solver",
     "method_names",
     "optimise_internal_forces",
+    "precompile",
     "quasistatic_maps",
     "read_config",
     "read_postures",

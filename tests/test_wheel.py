@@ -18,10 +18,8 @@ from test_readme import _run_commands, python_blocks, shell_blocks
 @pytest.fixture(scope="module")
 def wheel_python(tmp_path_factory) -> str:
     tmp = tmp_path_factory.mktemp("wheel")
-    subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp / "dist"), str(ROOT)],
-        check=True, capture_output=True, timeout=600,
-    )  # fmt: skip
+    build = [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp / "dist")]
+    subprocess.run([*build, str(ROOT)], check=True, capture_output=True, timeout=600)
     (wheel,) = (tmp / "dist").glob("synergy_kin-*.whl")
     subprocess.run([sys.executable, "-m", "venv", str(tmp / "venv")], check=True, timeout=300)
     python = tmp / "venv" / "bin" / "python"

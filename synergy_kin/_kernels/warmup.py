@@ -7,7 +7,7 @@ cache is cold, :func:`precompile` compiles them instead in two groups at once, o
 process (numba's on-disk cache is shared between processes and written atomically), so that the
 run itself only loads them. Each group calls the library's own code on small inputs of the types
 a mapping uses, so the signatures compiled are the ones a run asks for
-(``tests/test_warmup.py`` checks that a mapping after :func:`precompile` compiles nothing).
+(``tests/_kernels/test_warmup.py`` checks that a mapping after :func:`precompile` compiles nothing).
 """
 
 from __future__ import annotations
