@@ -330,6 +330,36 @@ def _smallest_over_supports(rel: np.ndarray, support: np.ndarray, r2_max: float)
     return bx, by, bz, size
 
 
+@njit(cache=True)
+def _warm_start(points: np.ndarray, hint: np.ndarray, rel: np.ndarray, support: np.ndarray):
+    """Fill ``rel`` (the points relative to the first) and ``support`` (the hint's indices), and
+    try the hint: returns the farthest point from the first and its squared distance, the bound
+    on a legitimate ball's squared radius, the hint's size (0 when its indices do not fit the
+    points), and its ball with whether it is the minimum (:func:`_warm_ball`)."""
+    n = points.shape[0]
+    # Counters start as np.int64 rather than literal ints: numba would otherwise compile the
+    # helpers they are passed to once for the literal and once for int64.
+    far2, pivot = 0.0, np.int64(0)
+    for i in range(n):
+        for c in range(3):
+            rel[i, c] = points[i, c] - points[0, c]
+        d2 = rel[i, 0] * rel[i, 0] + rel[i, 1] * rel[i, 1] + rel[i, 2] * rel[i, 2]
+        if d2 > far2:
+            far2, pivot = d2, np.int64(i)
+    # (2 * max |p - p0|)^2 bounds the squared diameter, and so any legitimate ball (slack x4).
+    r2_max = 16.0 * far2 + 1e-300
+    k = hint.shape[0]
+    if k > 4 or (k > 0 and hint[k - 1] >= n):  # a support of other points: no warm start
+        k = 0
+    for s in range(k):
+        support[s] = hint[s]
+    cx = cy = cz = worst = 0.0
+    warm = False
+    if k > 0:
+        cx, cy, cz, worst, warm = _warm_ball(rel, support, k, r2_max)
+    return far2, pivot, r2_max, k, cx, cy, cz, worst, warm
+
+
 #: Up to this many points :func:`meb_few` enumerates the supports; beyond, :func:`meb` runs
 #: Welzl's algorithm (compiled on first need).
 FEW_POINTS = 8
@@ -340,22 +370,8 @@ def meb_few(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np
     """:func:`meb` for at most :data:`FEW_POINTS` points, by enumerating the supports (exact;
     ~30 candidates for a hand's five fingertips) after the same warm start."""
     n = points.shape[0]
-    rel = np.empty((n, 3))
-    far2 = 0.0
-    for i in range(n):
-        for c in range(3):
-            rel[i, c] = points[i, c] - points[0, c]
-        far2 = max(far2, rel[i, 0] * rel[i, 0] + rel[i, 1] * rel[i, 1] + rel[i, 2] * rel[i, 2])
-    r2_max = 16.0 * far2 + 1e-300  # as in meb
-    support = np.zeros(4, dtype=np.int64)
-    k = hint.shape[0]
-    if k > 4 or (k > 0 and hint[k - 1] >= n):  # a support of other points: no warm start
-        k = 0
-    warm = False
-    for s in range(k):
-        support[s] = hint[s]
-    if k > 0:
-        cx, cy, cz, worst, warm = _warm_ball(rel, support, k, r2_max)
+    rel, support = np.empty((n, 3)), np.zeros(4, dtype=np.int64)
+    far2, _, r2_max, k, cx, cy, cz, worst, warm = _warm_start(points, hint, rel, support)
     if warm:
         pass
     elif far2 == 0.0:
@@ -373,29 +389,11 @@ def meb_few(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np
 @njit(cache=True)
 def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, bool]:
     """Minimum enclosing ball of ``points`` (n, 3): centre (3,), radius, support (sorted indices)
-    and whether the hinted support (sorted distinct indices, 1-4 of them, or empty) was accepted
-    as it is."""
+    and whether the hinted support (sorted distinct indices, 1-4 of them, or empty; ignored when
+    its indices do not fit the points) was accepted as it is."""
     n = points.shape[0]
-    rel = np.empty((n, 3))
-    for i in range(n):
-        for c in range(3):
-            rel[i, c] = points[i, c] - points[0, c]
-    # Counters start as np.int64 rather than literal ints: numba would otherwise compile the
-    # helpers they are passed to once for the literal and once for int64.
-    origin = np.int64(0)
-    far2, pivot = 0.0, origin
-    for p in range(n):
-        d2 = rel[p, 0] * rel[p, 0] + rel[p, 1] * rel[p, 1] + rel[p, 2] * rel[p, 2]
-        if d2 > far2:
-            far2, pivot = d2, np.int64(p)
-    # (2 * max |p - p0|)^2 bounds the squared diameter, and so any legitimate ball (slack x4).
-    r2_max = 16.0 * far2 + 1e-300
-    support = np.zeros(4, dtype=np.int64)
-    k = hint.shape[0]
-    warm = False
-    if k > 0:
-        support[:k] = hint
-        cx, cy, cz, worst, warm = _warm_ball(rel, support, k, r2_max)
+    rel, support = np.empty((n, 3)), np.zeros(4, dtype=np.int64)
+    far2, pivot, r2_max, k, cx, cy, cz, worst, warm = _warm_start(points, hint, rel, support)
     if warm:
         pass
     elif far2 == 0.0:
@@ -410,7 +408,7 @@ def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.nda
         front = np.zeros(n + 1, dtype=np.int64)
         front[0], front[1] = pivot, 0
         size = np.int64(2)
-        cx, cy, cz, r2 = _diametral(rel, origin, pivot)
+        cx, cy, cz, r2 = _diametral(rel, np.int64(0), pivot)
         support[0], support[1], k = 0, pivot, 2
         done = False
         for _ in range(n - 1):
