@@ -92,9 +92,6 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     if args.html:
         prepare_output_file(args.html, "HTML output")
     mapper, zdot, inputs = _mapper_from_args(args)
-    if view or args.html:  # a view needs the meshes: fail before anything is written
-        for hand in (mapper.human, mapper.robot):
-            hand.geometry_model("visual")
     precompile()  # the inputs hold: compile the step's kernels now if this is a first run
     duration = args.duration if args.duration is not None else (None if np.ndim(zdot) == 2 else 1.0)
     with Progress(f"mapping onto {mapper.robot.name}", quiet=args.quiet) as progress:
@@ -108,7 +105,8 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     if args.html:
         from synergy_kin import viz
 
-        print(f"view: {viz.export_html(traj, mapper.human, mapper.robot, args.html)}")
+        with warnings_to_stderr():
+            print(f"view: {viz.export_html(traj, mapper.human, mapper.robot, args.html)}")
     return mapper, traj
 
 
@@ -123,7 +121,8 @@ def _cmd_view(args: argparse.Namespace) -> int:
         return 0
     from synergy_kin import viz
 
-    live = viz.show(traj, mapper.human, mapper.robot, open_browser=args.open)
+    with warnings_to_stderr():
+        live = viz.show(traj, mapper.human, mapper.robot, open_browser=args.open)
     print(f"meshcat viewer at {live.url} (Ctrl-C to stop)", flush=True)
     live.serve_forever()
     return 0

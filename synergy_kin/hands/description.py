@@ -21,6 +21,7 @@ __all__ = [
     "resolve_mesh",
     "missing_meshes",
     "subtree_joints",
+    "without_meshes",
 ]
 
 
@@ -140,3 +141,14 @@ def subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:
             found.add(joint.name)
             stack.append(joint.child)
     return found
+
+
+def without_meshes(urdf_xml: str) -> str:
+    """The URDF with every visual and collision element that is a mesh removed (its primitive
+    shapes kept)."""
+    root = ET.fromstring(urdf_xml)
+    for link in root.iter("link"):
+        for item in [*link.findall("visual"), *link.findall("collision")]:
+            if item.find("geometry/mesh") is not None:
+                link.remove(item)
+    return ET.tostring(root, encoding="unicode")

@@ -18,14 +18,21 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+import yourdfpy
 
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
-from synergy_kin.hands.description import load_structure, missing_meshes, subtree_joints
+from synergy_kin.hands.description import (
+    load_structure,
+    missing_meshes,
+    subtree_joints,
+    without_meshes,
+)
+from synergy_kin.hands.frame import estimate_hand_frame, open_configuration
 from synergy_kin.hands.reference import ReferencePoint, ReferencePointLike
 from synergy_kin.hands.start import choose_start
-from synergy_kin.hands.tips import leaf_frames
+from synergy_kin.hands.tips import TipChoice, choose_tips
 
 __all__ = ["Hand"]
 
@@ -40,6 +47,11 @@ def _rotation(matrix: Sequence[Sequence[float]] | np.ndarray | None, name: str) 
             "give its rows as the common x, y, z axes in base coordinates"
         )
     return R
+
+
+def _last_joint(model: pin.Model, frame: str) -> str:
+    """The joint a frame moves with (its parent joint's name)."""
+    return str(model.names[model.frames[model.getFrameId(frame)].parentJoint])
 
 
 class Hand:
@@ -110,7 +122,6 @@ class Hand:
         self.mimic = mimic
         self.joint_to_joint = dict(joint_to_joint or {})
         self.point_pairs = dict(point_pairs or {})
-        self.hand_frame = _rotation(hand_frame, name)
         #: the choices made for the user (tip frames, start configuration, ...), for messages
         self.notes: list[str] = []
         structure = load_structure(urdf_xml, name)
@@ -150,23 +161,19 @@ class Hand:
             )
         self._index_joints(movable)
 
-        if tip_frames:
-            self.tip_frames: tuple[str, ...] = tuple(tip_frames)
-        else:
-            self.tip_frames = leaf_frames(joints, self.model, name)
-            self.notes.append(f"tip frames: the leaf links {', '.join(self.tip_frames)}")
-        for f in self.tip_frames:
-            self._frame_id(f)
+        self._choose_tips(structure, joints, tip_frames)
         if start is not None and not mimic and len(start) == self.nq - len(tags):
             start = self._expand_mimic(start)
         if start is not None:
             self.start = self.as_configuration(start, check_limits=True, what="start configuration")
         self._ref_ids: list[int] = []
         self.reference_points: tuple[ReferencePoint, ...] = ()
-        self.set_reference_points(reference_points if reference_points else self.tip_frames)
+        tips = [ReferencePoint(c.frame, c.offset) for c in self.tip_choices]
+        self.set_reference_points(reference_points if reference_points else tips)
         if start is None:
             self.start, note = choose_start(self)
             self.notes.append(note)
+        self._choose_frame(hand_frame)
         self.missing_meshes = missing_meshes(structure, self.package_dirs, self.source)
         if self.missing_meshes:
             warnings.warn(
@@ -178,6 +185,38 @@ class Hand:
             )
 
     # ----------------------------------------------------------------------------------- set-up
+    def _choose_tips(
+        self, structure: yourdfpy.URDF, joints: list[yourdfpy.Joint], given: Sequence[str] | None
+    ) -> None:
+        """The fingertips: the frames given, else each finger's end (:mod:`.tips`)."""
+        if given:
+            for f in given:
+                self._frame_id(f)
+            self.tip_choices: tuple[TipChoice, ...] = tuple(
+                TipChoice(f, (0.0, 0.0, 0.0), _last_joint(self.model, f), "given") for f in given
+            )
+        else:
+            q_open = self._to_pinocchio(open_configuration(self.lower, self.upper))
+            self.tip_choices = choose_tips(
+                structure, joints, self.model, q_open, self.package_dirs, self.source, self.name
+            )
+            ends = ", ".join(c.frame for c in self.tip_choices)
+            self.notes.append(f"tip frames: {ends} (the end of each finger)")
+            self.notes += [f"tip {c.frame}: {c.reason}" for c in self.tip_choices]
+        self.tip_frames: tuple[str, ...] = tuple(c.frame for c in self.tip_choices)
+
+    def _choose_frame(self, given: Sequence[Sequence[float]] | np.ndarray | None) -> None:
+        """The common hand frame: the one given, else estimated from the kinematics."""
+        if given is not None:
+            self.hand_frame = _rotation(given, self.name)
+            self.hand_frame_source = "given"
+            return
+        try:
+            self.hand_frame, self.hand_frame_source = estimate_hand_frame(self)
+        except ValueError as exc:
+            self.hand_frame, self.hand_frame_source = np.eye(3), f"identity ({exc})"
+        self.notes.append(f"hand frame: {self.hand_frame_source}")
+
     def _build_model(self, urdf_xml: str, outside: set[str], root_link: str | None) -> None:
         """The Pinocchio model, every joint independent (the coupling is applied here), reduced
         to the sub-tree below ``root_link``."""
@@ -470,21 +509,23 @@ class Hand:
         p = pin.updateFramePlacement(self.model, self.data, fid).translation
         return self._base_rot.T @ (p - self._base_pos)
 
-    def geometry_model(self, kind: str = "visual") -> pin.GeometryModel:
+    def geometry_model(self, kind: str = "visual", meshes: bool = True) -> pin.GeometryModel:
         """The hand's visual or collision geometry, meshes resolved through ``package_dirs``.
 
-        Raises :class:`HandError` when a mesh cannot be found.
+        ``meshes=False`` leaves the mesh elements out (the URDF's boxes, cylinders and spheres
+        only). Raises :class:`HandError` when a mesh cannot be found.
         """
         gtype = {"visual": pin.GeometryType.VISUAL, "collision": pin.GeometryType.COLLISION}[kind]
-        if self.missing_meshes:
+        if meshes and self.missing_meshes:
             raise HandError(
                 f"{self.name}: mesh {self.missing_meshes[0]} not found "
                 f"({len(self.missing_meshes)} missing); install its package or give its "
                 "directory in package_dirs"
             )
+        xml = self.urdf_xml if meshes else without_meshes(self.urdf_xml)
         try:
             geom = pin.buildGeomFromUrdfString(
-                self._full_model, self.urdf_xml, gtype, package_dirs=list(self.package_dirs)
+                self._full_model, xml, gtype, package_dirs=list(self.package_dirs)
             )
             if self._locked:  # re-attach the geometry to the reduced model's joints
                 _, geom = pin.buildReducedModel(

@@ -51,8 +51,24 @@ def describe_hand(hand: Hand) -> str:
                 master, mult, off = mimic[name]
                 lims, extra = f"mimic of {master} (x{mult:g} {off:+g})", ""
             lines.append(f"      {name:<28s} {jtype:<22s} {lims}{extra}")
-    lines.append(f"  candidate tip frames: {', '.join(hand.tip_frames)}")
+    if hand.coupling.declared:
+        lines.append("  joint coupling (follower = multiplier x leader + offset):")
+        for name, m in hand.coupling.declared.items():
+            line = f"    {name} = {m.multiplier:g} x {m.leader} {m.offset:+g}"
+            resolved = hand.coupling.resolved[name]
+            if resolved.leader != m.leader:
+                leader = resolved.leader or "(fixed, outside the root link)"
+                line += f"  (= {resolved.multiplier:g} x {leader} {resolved.offset:+g})"
+            lines.append(line)
+    lines.append("  fingertips:")
+    for choice in hand.tip_choices:
+        at = "" if not any(choice.offset) else f" + ({_mm(choice.offset)}) mm"
+        lines.append(f"    {choice.frame}{at}: {choice.reason}")
     lines.append(f"  reference points: {', '.join(hand.point_names)}")
+    rows = "; ".join(" ".join(f"{v:+.3f}" for v in row) for row in hand.hand_frame)
+    lines.append(
+        f"  hand frame (rows x, y, z in base coordinates): [{rows}], {hand.hand_frame_source}"
+    )
     pos = hand.positions(hand.start)
     center, radius = min_enclosing_sphere(pos)
     lines.append(
@@ -63,6 +79,16 @@ def describe_hand(hand: Hand) -> str:
     for note in hand.notes:
         lines.append(f"  note: {note}")
     return "\n".join(lines)
+
+
+def _mm(offset: tuple[float, float, float]) -> str:
+    return ", ".join(f"{1e3 * v:.1f}" for v in offset)
+
+
+def _toml_point(frame: str, offset: tuple[float, float, float], name: str) -> str:
+    values = ", ".join(repr(round(float(v), 9)) for v in offset)
+    label = f", name = {json.dumps(name)}" if name else ""
+    return f"{{ frame = {json.dumps(frame)}, offset = [{values}]{label} }}"
 
 
 def _toml_list(values: list) -> str:
@@ -80,15 +106,25 @@ def config_text(hand: Hand) -> str:
     ]
     if hand.root_link:
         out.append(f"root_link = {json.dumps(hand.root_link)}")
+    for tip in hand.tip_choices:
+        out.append(f"# tip {tip.frame}: {tip.reason}")
     out.append(f"tip_frames = {_toml_list(list(hand.tip_frames))}")
-    if tuple(r.frame for r in hand.reference_points) != hand.tip_frames:
-        out.append(f"reference_points = {_toml_list(list(hand.point_names))}")
+    points = [(r.frame, r.offset, r.name) for r in hand.reference_points]
+    if any(any(offset) for _, offset, _ in points) or [p[0] for p in points] != list(
+        hand.tip_frames
+    ):
+        out.append("reference_points = [")
+        out += [f"  {_toml_point(*p)}," for p in points]
+        out.append("]")
+    if not hand.mimic:
+        out.append("mimic = false")
     out.append("# joint order: " + ", ".join(hand.joint_names))
     out.append(f"start = {_toml_list([round(float(v), 6) for v in hand.start])}")
     out.append(
         "# rows: the common hand frame's x (thumb side to little finger), y (along the fingers)"
     )
     out.append("# and z (out of the back of the hand) in this hand's base frame")
+    out.append(f"# {hand.hand_frame_source}")
     out.append(f"hand_frame = {_toml_list(np.round(hand.hand_frame, 12).tolist())}")
     out.append("")
     out.append("# joint-to-joint baseline: robot joint = human joint, or [human joint, gain]")

@@ -9,11 +9,12 @@ belong here too.
 from __future__ import annotations
 
 import os
+import warnings
 
 import numpy as np
 import pinocchio as pin
 
-from synergy_kin.errors import HandError
+from synergy_kin.errors import HandError, HandWarning
 from synergy_kin.hands import Hand
 
 __all__ = ["_skeleton", "_visual_model"]
@@ -58,8 +59,22 @@ def _skeleton(hand: Hand) -> pin.GeometryModel:
 
 
 def _visual_model(hand: Hand) -> pin.GeometryModel:
-    """The hand's visual geometry, checked for what meshcat can draw."""
-    gm = hand.geometry_model("visual")  # raises HandError on unresolvable meshes
+    """The hand's visual geometry, checked for what meshcat can draw; drawn from its kinematics
+    (links as sticks, with the URDF's primitive shapes) when meshes are missing, with a
+    :class:`~synergy_kin.errors.HandWarning`."""
+    if hand.missing_meshes:
+        warnings.warn(
+            f"{hand.name}: {len(hand.missing_meshes)} meshes not found (first: "
+            f"{hand.missing_meshes[0]}); the view draws the hand from its kinematics (links as "
+            "sticks, with its primitive shapes): give the meshes' package directory to see them",
+            HandWarning,
+            stacklevel=2,
+        )
+        gm = hand.geometry_model("visual", meshes=False)
+        for obj in _skeleton(hand).geometryObjects:
+            gm.addGeometryObject(obj)
+        return gm
+    gm = hand.geometry_model("visual")
     if gm.ngeoms == 0:
         return _skeleton(hand)
     for obj in gm.geometryObjects:

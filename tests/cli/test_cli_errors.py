@@ -110,7 +110,9 @@ def test_output_path_that_is_a_file(capsys, tmp_path):
     assert files["file_out"].read_text() == "a file"
 
 
-def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_path):
+def test_unresolvable_mesh_warns_and_the_view_draws_the_kinematics(capsys, tmp_path):
+    """A URDF copied out of its ROS package (meshes not found) maps, and its view is drawn from
+    its kinematics with a warning, instead of being refused."""
     text = GOOD_URDF.read_text().replace(
         '<sphere radius="0.008"/>', '<mesh filename="package://no_such_pkg/meshes/f.stl"/>', 1
     )
@@ -133,5 +135,6 @@ def test_unresolvable_mesh_warns_for_kinematics_and_fails_for_views(capsys, tmp_
         "--duration",
         "0.05",
     )
-    assert code == 2 and len(error_lines(err)) == 1 and "package" in error_lines(err)[0]
-    assert not (tmp_path / "v.html").exists() and not (tmp_path / "v").exists()
+    assert code == 0, err
+    assert "from its kinematics" in err and "no_such_pkg" in err and "Traceback" not in err
+    assert (tmp_path / "v.html").is_file() and (tmp_path / "v" / "mapping.json").is_file()

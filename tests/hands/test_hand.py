@@ -160,8 +160,14 @@ def test_root_link_cuts_a_hand_out_of_a_humanoid(rng):
         q_whole[whole.joints[whole.getJointId(name)].idx_q] = v
     pin.framesForwardKinematics(whole, data, q_whole)
     palm = data.oMf[whole.getFrameId("right_hand_palm_link")]
-    expected = [palm.actInv(data.oMf[whole.getFrameId(f)].translation) for f in hand.point_names]
+    # Dex3's distal links have no tip frame: each tip is at an offset in its link (at the far
+    # end of the link's geometry), the point the humanoid's own frame carries there
+    expected = [
+        palm.actInv(data.oMf[whole.getFrameId(r.frame)].act(np.asarray(r.offset)))
+        for r in hand.reference_points
+    ]
     assert np.allclose(hand.positions(q), expected, atol=1e-12)
+    assert all(np.linalg.norm(r.offset) > 0.02 for r in hand.reference_points)
     fd = _fd_jacobian(hand, q)
     assert np.linalg.norm(hand.jacobian(q) - fd) <= 1e-6 * np.linalg.norm(fd)
     assert hand.geometry_model("visual").ngeoms > 0  # package:// meshes found above the file

@@ -34,21 +34,24 @@ MISSING_MESH_URDF = """<robot name="meshless">
 </robot>"""
 
 
-def test_missing_mesh_is_a_one_line_hand_error(hands, tmp_path):
+def test_missing_meshes_are_drawn_from_the_kinematics_with_a_warning(hands, tmp_path):
     human, _ = hands
     robot = sk.Hand(MISSING_MESH_URDF, name="meshless")
     S = np.linalg.qr(np.random.default_rng(2).normal(size=(human.nq, 2)))[0]
     traj = sk.Mapper(human, robot, synergies=S).run([0.3, 0.2], duration=0.05, dt=0.01)
     vis, _ = recording_visualizer()
-    with pytest.raises(HandError) as err:
-        viz.build_scene(vis, traj, human, robot)
-    msg = str(err.value)
+    with pytest.warns(sk.HandWarning) as caught:
+        info = viz.build_scene(vis, traj, human, robot)
+    msg = str(caught[0].message)
     assert "\n" not in msg
-    assert "no_such_package" in msg and "package_dirs" in msg
+    assert "no_such_package" in msg and "from its kinematics" in msg
+    assert any("/robot/visuals/link_" in p for p in info.paths)  # the links, as sticks
+    with pytest.raises(HandError):  # the hand's own geometry still names the missing mesh
+        robot.geometry_model("visual")
     out = tmp_path / "scene.html"
-    with pytest.raises(HandError):
+    with pytest.warns(sk.HandWarning):
         viz.export_html(traj, human, robot, out)
-    assert list(tmp_path.iterdir()) == []  # nothing written, no temporary left
+    assert out.is_file() and [p.name for p in tmp_path.iterdir()] == ["scene.html"]
 
 
 def test_hand_without_visuals_gets_a_skeleton(hands):
