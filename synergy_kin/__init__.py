@@ -47,6 +47,7 @@ from synergy_kin.hands import (
     load_hand,
     read_config,
 )
+from synergy_kin.human import Recording, Retargeter, read_joint_angles, read_keypoints
 from synergy_kin.mapping import (
     Mapper,
     MappingMethod,
@@ -78,6 +79,10 @@ __all__ = [
     "HandWarning",
     "JointLimits",
     "Mapper",
+    "Recording",
+    "Retargeter",
+    "read_joint_angles",
+    "read_keypoints",
     "MappingError",
     "MappingMethod",
     "MappingState",

@@ -86,3 +86,15 @@ def test_readme_own_hand_commands_run_on_a_third_party_urdf(tmp_path):
     assert (tmp_path / "my_hand.toml").is_file()
     assert (tmp_path / "my_hand_run" / "trajectory.npz").is_file()
     assert (tmp_path / "my_hand.html").is_file()
+
+
+def test_readme_retarget_commands_run(tmp_path, monkeypatch):
+    """The retarget section: its Python example writes the recordings its commands read."""
+    monkeypatch.chdir(tmp_path)
+    block = next(b for b in python_blocks() if "sk.Retargeter" in b)
+    exec(compile(block, "README.md", "exec"), {})
+    _run_commands(next(b for b in shell_blocks() if "synergy-kin retarget" in b), tmp_path)
+    for out in ("rt", "rt2", "rt3"):
+        assert (tmp_path / out / "trajectory.npz").is_file()
+        assert (tmp_path / out / "retarget.json").is_file()
+    assert (tmp_path / "rt.html").is_file()

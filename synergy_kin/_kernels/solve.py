@@ -56,14 +56,16 @@ def gram_sigma(J: np.ndarray, rank: int):
 
 @njit(cache=True)
 def _lam2(g: np.ndarray, rank: int, damping: float, threshold: float, lam2: float) -> float:
-    """``lam2`` when given (>= 0); else damping² when σ_rank(J) > threshold for sure, by a
-    Cholesky factorisation of ``gram - threshold² I`` (it exists iff every eigenvalue exceeds
-    threshold²; only for a full generic rank, a rank-deficient-by-design gram has zero
-    eigenvalues); else -1 (σ is needed)."""
+    """``lam2`` when given (>= 0); else damping² without a threshold, or when σ_rank(J) >
+    threshold for sure, by a Cholesky factorisation of ``gram - threshold² I`` (it exists iff
+    every eigenvalue exceeds threshold²; only for a full generic rank, a rank-deficient-by-design
+    gram has zero eigenvalues); else -1 (σ is needed)."""
     if lam2 >= 0.0:
         return lam2
+    if not threshold > 0.0:  # no singularity damping: σ does not matter
+        return damping * damping
     n = g.shape[0]
-    if not (rank == 0 or rank >= n) or not threshold > 0.0:
+    if not (rank == 0 or rank >= n):
         return -1.0
     shifted = g.copy()
     for i in range(n):

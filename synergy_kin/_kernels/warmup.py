@@ -3,11 +3,12 @@
 Numba compiles a kernel at its first call and caches the machine code on disk, where later
 processes load it in a fraction of a second. The first run after an install (or with a fresh
 ``NUMBA_CACHE_DIR``) therefore compiles every kernel it calls, one after the other. When the
-cache is cold, :func:`precompile` compiles them instead in two groups at once, one in a worker
-process (numba's on-disk cache is shared between processes and written atomically), so that the
+cache is cold, :func:`precompile` compiles them instead in groups at once, all but one in worker
+processes (numba's on-disk cache is shared between processes and written atomically), so that the
 run itself only loads them. Each group calls the library's own code on small inputs of the types
-a mapping uses, so the signatures compiled are the ones a run asks for
-(``tests/_kernels/test_warmup.py`` checks that a mapping after :func:`precompile` compiles nothing).
+a run uses, so the signatures compiled are the ones a run asks for
+(``tests/_kernels/test_warmup.py`` checks that a mapping or a retargeting after
+:func:`precompile` compiles nothing).
 """
 
 from __future__ import annotations
@@ -15,11 +16,11 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
-__all__ = ["GROUPS", "is_cold", "precompile"]
+__all__ = ["GROUPS", "MAPPING", "RETARGETING", "is_cold", "precompile"]
 
 
 def _fits() -> None:
@@ -63,25 +64,55 @@ def _step() -> None:
     step.euler(q, q, q, q, z, z, 1e-3)
 
 
+def _tracking() -> None:
+    """A retargeting frame's own kernels: the human object's lean fit (the default ellipsoid,
+    cold and warm started, on 3-5 points; a sphere's compiles on first need), the tracking target
+    and task (the kinematics, the solvers and the calibration's object fits are the other
+    groups')."""
+    from synergy_kin._kernels import tracking
+    from synergy_kin.human.tracking import Calibration
+    from synergy_kin.objects import fit_shape, fit_virtual_object
+
+    rng = np.random.default_rng(0)
+    for n in (3, 4, 5):
+        points = np.ascontiguousarray(0.05 * rng.normal(size=(n, 3)))
+        first = fit_shape("ellipsoid", points)
+        fit_shape("ellipsoid", np.ascontiguousarray(points + 1e-3), first.warm)
+    start = fit_virtual_object("ellipsoid", points, None, check=False)
+    cal = Calibration(start, points, start, points, np.eye(3), 0.3)  # as the tracker's
+    shape = fit_shape("ellipsoid", points)
+    targets = tracking.carried_points(points, shape.center, shape.axes, shape.semi_axes, 0.01,
+                                      cal.human_points, cal.human_center, cal.human_inverse_shape,
+                                      cal.robot_points, cal.robot_center, cal.k, np.eye(3))  # fmt: skip
+    J = np.ascontiguousarray(rng.normal(size=(3 * n, 9)))
+    tracking.tracking_task(targets, points, J, 0.3, 1.0)
+
+
 #: The groups of kernels compiled together, by name.
-GROUPS: dict[str, Callable[[], None]] = {"fits": _fits, "step": _step}
+GROUPS: dict[str, Callable[[], None]] = {"fits": _fits, "step": _step, "tracking": _tracking}
+#: The groups a mapping run needs, and a retargeting run.
+MAPPING: tuple[str, ...] = ("fits", "step")
+RETARGETING: tuple[str, ...] = ("step", "tracking", "fits")
 
 
-def _entry_points() -> list[object]:
-    from synergy_kin._kernels import kinematics, mvee, objects, solve, sphere, step
+def _entry_points(groups: Sequence[str]) -> list[object]:
+    from synergy_kin._kernels import kinematics, mvee, objects, solve, sphere, step, tracking
 
-    return [
-        mvee.fit_direct, objects.ellipsoid_matrix, sphere.meb_few, kinematics.point_kinematics,
-        kinematics.configuration, step.object_target, step.euler, solve.dls,
-    ]  # fmt: skip
+    points: dict[str, list[object]] = {
+        "fits": [mvee.fit_direct, objects.ellipsoid_matrix, sphere.meb_few],
+        "step": [kinematics.point_kinematics, kinematics.configuration, step.object_target,
+                 step.euler, solve.dls],
+        "tracking": [tracking.carried_points, tracking.tracking_task, mvee.fit_direct],
+    }  # fmt: skip
+    return [entry for group in groups for entry in points[group]]
 
 
-def is_cold() -> bool:
-    """Whether numba's cache lacks a kernel of a mapping step (for these sources). False when
-    that cannot be told (a numba without an on-disk cache, caching off): then nothing is done
-    ahead and numba compiles on demand as usual."""
+def is_cold(groups: Sequence[str] = MAPPING) -> bool:
+    """Whether numba's cache lacks a kernel of ``groups`` (for these sources). False when that
+    cannot be told (a numba without an on-disk cache, caching off): then nothing is done ahead
+    and numba compiles on demand as usual."""
     try:
-        indexes = [disp._cache._cache_file._load_index() for disp in _entry_points()]  # type: ignore[attr-defined]
+        indexes = [disp._cache._cache_file._load_index() for disp in _entry_points(groups)]  # type: ignore[attr-defined]
     except (AttributeError, OSError, TypeError):  # numba internals differ, or no cache
         return False
     return not all(indexes)
@@ -93,16 +124,20 @@ def _cpus() -> int:
     return os.cpu_count() or 1
 
 
-def precompile(processes: int | None = None) -> bool:
-    """Compile the per-step kernels now if numba's cache is cold, the groups of :data:`GROUPS` in
-    parallel processes (at most ``processes``, default: the CPUs available).
+def precompile(processes: int | None = None, groups: Sequence[str] = MAPPING) -> bool:
+    """Compile the kernels of ``groups`` (:data:`MAPPING` by default, :data:`RETARGETING` for a
+    retargeting run) now if numba's cache is cold, in parallel processes (at most ``processes``,
+    default: the CPUs available).
 
     Returns whether anything was compiled. A worker that fails is ignored: the run then compiles
     what is missing on demand. ``SYNERGY_KIN_PRECOMPILE=0`` in the environment turns this off.
     """
-    if os.environ.get("SYNERGY_KIN_PRECOMPILE", "1") == "0" or not is_cold():
+    unknown = [g for g in groups if g not in GROUPS]
+    if unknown:
+        raise ValueError(f"unknown kernel groups {unknown}; choose from {', '.join(GROUPS)}")
+    if os.environ.get("SYNERGY_KIN_PRECOMPILE", "1") == "0" or not is_cold(groups):
         return False
-    names = list(GROUPS)
+    names = list(groups)
     workers = min(len(names), processes or _cpus()) - 1
     # fresh interpreters (not multiprocessing, which would re-run the caller's main script)
     started = [

@@ -6,7 +6,7 @@ import argparse
 from typing import NoReturn
 
 from synergy_kin import __version__
-from synergy_kin.cli import hands, map, quality, synergies
+from synergy_kin.cli import hands, map, quality, retarget, synergies
 
 __all__ = ["build_parser"]
 
@@ -15,6 +15,9 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (the usage is one --help away)."""
 
     def error(self, message: str) -> NoReturn:
+        if message.endswith("expected one argument"):
+            # argparse reads a value that starts with '-' (a negative number) as an option
+            message += " (a value that starts with '-' is written --option=VALUE)"
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
@@ -29,5 +32,6 @@ def build_parser() -> argparse.ArgumentParser:
     map.register(sub)
     quality.register(sub)
     hands.register(sub)
+    retarget.register(sub)
     synergies.register(sub)
     return parser

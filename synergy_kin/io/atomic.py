@@ -23,6 +23,24 @@ __all__ = [
 ]
 
 
+def _check_parent(path: Path) -> None:
+    """Fail now if ``path``'s directory could not be made later (nothing is created here: a
+    refused run leaves no empty directories behind)."""
+    ancestor = path.parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputError(
+            f"cannot create the directory of {str(path)!r} ({str(ancestor)!r} is a file); "
+            "choose another path"
+        )
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputError(
+            f"cannot create the directory of {str(path)!r} ({str(ancestor)!r} is not "
+            "writable); choose a writable path"
+        )
+
+
 def _make_parent(path: Path) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -34,23 +52,25 @@ def _make_parent(path: Path) -> None:
 
 
 def prepare_output_dir(out: str | Path) -> Path:
-    """Check that ``out`` can become an output directory (creating its parents); returns it.
+    """Check that ``out`` can become an output directory (its parents are made when it is
+    written); returns it.
 
     An existing directory is replaced at the end of the run; a file is an error.
     """
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise OutputError(f"output path {str(out)!r} is a file; give a directory path")
-    _make_parent(out)
+    _check_parent(out)
     return out
 
 
 def prepare_output_file(path: str | Path, what: str = "output file") -> Path:
-    """Check that ``path`` can become an output file (creating its parents); returns it."""
+    """Check that ``path`` can become an output file (its parents are made when it is
+    written); returns it."""
     path = Path(path)
     if path.is_dir():
         raise OutputError(f"{what} {str(path)!r} is a directory; give a file path")
-    _make_parent(path)
+    _check_parent(path)
     return path
 
 
@@ -61,8 +81,10 @@ def atomic_directory(out: str | Path) -> Iterator[Path]:
     On an error the temporary directory is removed and ``out`` is left as it was.
     """
     out = prepare_output_dir(out)
+    _make_parent(out)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
+        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for a temporary, not an output
         yield tmp
         if out.exists():
             shutil.rmtree(out)
@@ -75,6 +97,7 @@ def atomic_directory(out: str | Path) -> Iterator[Path]:
 def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> Path:
     """Write ``data`` to ``path`` through a temporary file renamed onto it; returns the path."""
     path = prepare_output_file(path, what)
+    _make_parent(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:

@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 
 from synergy_kin.mapping import Trajectory  # noqa: E402
 
-__all__ = ["plot_object_centres", "plot_joints"]
+__all__ = ["plot_object_centres", "plot_joints", "plot_retarget"]
 
 
 def plot_object_centres(traj: Trajectory, path: str | Path, title: str = "") -> Path:
@@ -67,6 +67,42 @@ def plot_joints(traj: Trajectory, path: str | Path, title: str = "") -> Path:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, ncol=2, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.suptitle(title or "joint trajectories")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_retarget(
+    traj: Trajectory, thumb: int, index: int, path: str | Path, title: str = ""
+) -> Path:
+    """A retargeting run: the thumb-index aperture and the tips' spread of the human hand and of
+    the robot [mm] against time, and the robot's joints [rad]; held frames shaded."""
+    from synergy_kin.human.fidelity import aperture, spread
+    from synergy_kin.human.landmarks import INDEX_TIP, THUMB_TIP, TIPS
+
+    t, lm, p_r = traj.t, traj.landmarks, traj.p_r
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8), constrained_layout=True, sharex=True)
+    series = (
+        ("thumb-index aperture", aperture(lm, THUMB_TIP, INDEX_TIP), aperture(p_r, thumb, index)),
+        ("tips' spread", spread(lm[:, list(TIPS)]), spread(p_r)),
+    )
+    for ax, (label, human, robot) in zip(axes[:2], series, strict=True):
+        ax.plot(t, 1e3 * human, color="tab:red", label="human")
+        ax.plot(t, 1e3 * robot, color="tab:blue", ls="--", label="robot")
+        ax.set_ylabel(f"{label} [mm]")
+    for j in range(traj.q_r.shape[1]):
+        axes[2].plot(t, traj.q_r[:, j], lw=1)
+    axes[2].set_ylabel("robot joints [rad]")
+    held = traj.arrays.get("held")
+    for ax in axes:
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+        if held is not None:
+            for i in np.flatnonzero(held).tolist():
+                ax.axvspan(float(t[max(i - 1, 0)]), float(t[i]), color="0.85", lw=0)
+    axes[0].legend(loc="best", fontsize=8)
+    fig.suptitle(title or "retargeting run")
     path = Path(path)
     fig.savefig(path, dpi=110)
     plt.close(fig)

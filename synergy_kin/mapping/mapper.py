@@ -166,6 +166,24 @@ class Mapper:
         self._prev_r: VirtualObject | None = None
         self._state: MappingState | None = None
 
+    def set_configuration(
+        self,
+        q_h: Sequence[float] | np.ndarray | None = None,
+        q_r: Sequence[float] | np.ndarray | None = None,
+    ) -> None:
+        """Place the hands at ``q_h`` and / or ``q_r`` [rad] (checked against their limits),
+        keeping the time, z and the objects' warm starts (for a caller that moves the hands
+        itself between steps, such as :class:`synergy_kin.Retargeter`)."""
+        if q_h is not None:
+            self.q_h = self.human.as_configuration(
+                q_h, check_limits=True, what="human configuration"
+            )
+        if q_r is not None:
+            self.q_r = self.robot.as_configuration(
+                q_r, check_limits=True, what="robot configuration"
+            )
+        self._state = None
+
     @property
     def nz(self) -> int:
         """Number of synergies mapped."""

@@ -92,9 +92,10 @@ class Trajectory:
 
     @classmethod
     def load_npz(cls, path: str | Path) -> Trajectory:
-        """Read a trajectory written by :meth:`save_npz`."""
+        """Read a trajectory written by :meth:`save_npz` (every array it holds, those of
+        :data:`FIELDS` and any other, such as a retargeting run's input frames)."""
         with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in ARRAY_KEYS if k in data}
+            arrays = {k: data[k] for k in data.files if k not in NAME_KEYS and k != "meta"}
             names = {k: tuple(str(v) for v in data[k]) for k in NAME_KEYS if k in data}
             meta = json.loads(str(data["meta"])) if "meta" in data else {}
         return cls(arrays, **names, meta=meta)

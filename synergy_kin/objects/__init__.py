@@ -23,8 +23,10 @@ from synergy_kin.objects.matrix import (
 from synergy_kin.objects.sphere import min_enclosing_sphere, min_enclosing_sphere_warm
 from synergy_kin.objects.virtual_object import (
     OBJECT_KINDS,
+    ObjectShape,
     VirtualObject,
     fit_ellipsoid,
+    fit_shape,
     fit_sphere,
     fit_virtual_object,
 )
@@ -46,6 +48,8 @@ __all__ = [
     "fit_sphere",
     "fit_ellipsoid",
     "fit_virtual_object",
+    "ObjectShape",
+    "fit_shape",
     "sphere_matrix",
     "ellipsoid_matrix",
     "object_matrix",

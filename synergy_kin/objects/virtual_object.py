@@ -9,6 +9,8 @@ fit carries A at the points it was fitted to and the mask of the strains those p
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
 from synergy_kin._kernels import layout
@@ -29,6 +31,8 @@ from synergy_kin.objects.ellipsoid import (
 __all__ = [
     "OBJECT_KINDS",
     "VirtualObject",
+    "ObjectShape",
+    "fit_shape",
     "fit_sphere",
     "fit_ellipsoid",
     "fit_virtual_object",
@@ -170,10 +174,14 @@ def fit_ellipsoid(
     return _fit_ellipsoid(as_points(points), previous, positive_float(tol, "tol"))
 
 
-def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
+def _mvee_buffer(
+    pts: np.ndarray, warm: tuple[np.ndarray, int] | None, tol: float
+) -> tuple[np.ndarray, tuple[int, int, float, bool]]:
+    """The MVEE fit buffer (:mod:`synergy_kin._kernels.layout`) of ``pts`` and its stats (rank,
+    iterations, gap, converged), warm-started from a previous buffer and its rank."""
     buf = np.empty(layout.fit_buffer_size(pts.shape[0]))
-    if previous is not None and previous._fit_stats is not None:
-        prev, prev_rank, has_prev = previous._buf, previous._fit_stats[0], True
+    if warm is not None:
+        prev, prev_rank, has_prev = warm[0], warm[1], True
     else:
         prev, prev_rank, has_prev = previous_fit_buffer(None)
     rank, iterations, gap, converged, solved = mvee_kernel.fit_direct(
@@ -184,10 +192,17 @@ def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) 
             pts, tol, RANK_TOL, THICKNESS_FRACTION, DEGENERATE_RADIUS, MAX_ITERATIONS,
             prev, prev_rank, has_prev, buf,
         )  # fmt: skip
+    return buf, (int(rank), int(iterations), float(gap), bool(converged))
+
+
+def _fit_ellipsoid(pts: np.ndarray, previous: VirtualObject | None, tol: float) -> VirtualObject:
+    warm = None
+    if previous is not None and previous._fit_stats is not None:
+        warm = (previous._buf, previous._fit_stats[0])
+    buf, stats = _mvee_buffer(pts, warm, tol)
     A, observable = kernels.ellipsoid_matrix(pts, buf)
     hint = previous._support if previous is not None else layout.NO_SUPPORT
     _, radius, support, _ = sphere_kernel.enclosing_ball(pts, hint)
-    stats = (int(rank), int(iterations), float(gap), bool(converged))
     return VirtualObject("ellipsoid", buf, float(radius), observable, A, support, stats)
 
 
@@ -204,6 +219,30 @@ def fit_virtual_object(
         return _fit_sphere(pts, previous)
     if kind == "ellipsoid":
         return _fit_ellipsoid(pts, previous, _MVEE_TOL)
-    raise MappingError(
-        f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}"
-    )
+    raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}")
+
+
+class ObjectShape(NamedTuple):
+    """A virtual object's centre [m], unit axes (columns) and semi-axes [m], without its A
+    matrix or enclosing sphere (:func:`fit_shape`); ``warm`` starts the next fit."""
+
+    center: np.ndarray
+    axes: np.ndarray
+    semi_axes: np.ndarray
+    warm: Any
+
+
+def fit_shape(kind: str, points: np.ndarray, warm: Any = None) -> ObjectShape:
+    """The shape of the virtual object of ``kind`` of ``points`` (a finite C-contiguous float
+    (n, 3) array [m]), warm-started from the last call's ``warm``: the lean fit of a tracking
+    loop, which needs neither A nor the enclosing sphere (a sphere's semi-axes are its radius)."""
+    if kind == "ellipsoid":
+        buf, stats = _mvee_buffer(points, warm, _MVEE_TOL)
+        axes = buf[layout.AXES : layout.AXES + 9].reshape(3, 3)
+        semi = buf[layout.SEMI_AXES : layout.SEMI_AXES + 3]
+        return ObjectShape(buf[layout.CENTER : layout.CENTER + 3], axes, semi, (buf, stats[0]))
+    if kind == "sphere":
+        hint = layout.NO_SUPPORT if warm is None else warm
+        center, radius, support, _ = sphere_kernel.enclosing_ball(points, hint)
+        return ObjectShape(center, layout.IDENTITY_AXES, np.full(3, radius), support)
+    raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}")

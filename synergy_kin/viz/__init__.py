@@ -9,10 +9,20 @@ Two ways to look at it:
 
 :func:`build_scene` loads the scene into any ``meshcat.Visualizer``; :mod:`.scene` describes what
 it draws and its node tree.
+
+A retargeting run (a robot hand driven by a tracked human hand) has a view of its own:
+:func:`export_retarget_html` writes it as one HTML file and :func:`build_retarget_scene` loads it
+into a viewer (the human's 21 keypoints as a skeleton beside the robot hand;
+:mod:`.retarget_scene`).
 """
 
 from synergy_kin.viz.html_export import export_html
 from synergy_kin.viz.live import LiveView, show
+from synergy_kin.viz.retarget_scene import (
+    RetargetSceneInfo,
+    build_retarget_scene,
+    export_retarget_html,
+)
 from synergy_kin.viz.scene import SceneInfo, build_scene, frame_indices
 from synergy_kin.viz.style import HUMAN_COLOR, ROBOT_COLOR, SCENE_ROOT
 
@@ -21,9 +31,12 @@ __all__ = [
     "ROBOT_COLOR",
     "SCENE_ROOT",
     "SceneInfo",
+    "RetargetSceneInfo",
     "LiveView",
     "build_scene",
+    "build_retarget_scene",
     "export_html",
+    "export_retarget_html",
     "show",
     "frame_indices",
 ]

@@ -60,14 +60,19 @@ def export_html(
     """
     path = prepare_output_file(path, "HTML output")
     _check_trajectory(traj, human, robot)  # before a server is started for nothing
+    return _write_page(path, _title(traj, human, robot), build_scene, traj, human, robot, **options)
+
+
+def _write_page(path: Path, title: str, build: Any, *args: Any, **options: Any) -> Path:
+    """Load a scene with ``build(vis, *args, **options)`` into a temporary meshcat server, take
+    its static page, titled ``title``, and write it to ``path`` atomically (the caller has
+    checked ``path`` and the inputs: the server costs seconds to start)."""
     vis = _start_server()
     try:
-        _server_call("loading the scene", build_scene, vis, traj, human, robot, **options)
+        _server_call("loading the scene", build, vis, *args, **options)
         page = _server_call("exporting the scene", vis.static_html)
     finally:
         _stop_server(vis)
-    page = page.replace(
-        "<title>MeshCat</title>", f"<title>{html.escape(_title(traj, human, robot))}</title>", 1
-    )
+    page = page.replace("<title>MeshCat</title>", f"<title>{html.escape(title)}</title>", 1)
     write_atomic(path, page, "HTML output")
     return path

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import meshcat
 import meshcat.geometry as mg
 import numpy as np
-from meshcat.animation import Animation
+from meshcat.animation import Animation, AnimationFrameVisualizer
 
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands import Hand
@@ -133,6 +133,91 @@ def _object_transform(center: np.ndarray, axes: np.ndarray, semi: np.ndarray) ->
     return _transform(_rotation_of(axes), center, _semi_axes(semi))
 
 
+def _object_tips(center: np.ndarray, axes: np.ndarray, semi: np.ndarray) -> np.ndarray:
+    """The 6 ends (6 x 3) of an object's drawn principal axes [m]: what bounds it."""
+    tips = (_rotation_of(axes) * _semi_axes(semi)).T
+    return np.vstack([center + tips, center - tips])
+
+
+def _check_options(spacing: float | None, speed: float, point_radius: float) -> None:
+    """Raise ConfigurationError for a layout or playback option out of range."""
+    if spacing is not None and not (np.isfinite(spacing) and spacing >= 0):
+        raise ConfigurationError(f"spacing must be a finite distance >= 0 [m], got {spacing!r}")
+    if not (np.isfinite(speed) and speed > 0):
+        raise ConfigurationError(f"speed must be a positive number, got {speed!r}")
+    if not (np.isfinite(point_radius) and point_radius > 0):
+        raise ConfigurationError(f"point_radius must be positive [m], got {point_radius!r}")
+
+
+def _layout_samples(idx: np.ndarray) -> np.ndarray:
+    """At most 12 of the animation's samples, spread evenly: enough to bound the motion without
+    computing every frame's geometry twice."""
+    return idx[np.unique(np.linspace(0, idx.size - 1, min(idx.size, 12)).astype(int))]
+
+
+def _hand_extent(
+    drawing: _HandDrawing, traj: Trajectory, suffix: str, q: np.ndarray, samples: np.ndarray
+) -> np.ndarray:
+    """Points (k x 3) in the hand's base frame that bound it over ``samples`` [m]: its
+    geometry's boxes, its reference points and its object."""
+    local = []
+    for k in samples:
+        local += [
+            drawing.corners(q[k]),
+            traj.arrays[f"p_{suffix}"][k],
+            _object_tips(
+                traj.arrays[f"center_{suffix}"][k],
+                traj.arrays[f"axes_{suffix}"][k],
+                traj.arrays[f"semi_axes_{suffix}"][k],
+            ),
+        ]
+    return np.vstack(local)
+
+
+def _auto_spacing(left: np.ndarray, right: np.ndarray) -> float:
+    """The spacing of two sides (their extents in scene axes, each about its own origin) that
+    puts ``right`` a gap to the right (+x) of ``left``."""
+    return float(left[:, 0].max() - right[:, 0].min()) + _GAP
+
+
+def _pose_geometry(vis: meshcat.Visualizer, drawing: _HandDrawing, q: np.ndarray) -> list[str]:
+    """Place the hand's geometry nodes at ``q`` (with their mesh scales); returns the hand's
+    root and geometry nodes."""
+    placements = drawing.geometry_placements(q)
+    for node, M, s in zip(drawing.geom_nodes, placements, drawing.scales, strict=True):
+        vis[node].set_transform(_transform(M.rotation, M.translation, s))
+    return [drawing.root, *drawing.geom_nodes]
+
+
+def _load_object(
+    vis: meshcat.Visualizer,
+    node: str,
+    side: str,
+    center: np.ndarray,
+    axes: np.ndarray,
+    semi: np.ndarray,
+) -> None:
+    """A side's virtual object: a translucent unit sphere, scaled and turned into place."""
+    obj_mat = mg.MeshPhongMaterial(
+        color=_rgb_int(_OBJECT_COLOR[side]),
+        opacity=_OBJECT_OPACITY,
+        transparent=True,
+        depthWrite=False,
+    )
+    vis[node].set_object(mg.Sphere(1.0), obj_mat)
+    vis[node].set_transform(_object_transform(center, axes, semi))
+
+
+def _load_path(vis: meshcat.Visualizer, node: str, side: str, centers: np.ndarray) -> None:
+    """The path of a side's object centre (T x 3) as a line."""
+    keep = frame_indices(len(centers), _MAX_PATH_POINTS)
+    line = mg.Line(
+        mg.PointsGeometry(np.ascontiguousarray(centers[keep].T, dtype=np.float32)),
+        mg.LineBasicMaterial(color=_rgb_int(_PATH_COLOR[side]), linewidth=2.0),
+    )
+    vis[node].set_object(line)
+
+
 def _load_side(
     vis: meshcat.Visualizer,
     drawing: _HandDrawing,
@@ -151,28 +236,81 @@ def _load_side(
     for node, pos in zip(drawing.point_nodes, p[0], strict=True):
         vis[node].set_object(mg.Sphere(point_radius), point_mat)
         vis[node].set_transform(_translation(pos))
-    obj_mat = mg.MeshPhongMaterial(
-        color=_rgb_int(_OBJECT_COLOR[side]),
-        opacity=_OBJECT_OPACITY,
-        transparent=True,
-        depthWrite=False,
+    _load_object(
+        vis,
+        drawing.object_node,
+        side,
+        traj.arrays[f"center_{suffix}"][0],
+        traj.arrays[f"axes_{suffix}"][0],
+        traj.arrays[f"semi_axes_{suffix}"][0],
     )
-    vis[drawing.object_node].set_object(mg.Sphere(1.0), obj_mat)
-    vis[drawing.object_node].set_transform(
-        _object_transform(
-            traj.arrays[f"center_{suffix}"][0],
-            traj.arrays[f"axes_{suffix}"][0],
-            traj.arrays[f"semi_axes_{suffix}"][0],
-        )
-    )
-    centers = traj.arrays[f"center_{suffix}"]
-    keep = frame_indices(len(centers), _MAX_PATH_POINTS)
-    line = mg.Line(
-        mg.PointsGeometry(np.ascontiguousarray(centers[keep].T, dtype=np.float32)),
-        mg.LineBasicMaterial(color=_rgb_int(_PATH_COLOR[side]), linewidth=2.0),
-    )
-    vis[drawing.path_node].set_object(line)
+    _load_path(vis, drawing.path_node, side, traj.arrays[f"center_{suffix}"])
     return [*drawing.point_nodes, drawing.object_node, drawing.path_node]
+
+
+def _clip_frames(t: np.ndarray, idx: np.ndarray, speed: float) -> tuple[np.ndarray, float]:
+    """Animation frame numbers of the samples ``idx`` of times ``t`` [s] at ``speed``, and the
+    clip's frame rate; samples one frame apart when the times do not advance."""
+    t = np.asarray(t, dtype=float)
+    span = float(t[idx[-1]] - t[idx[0]])
+    fps = 30.0
+    frames = (t[idx] - t[idx[0]]) * fps / speed if span > 0 else np.arange(idx.size, dtype=float)
+    return frames, fps
+
+
+def _animate_object(
+    fv: AnimationFrameVisualizer,
+    node: str,
+    center: np.ndarray,
+    axes: np.ndarray,
+    semi: np.ndarray,
+) -> None:
+    """One animation frame of an object: its pose, and its semi-axes as the node's scale (an
+    animation's transform carries no scale)."""
+    fv[node].set_transform(_transform(_rotation_of(axes), center))
+    fv[node].set_property("scale", "vector3", _semi_axes(semi).tolist())
+
+
+def _animate_hand(
+    fv: AnimationFrameVisualizer,
+    drawing: _HandDrawing,
+    traj: Trajectory,
+    suffix: str,
+    q: np.ndarray,
+    k: int,
+) -> None:
+    """One animation frame of a hand at sample ``k``: geometry at ``q``, points, object."""
+    for node, M in zip(drawing.geom_nodes, drawing.geometry_placements(q), strict=True):
+        fv[node].set_transform(_transform(M.rotation, M.translation))
+    for node, pos in zip(drawing.point_nodes, traj.arrays[f"p_{suffix}"][k], strict=True):
+        fv[node].set_transform(_translation(pos))
+    _animate_object(
+        fv,
+        drawing.object_node,
+        traj.arrays[f"center_{suffix}"][k],
+        traj.arrays[f"axes_{suffix}"][k],
+        traj.arrays[f"semi_axes_{suffix}"][k],
+    )
+
+
+def _play_and_aim(
+    vis: meshcat.Visualizer,
+    anim: Animation,
+    scene_pts: np.ndarray,
+    center: np.ndarray,
+    eye: np.ndarray,
+    *,
+    play: bool,
+    loop: bool,
+    camera: bool,
+) -> str:
+    """Send the animation, aim the camera from ``eye`` at the scene (its points ``scene_pts``
+    about their view ``center``, a floor just under them); returns the viewer's path prefix
+    that makes node names absolute."""
+    vis.set_animation(anim, play=play, repetitions=1_000_000 if loop else 1)
+    if camera:
+        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
+    return str(vis.path.lower()).rstrip("/")
 
 
 def build_scene(
@@ -235,12 +373,7 @@ def build_scene(
         The trajectory does not fit the hands, or an option is out of range.
     """
     _check_trajectory(traj, human, robot)
-    if spacing is not None and not (np.isfinite(spacing) and spacing >= 0):
-        raise ConfigurationError(f"spacing must be a finite distance >= 0 [m], got {spacing!r}")
-    if not (np.isfinite(speed) and speed > 0):
-        raise ConfigurationError(f"speed must be a positive number, got {speed!r}")
-    if not (np.isfinite(point_radius) and point_radius > 0):
-        raise ConfigurationError(f"point_radius must be positive [m], got {point_radius!r}")
+    _check_options(spacing, speed, point_radius)
     colors = {
         "human": _color(human_color, "human_color"),
         "robot": _color(robot_color, "robot_color"),
@@ -258,21 +391,17 @@ def build_scene(
     # Each hand turned by hand_frame (then the display turn), its object's start centre at the
     # origin: its extent over a few frames of the motion (geometry boxes, points, object).
     rotations = {side: _placed(d.hand.hand_frame) for side, d in drawings.items()}
-    extents: dict[str, np.ndarray] = {}
-    for side, d in drawings.items():
-        sx, R = suffix[side], rotations[side]
-        c0 = traj.arrays[f"center_{sx}"][0]
-        local = []
-        for k in idx[np.unique(np.linspace(0, idx.size - 1, min(idx.size, 12)).astype(int))]:
-            c = traj.arrays[f"center_{sx}"][k]
-            tips = (
-                _rotation_of(traj.arrays[f"axes_{sx}"][k])
-                * _semi_axes(traj.arrays[f"semi_axes_{sx}"][k])
-            ).T
-            local += [d.corners(q[side][k]), traj.arrays[f"p_{sx}"][k], c + tips, c - tips]
-        extents[side] = (np.vstack(local) - c0) @ R.T
+    samples = _layout_samples(idx)
+    extents = {
+        side: (
+            _hand_extent(d, traj, suffix[side], q[side], samples)
+            - traj.arrays[f"center_{suffix[side]}"][0]
+        )
+        @ rotations[side].T
+        for side, d in drawings.items()
+    }
     if spacing is None:  # side by side with a gap, the robot to the right (+x)
-        spacing = float(extents["human"][:, 0].max() - extents["robot"][:, 0].min()) + _GAP
+        spacing = _auto_spacing(extents["human"], extents["robot"])
     offsets = {"human": np.zeros(3), "robot": np.array([spacing, 0.0, 0.0])}
     placements = {
         side: _transform(
@@ -288,18 +417,11 @@ def build_scene(
     vis[SCENE_ROOT].set_transform(_translation(-center))
     for side, d in drawings.items():
         vis[d.root].set_transform(placements[side])
-        for node, M, s in zip(
-            d.geom_nodes, d.geometry_placements(q[side][0]), d.scales, strict=True
-        ):
-            vis[node].set_transform(_transform(M.rotation, M.translation, s))
-        paths += [d.root, *d.geom_nodes]
+        paths += _pose_geometry(vis, d, q[side][0])
         paths += _load_side(vis, d, traj, suffix[side], point_radius)
 
     # The animation: geometry placements, points and objects at the chosen samples.
-    t = np.asarray(traj.t, dtype=float)
-    span = float(t[idx[-1]] - t[idx[0]])
-    fps = 30.0
-    frames = (t[idx] - t[idx[0]]) * fps / speed if span > 0 else np.arange(idx.size, dtype=float)
+    frames, fps = _clip_frames(traj.t, idx, speed)
     anim = Animation(default_framerate=fps)
     animated: list[str] = []
     for d in drawings.values():
@@ -307,23 +429,8 @@ def build_scene(
     for frame, k in zip(frames, idx, strict=True):
         with anim.at_frame(vis, float(frame)) as fv:
             for side, d in drawings.items():
-                sx = suffix[side]
-                for node, M in zip(d.geom_nodes, d.geometry_placements(q[side][k]), strict=True):
-                    fv[node].set_transform(_transform(M.rotation, M.translation))
-                for node, pos in zip(d.point_nodes, traj.arrays[f"p_{sx}"][k], strict=True):
-                    fv[node].set_transform(_translation(pos))
-                T = _transform(
-                    _rotation_of(traj.arrays[f"axes_{sx}"][k]), traj.arrays[f"center_{sx}"][k]
-                )
-                fv[d.object_node].set_transform(T)
-                fv[d.object_node].set_property(
-                    "scale", "vector3", _semi_axes(traj.arrays[f"semi_axes_{sx}"][k]).tolist()
-                )
-    vis.set_animation(anim, play=play, repetitions=1_000_000 if loop else 1)
-
-    if camera:
-        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
-    prefix = vis.path.lower().rstrip("/")
+                _animate_hand(fv, d, traj, suffix[side], q[side][k], k)
+    prefix = _play_and_aim(vis, anim, scene_pts, center, eye, play=play, loop=loop, camera=camera)
     return SceneInfo(
         paths=tuple(f"{prefix}/{p}" for p in [SCENE_ROOT, *paths]),
         animated=tuple(f"{prefix}/{p}" for p in animated),

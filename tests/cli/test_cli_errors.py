@@ -138,3 +138,11 @@ def test_unresolvable_mesh_warns_and_the_view_draws_the_kinematics(capsys, tmp_p
     assert code == 0, err
     assert "from its kinematics" in err and "no_such_pkg" in err and "Traceback" not in err
     assert (tmp_path / "v.html").is_file() and (tmp_path / "v" / "mapping.json").is_file()
+
+
+def test_a_negative_value_after_a_space_names_the_fix(capsys, tmp_path):
+    code, _, err = run(capsys, "map", "--robot", "modular", "--robot-q0", "-0.1,0",
+                       "--out", str(tmp_path / "o"))  # fmt: skip
+    assert code == 2 and len(error_lines(err)) == 1
+    assert "--robot-q0" in err and "--option=VALUE" in err
+    assert not (tmp_path / "o").exists()

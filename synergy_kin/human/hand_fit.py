@@ -1,0 +1,95 @@
+"""Fitting the paradigmatic hand to a person's 21 keypoints: its joint angles, frame by frame.
+
+The keypoints are expressed in the model's base frame through the model's own keypoint frame
+(:func:`synergy_kin.human.landmarks.keypoint_frame` of its landmarks), and scaled to the model's
+size by the person's bone lengths against the model's (the median ratio, fixed at the first
+frame fitted). The joint angles then minimise the distance of all 21 landmarks by damped least
+squares, a few Gauss-Newton steps per frame warm-started from the last frame's angles (the first
+frame, from the open hand, many more), each step kept inside the joint limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from synergy_kin.errors import ConfigurationError
+from synergy_kin.hands import Hand, load_hand
+from synergy_kin.hands.frame import open_configuration
+from synergy_kin.human.landmarks import BONES, PARADIGMATIC_FRAMES, keypoint_frame
+from synergy_kin.solvers import DlsSolver
+
+__all__ = ["HandFit"]
+
+
+class HandFit:
+    """The paradigmatic hand fitted to keypoints.
+
+    Parameters
+    ----------
+    iterations
+        Gauss-Newton steps per frame, warm-started from the last.
+    cold_iterations
+        Steps for the first frame (from the open hand: no warm start to converge from).
+    damping
+        DLS damping [m].
+    """
+
+    def __init__(
+        self, iterations: int = 2, damping: float = 5e-3, cold_iterations: int = 50
+    ) -> None:
+        self.hand: Hand = load_hand("paradigmatic", reference_points=list(PARADIGMATIC_FRAMES))
+        self.iterations, self.cold_iterations = int(iterations), int(cold_iterations)
+        self._solver = DlsSolver(damping=damping, singular_threshold=0.0)
+        q_open = open_configuration(self.hand.lower, self.hand.upper)
+        model_points = self.hand.positions(q_open)
+        #: rows: the model's keypoint frame in its base coordinates
+        self.frame = keypoint_frame(model_points)
+        self._bones = np.array(
+            [np.linalg.norm(model_points[b] - model_points[a]) for a, b in BONES]
+        )
+        self.scale: float | None = None
+        self.q = q_open
+        self._q_open = q_open
+        self._warm = False
+
+    def reset(self) -> None:
+        """Forget the person's scale and the warm start."""
+        self.scale, self.q, self._warm = None, self._q_open.copy(), False
+
+    def to_model(self, keypoints: np.ndarray) -> np.ndarray:
+        """Keypoints (21, 3) in the keypoint frame -> the model's base frame, at the model's size
+        (the scale fixed by the first call)."""
+        if self.scale is None:
+            bones = np.array([np.linalg.norm(keypoints[b] - keypoints[a]) for a, b in BONES])
+            ratios = (bones / self._bones)[np.isfinite(bones)]  # a landmark may be lost
+            ratio = float(np.median(ratios)) if ratios.size else float("nan")
+            if not (np.isfinite(ratio) and ratio > 0):
+                raise ConfigurationError("the first keypoint frame has no bone lengths to scale by")
+            self.scale = ratio
+        return (keypoints @ self.frame) / self.scale
+
+    def fit_posture(self, keypoints: np.ndarray) -> np.ndarray:
+        """Joint angles [rad] fitted to one frame ``keypoints`` (21, 3) on its own (a
+        calibration frame), at its own scale; the frame-by-frame state is left as it was."""
+        state = self.scale, self.q, self._warm
+        try:
+            self.reset()
+            return self.fit(keypoints)[0]
+        finally:
+            self.scale, self.q, self._warm = state
+
+    def fit(self, keypoints: np.ndarray) -> tuple[np.ndarray, float]:
+        """Joint angles [rad] of the paradigmatic hand fitted to ``keypoints`` (21, 3), and the
+        RMS landmark distance left [m, model size] (by the last step's linear model: one
+        kinematics call fewer per frame)."""
+        target = self.to_model(keypoints).reshape(-1)
+        hand, q = self.hand, self.q
+        error = np.zeros_like(target)
+        for _ in range(self.iterations if self._warm else self.cold_iterations):
+            points, J = hand.kinematics(q, check=False)
+            error = target - points.reshape(-1)
+            q_next = np.clip(q + self._solver.solve(J, error), hand.lower, hand.upper)
+            error = error - J @ (q_next - q)
+            q = q_next
+        self.q, self._warm = q, True
+        return q, float(np.sqrt(np.mean(np.sum(error.reshape(-1, 3) ** 2, axis=1))))

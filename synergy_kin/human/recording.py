@@ -1,0 +1,277 @@
+"""Recordings of a real human hand: tracked keypoints or glove joint angles, read and checked.
+
+Keypoints: an array (T, 21, 3) in metres, landmark order and frame of
+:mod:`synergy_kin.human.landmarks`, from ``.npy`` (the array, or (T, 63)), ``.npz`` (key
+``keypoints``, optional ``t``) or ``.csv`` (T rows of 63 values, an optional leading ``t``
+column, an optional header row). Joint angles: (T, 20) in the paradigmatic hand's joint order
+[rad], from ``.npy``, ``.npz`` (key ``angles``, optional ``t``) or ``.csv`` (a header of joint
+names, in any order, is read by name; an optional ``t`` column). Pickled files are never read.
+Time comes from a ``t`` column or key, else from ``fps``. A frame with NaN values (tracking
+loss) is kept as it is: the Retargeter holds its last target through it.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import zipfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from synergy_kin.errors import ConfigurationError
+from synergy_kin.human.landmarks import N_LANDMARKS
+
+__all__ = [
+    "HAND_SIZE_RANGE",
+    "Recording",
+    "read_keypoints",
+    "read_joint_angles",
+    "check_keypoints",
+    "check_angles",
+    "frame_times",
+]
+
+#: Plausible wrist-to-middle-MCP distances [m]: a hand outside is in other units.
+HAND_SIZE_RANGE = (0.02, 0.4)
+_SUFFIXES = (".npy", ".npz", ".csv", ".txt")
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Frames of a human hand and their times.
+
+    Attributes
+    ----------
+    kind
+        ``"keypoints"`` (frames (T, 21, 3) [m]) or ``"angles"`` (frames (T, 20) [rad]).
+    frames
+        The frames; NaN where the tracker lost the hand.
+    t
+        Times [s], strictly increasing.
+    source
+        Where it came from, for messages.
+    """
+
+    kind: str
+    frames: np.ndarray
+    t: np.ndarray
+    source: str = "recording"
+
+    def __len__(self) -> int:
+        return int(self.frames.shape[0])
+
+
+def frame_times(n: int, fps: float | None, t: np.ndarray | None, source: str) -> np.ndarray:
+    """Times of ``n`` frames from a ``t`` column (checked) or a frame rate."""
+    if t is not None:
+        t = np.asarray(t, dtype=float).reshape(-1)
+        if t.shape != (n,) or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise ConfigurationError(
+                f"{source}: the times t must be {n} finite, strictly increasing values [s]; fix "
+                "the t column"
+            )
+        return t
+    if fps is None:
+        raise ConfigurationError(f"{source} has no times: give the frame rate (fps) or a t column")
+    if not (math.isfinite(fps) and fps > 0):
+        raise ConfigurationError(f"fps must be a positive number of frames per second, got {fps!r}")
+    return np.arange(n) / float(fps)
+
+
+def check_keypoints(frames: np.ndarray, source: str = "keypoints") -> np.ndarray:
+    """Keypoint frames as a float array (T, 21, 3) [m], checked for shape and units."""
+    try:
+        arr = np.asarray(frames, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigurationError(f"{source} are not numbers; give (T, 21, 3) positions") from None
+    if arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS:
+        arr = arr.reshape(-1, N_LANDMARKS, 3)
+    if arr.ndim == 2 and arr.shape == (N_LANDMARKS, 3):
+        arr = arr[None]
+    if arr.ndim != 3 or arr.shape[1:] != (N_LANDMARKS, 3) or arr.shape[0] < 1:
+        raise ConfigurationError(
+            f"{source} have shape {arr.shape}; give (T, 21, 3): 21 landmarks (MediaPipe order) "
+            "per frame, x y z [m]"
+        )
+    if np.any(np.isinf(arr)):
+        raise ConfigurationError(f"{source} contain inf; give finite values (NaN for a lost hand)")
+    if np.isnan(arr).all(axis=(1, 2)).all():
+        raise ConfigurationError(f"{source}: every frame is NaN (no hand tracked); nothing to map")
+    # the units from the wrist-to-middle-MCP distance, on the frames that have both points
+    sized = np.isfinite(arr[:, [0, 9]]).all(axis=(1, 2))
+    if not sized.any():
+        raise ConfigurationError(
+            f"{source}: no frame has the wrist (0) and the middle finger's MCP (9), which set "
+            "the keypoint frame; give them"
+        )
+    size = float(np.median(np.linalg.norm(arr[sized, 9] - arr[sized, 0], axis=1)))
+    lo, hi = HAND_SIZE_RANGE
+    if not lo <= size <= hi:
+        hint = "millimetres: divide by 1000" if size > hi else "other units: give metres"
+        raise ConfigurationError(
+            f"{source}: the hand is {size:.3g} m from wrist to middle knuckle, expected "
+            f"{lo}-{hi} m; the keypoints look like {hint}"
+        )
+    return arr
+
+
+def check_angles(frames: np.ndarray, n_joints: int, source: str = "joint angles") -> np.ndarray:
+    """Joint-angle frames as a float array (T, n_joints) [rad], checked for shape and units."""
+    try:
+        arr = np.asarray(frames, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigurationError(f"{source} are not numbers; give (T, {n_joints}) angles") from None
+    if arr.ndim == 1 and arr.shape == (n_joints,):
+        arr = arr[None]
+    if arr.ndim != 2 or arr.shape[1] != n_joints or arr.shape[0] < 1:
+        raise ConfigurationError(
+            f"{source} have shape {arr.shape}; give (T, {n_joints}): one angle per joint of the "
+            "paradigmatic hand per frame [rad]"
+        )
+    if np.any(np.isinf(arr)):
+        raise ConfigurationError(f"{source} contain inf; give finite values (NaN for a lost frame)")
+    valid = ~np.isnan(arr).any(axis=1)
+    if not valid.any():
+        raise ConfigurationError(f"{source}: every frame has NaN; nothing to map")
+    if float(np.abs(arr[valid]).max()) > 2.0 * math.pi:
+        raise ConfigurationError(
+            f"{source} reach {float(np.abs(arr[valid]).max()):.1f}, more than a turn: they look "
+            "like degrees; give radians"
+        )
+    return arr
+
+
+def _suffix(path: Path, what: str) -> str:
+    suffix = path.suffix.lower()
+    if suffix in (".pkl", ".pickle", ".pt", ".pth", ".joblib"):
+        raise ConfigurationError(
+            f"{path.name}: pickled files are not read (loading one can run any code); save the "
+            f"{what} as .npy, .npz or .csv"
+        )
+    if suffix not in _SUFFIXES:
+        raise ConfigurationError(
+            f"{path.name}: cannot read {what} from a {suffix or 'suffix-less'} file; give .npy, "
+            ".npz or .csv"
+        )
+    return suffix
+
+
+def _open(path: Path, what: str) -> str:
+    if not path.is_file():
+        raise ConfigurationError(f"{what} file {str(path)!r} not found; check the path")
+    return _suffix(path, what)
+
+
+def _npz(path: Path, keys: Sequence[str], what: str) -> tuple[np.ndarray, np.ndarray | None]:
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            found = next((k for k in keys if k in npz.files), None)
+            if found is None:
+                raise ConfigurationError(
+                    f"{path.name} has no array {' or '.join(keys)} (found: "
+                    f"{', '.join(npz.files) or 'none'}); store the {what} under {keys[0]!r}"
+                )
+            return npz[found], (npz["t"] if "t" in npz.files else None)
+    except (OSError, ValueError, zipfile.BadZipFile) as exc:
+        raise ConfigurationError(
+            f"cannot read {path.name} as .npz ({exc}); check the file"
+        ) from None
+
+
+def _npy(path: Path, what: str) -> np.ndarray:
+    try:
+        return np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise ConfigurationError(
+            f"cannot read {path.name} as .npy ({exc}); give a numeric array of {what}"
+        ) from None
+
+
+def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:
+    """The header (if any) and the numbers of a CSV file ('#' comments skipped)."""
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigurationError(f"cannot read {path.name}: {exc}; give a text CSV file") from None
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
+    header = None
+    if rows and not _numeric(rows[0][0]):
+        header = [c.strip() for c in rows.pop(0)]
+    try:
+        values = np.array([[float(c) for c in row] for row in rows], dtype=float)
+    except ValueError:
+        raise ConfigurationError(
+            f"{path.name}: a row holds something that is not a number; give comma-separated "
+            f"{what}, one frame per row"
+        ) from None
+    if values.ndim != 2 or values.shape[0] == 0:
+        raise ConfigurationError(f"{path.name} holds no rows of {what} (or rows of unequal length)")
+    return header, values
+
+
+def _numeric(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def read_keypoints(path: str | Path, fps: float | None = None) -> Recording:
+    """Read tracked keypoints (see the module docstring)."""
+    path = Path(path)
+    suffix = _open(path, "keypoints")
+    t = None
+    if suffix == ".npy":
+        frames = _npy(path, "keypoints")
+    elif suffix == ".npz":
+        frames, t = _npz(path, ("keypoints",), "keypoints")
+    else:
+        header, values = _csv(path, "keypoints")
+        has_t = values.shape[1] == 3 * N_LANDMARKS + 1 or bool(header and header[0] == "t")
+        if values.shape[1] not in (3 * N_LANDMARKS, 3 * N_LANDMARKS + 1):
+            raise ConfigurationError(
+                f"{path.name} has {values.shape[1]} values per row; give 63 (21 landmarks x "
+                "x y z [m]), after an optional t column"
+            )
+        t, frames = (values[:, 0], values[:, 1:]) if has_t else (None, values)
+    arr = check_keypoints(frames, path.name)
+    return Recording("keypoints", arr, frame_times(len(arr), fps, t, path.name), path.name)
+
+
+def read_joint_angles(
+    path: str | Path, joint_names: Sequence[str], fps: float | None = None
+) -> Recording:
+    """Read joint angles of the hand whose joints are ``joint_names`` (see the module
+    docstring); a CSV header of joint names is matched by name."""
+    path = Path(path)
+    suffix = _open(path, "joint angles")
+    t = None
+    n = len(joint_names)
+    if suffix == ".npy":
+        frames = _npy(path, "joint angles")
+    elif suffix == ".npz":
+        frames, t = _npz(path, ("angles", "q"), "joint angles")
+    else:
+        header, values = _csv(path, "joint angles")
+        if header is not None:
+            if "t" in header:
+                t = values[:, header.index("t")]
+            missing = [j for j in joint_names if j not in header]
+            extra = [h for h in header if h not in joint_names and h != "t"]
+            if missing or extra:
+                raise ConfigurationError(
+                    f"{path.name}: its header lacks joints {', '.join(missing[:4]) or 'none'} and "
+                    f"has unknown columns {', '.join(extra[:4]) or 'none'}; name one column per "
+                    "joint of the paradigmatic hand (and optionally t)"
+                )
+            frames = values[:, [header.index(j) for j in joint_names]]
+        else:
+            has_t = values.shape[1] == n + 1
+            t, frames = (values[:, 0], values[:, 1:]) if has_t else (None, values)
+    arr = check_angles(frames, n, path.name)
+    return Recording("angles", arr, frame_times(len(arr), fps, t, path.name), path.name)

@@ -1,0 +1,158 @@
+"""Position-level tracking: the robot's reference points follow where the human virtual object's
+motion since a calibration carries them.
+
+At the calibration the two objects are made to coincide: the human object (centre c0, shape
+matrix M0, points P0) and the robot's at its configuration then (centre C0, points Q0), both in
+their hands' common frames, ``k = r_robot / r_human`` (the enclosing spheres, the paper's k_sc).
+Each frame the human object now (c, M) and the rotation R of its points since then give the
+object's motion, its translation scaled by k and its rotation and strain as they are:
+
+    Q_i* = C0 + k (c - c0) + M R M0^-1 (Q0_i - C0)
+
+the position-level form of the paper's ``A_r K_c A_h^#`` (the robot object moved and strained as
+the human's, carrying the robot's points). The robot's points are pulled toward Q* by the solver,
+the error about their mean first and the mean's error with ``center_weight`` (a hand of other
+proportions often cannot follow both; its object's shape is what the grasp is). The target
+depends only on the human's current state and the calibration, so nothing drifts.
+
+The MVEE on measured points: its shape matrix does not change when the fit's axes swap order or
+sign; a support switch moves it continuously; nearly coplanar tips give a semi-axis near zero,
+whose ratio would swing the target with every millimetre of noise, so every semi-axis is padded
+by ``pad`` times the largest (a thin axis's change counts as a change of a ``pad``-times-largest
+one). ``pad = 0.3`` and ``center_weight = 0.3`` were chosen on the
+benchmark of ``scripts/bench_retarget.py`` (see the README).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from synergy_kin._kernels import tracking as kernels
+from synergy_kin.errors import MappingError
+from synergy_kin.hands import Hand
+from synergy_kin.objects import ObjectShape, VirtualObject, fit_shape, fit_virtual_object
+from synergy_kin.solvers import JointLimits, Solver
+
+__all__ = ["Calibration", "ObjectTracker"]
+
+
+class Calibration:
+    """The two objects when they were made to coincide (see the module docstring).
+
+    Parameters
+    ----------
+    human, human_points
+        The human object and its points (n, 3) [m, common frame].
+    robot, robot_points
+        The robot's object and reference points [m, its base frame].
+    frame
+        The robot's ``hand_frame`` (rows: the common axes in its base coordinates).
+    pad
+        Added to every semi-axis, times the object's largest.
+    """
+
+    def __init__(self, human: VirtualObject, human_points: np.ndarray, robot: VirtualObject,
+                 robot_points: np.ndarray, frame: np.ndarray, pad: float) -> None:  # fmt: skip
+        if not human.radius > 0.0:
+            raise MappingError(
+                "the human reference points coincide at the calibration; calibrate on a frame "
+                "where the hand's points are apart"
+            )
+        self.k = robot.radius / human.radius
+        self.human_center = human.center.copy()
+        self.human_points = np.ascontiguousarray(human_points, dtype=float)
+        self.human_inverse_shape = kernels.shape_matrix(
+            np.ascontiguousarray(human.axes),
+            human.semi_axes,
+            pad * float(human.semi_axes.max()),
+            True,
+        )
+        self.robot_center = frame @ robot.center
+        self.robot_points = np.ascontiguousarray(robot_points @ frame.T)
+
+
+class ObjectTracker:
+    """Pull a robot hand's reference points toward those the human object carries, one frame
+    at a time.
+
+    Parameters
+    ----------
+    robot
+        The robot hand (its reference points define its object; its ``hand_frame`` the common
+        directions).
+    solver
+        A solver (:mod:`synergy_kin.solvers`); one that enforces limits keeps the joints inside
+        them.
+    kind
+        The virtual object: ``"ellipsoid"`` or ``"sphere"``.
+    gain
+        The fraction of the error corrected per frame (1: all of it).
+    center_weight
+        Weight (> 0) of the reference points' mean error against their shape's.
+    pad
+        Added to every semi-axis, times the enclosing radius (see the module docstring).
+    """
+
+    def __init__(self, robot: Hand, solver: Solver, kind: str = "ellipsoid", gain: float = 1.0,
+                 center_weight: float = 0.3, pad: float = 0.3) -> None:  # fmt: skip
+        if not 0.0 < gain <= 1.0:
+            raise MappingError(f"gain must be in (0, 1], got {gain!r}")
+        if not (np.isfinite(center_weight) and center_weight > 0.0):
+            raise MappingError(f"center_weight must be a finite number > 0, got {center_weight!r}")
+        if not (np.isfinite(pad) and pad >= 0.0):
+            raise MappingError(f"pad must be a finite number >= 0, got {pad!r}")
+        if kind not in ("ellipsoid", "sphere"):
+            raise MappingError(f"unknown virtual object {kind!r}; choose ellipsoid or sphere")
+        self.robot, self.solver, self.kind = robot, solver, kind
+        self.gain, self.center_weight, self.pad = float(gain), float(center_weight), float(pad)
+        self.limits = JointLimits(robot.lower, robot.upper, robot.velocity_limit)
+        self._frame = np.ascontiguousarray(robot.hand_frame, dtype=float)
+        self.calibration: Calibration | None = None
+        self._warm: object = None
+
+    def reset(self) -> None:
+        """Forget the calibration and the human object's warm start."""
+        self.calibration = None
+        self._warm = None
+
+    def human_object(self, points: np.ndarray) -> ObjectShape:
+        """The human object's shape of ``points`` (finite, contiguous (n, 3) [m], common frame),
+        warm-started from the last."""
+        shape = fit_shape(self.kind, points, self._warm)
+        self._warm = shape.warm
+        return shape
+
+    def calibrate(self, human_points: np.ndarray, q_r: np.ndarray) -> Calibration:
+        """Make the objects coincide: the human's of ``human_points``, the robot's at ``q_r``."""
+        human = fit_virtual_object(self.kind, human_points, None)
+        points = self.robot.positions(q_r)
+        robot = fit_virtual_object(self.kind, points, None, check=False)
+        self.calibration = Calibration(human, human_points, robot, points, self._frame, self.pad)
+        return self.calibration
+
+    def targets(self, human_points: np.ndarray) -> np.ndarray:
+        """The robot's reference points (n_r, 3) [m, its base frame] carried by the motion of
+        the human object of ``human_points`` (n, 3) [m, common frame] since the calibration."""
+        cal = self.calibration
+        if cal is None:
+            raise MappingError("the tracker is not calibrated; call calibrate() first")
+        if human_points.shape != cal.human_points.shape or not np.isfinite(human_points).all():
+            raise MappingError(
+                f"the human points have shape {human_points.shape} or NaN; give finite points of "
+                f"the calibration's shape {cal.human_points.shape}"
+            )
+        human = self.human_object(np.ascontiguousarray(human_points, dtype=float))
+        return kernels.carried_points(
+            human_points, human.center, human.axes, human.semi_axes,
+            self.pad * float(human.semi_axes.max()),
+            cal.human_points, cal.human_center, cal.human_inverse_shape, cal.robot_points,
+            cal.robot_center, cal.k, self._frame,
+        )  # fmt: skip
+
+    def step(self, targets: np.ndarray, q_r: np.ndarray, dt: float) -> np.ndarray:
+        """The robot configuration [rad] after one correction from ``q_r`` toward ``targets``."""
+        points, J = self.robot.kinematics(q_r, check=False)
+        task, err = kernels.tracking_task(targets, points, J, self.center_weight, self.gain)
+        qdot = self.solver.solve(task, err / dt, q_r, self.limits, dt, self.robot.generic_rank)
+        q = q_r + dt * qdot
+        return self.limits.clip(q) if self.solver.enforces_limits else q

@@ -1,0 +1,119 @@
+"""The output directory of a retargeting run, written atomically.
+
+``DIR/trajectory.npz``
+    the run's arrays (:meth:`synergy_kin.Retargeter.run`): ``t``, ``q_r``, ``robot_joints``, the
+    input frames (``keypoints`` or ``angles``), the objects; for the synergies route also ``q_h``
+    and ``z``.
+``DIR/retarget.json``
+    settings, versions, frames, frames held, median and p90 time per frame [µs], the fidelity
+    measures (:mod:`synergy_kin.human.fidelity`), for the synergies route the synergy
+    reconstruction error.
+``DIR/trajectory.png``
+    aperture and spread of both hands and the robot's joints against time.
+
+Everything is written into a temporary sibling directory renamed to DIR at the end, so a failed
+run leaves no half-written output.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from synergy_kin.human import Recording, Retargeter
+from synergy_kin.human.fidelity import fidelity, thumb_and_index
+from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
+from synergy_kin.io.mapping_json import versions
+from synergy_kin.io.plots import plot_retarget
+from synergy_kin.mapping import Trajectory
+
+__all__ = ["retarget_to_directory"]
+
+
+def _json_ready(value: Any) -> Any:
+    """``value`` with NaN and inf as null (strict JSON has no NaN)."""
+    if isinstance(value, dict):
+        return {k: _json_ready(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_json_ready(v) for v in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
+def retarget_to_directory(
+    retargeter: Retargeter,
+    recording: Recording,
+    out: str | Path,
+    inputs: dict[str, Any] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[Path, Trajectory, dict[str, Any]]:
+    """Run ``retargeter`` on ``recording`` from the start and write the run's directory.
+
+    Parameters
+    ----------
+    retargeter
+        The retargeting, reset first.
+    recording
+        Keypoints or joint angles with their times.
+    out
+        The output directory (replaced if it exists, written atomically).
+    inputs
+        The run's inputs as the caller names them, stored as they are in retarget.json.
+    progress
+        Called with (frames done, frames) along the run.
+
+    Returns
+    -------
+    (Path, Trajectory, dict)
+        The directory, the trajectory and the record written to retarget.json.
+    """
+    prepare_output_dir(out)  # fail before the run, not after it
+    traj = retargeter.run(recording.frames, t=recording.t, progress=progress)
+    robot = retargeter.robot
+    thumb, index = thumb_and_index(robot)
+    solved = ~traj.held
+    us = traj.ns[solved] / 1e3 if solved.any() else np.zeros(1)
+    record: dict[str, Any] = {
+        "inputs": inputs or {},
+        "versions": versions(),
+        "route": retargeter.route,
+        "method": retargeter.method,
+        "solver": retargeter.solver.name,
+        "calibration": traj.meta["calibration"],
+        "robot": {
+            "name": robot.name,
+            "joints": list(robot.joint_names),
+            "points": list(robot.point_names),
+            "q0": retargeter.robot_q0.tolist(),
+        },  # fmt: skip
+        "input": {"kind": recording.kind, "source": recording.source},
+        "frames": len(traj),
+        "frames_held": int(traj.held.sum()),
+        "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},
+        "fidelity": {
+            **fidelity(traj.landmarks, traj.p_r, traj.q_r, thumb, index),
+            "robot_thumb": robot.point_names[thumb],
+            "robot_index": robot.point_names[index],
+        },
+        "within_limits": bool(
+            np.all((traj.q_r >= robot.lower - 1e-9) & (traj.q_r <= robot.upper + 1e-9))
+        ),
+    }
+    if retargeter.route == "synergies":
+        error = traj.reconstruction_error[solved]
+        record["synergies_k"] = int(retargeter.S_k.shape[1])
+        record["reconstruction_error_rad"] = {
+            "median": float(np.median(error)) if error.size else float("nan"),
+            "max": float(np.max(error)) if error.size else float("nan"),
+        }
+    with atomic_directory(out) as tmp:
+        (tmp / "retarget.json").write_text(json.dumps(_json_ready(record), indent=2))
+        traj.save_npz(tmp / "trajectory.npz")
+        title = f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name})"
+        plot_retarget(traj, thumb, index, tmp / "trajectory.png", title=title)
+    return Path(out), traj, record
