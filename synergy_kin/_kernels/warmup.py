@@ -81,9 +81,11 @@ def _tracking() -> None:
     start = fit_virtual_object("ellipsoid", points, None, check=False)
     cal = Calibration(start, points, start, points, np.eye(3), 0.3)  # as the tracker's
     shape = fit_shape("ellipsoid", points)
-    targets = tracking.carried_points(points, shape.center, shape.axes, shape.semi_axes, 0.01,
-                                      cal.human_points, cal.human_center, cal.human_inverse_shape,
-                                      cal.robot_points, cal.robot_center, cal.k, np.eye(3))  # fmt: skip
+    targets = tracking.carried_points(
+        points, shape.center, shape.axes, shape.semi_axes, 0.01, cal.human_points,
+        cal.human_center, cal.human_inverse_shape, cal.robot_points, cal.robot_center, cal.k,
+        np.eye(3),
+    )  # fmt: skip
     J = np.ascontiguousarray(rng.normal(size=(3 * n, 9)))
     tracking.tracking_task(targets, points, J, 0.3, 1.0)
 

@@ -15,8 +15,8 @@ Calibration (when the two objects are made to coincide): ``"reference"`` (defaul
 hand at the synergies' mean posture q̄, scaled to the person by bone lengths, with the robot at
 ``robot_q0`` (the paper's pair of reference postures); ``"first"`` the first frame; ``"open"``
 both hands open (every joint at 0 inside its limits); or a given frame (keypoints (21, 3) or
-angles (20,)). A frame with NaN or missing points (tracking loss) holds the last target, and is
-counted.
+angles (20,)). A frame with NaN or missing points (tracking loss), or whose tracked points all
+coincide, holds the last target, and is counted.
 """
 
 from __future__ import annotations
@@ -46,6 +46,8 @@ ROUTES: tuple[str, ...] = ("object", "synergies")
 #: (chosen on ``scripts/bench_retarget.py``: the jerk falls 4.5 times from 1e-3, the aperture and
 #: spread r stay).
 TRACKING_DAMPING = 0.3
+#: Points closer together than this [m] are one point: no object, the frame is held.
+COINCIDENT = 1e-6
 #: The named calibrations (a frame can be given instead).
 CALIBRATIONS: tuple[str, ...] = ("reference", "first", "open")
 
@@ -271,8 +273,8 @@ class Retargeter:
                     "joint angles take the synergies route: Retargeter(robot, route='synergies')"
                 )
             points = self._keypoints(frame)[self.human_keypoints]
-            if not np.isfinite(points).all():
-                return None
+            if not np.isfinite(points).all() or np.ptp(points, axis=0).max() < COINCIDENT:
+                return None  # lost, or a tracker's glitch that put every point at one place
             if self.fit.scale is None and isinstance(self.calibration, str) and (
                 self.calibration != "first"
             ):

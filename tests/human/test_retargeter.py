@@ -664,3 +664,18 @@ def test_trajectory_saves_and_loads(robots, recording, tmp_path):
     for key, value in traj.arrays.items():
         assert np.array_equal(value, back.arrays[key], equal_nan=value.dtype.kind == "f")
     assert back.meta == traj.meta
+
+
+def test_object_route_holds_a_frame_whose_points_coincide(robots, recording):
+    """A tracker's glitch that puts every tip at one place gives no object: the frame is held
+    as a lost one is, and tracking resumes after it."""
+    frames = _frames(recording, "keypoints").copy()
+    glitch = frames[10].copy()
+    glitch[list(TIPS)] = glitch[TIPS[0]]
+    frames[10] = glitch
+    traj = Retargeter(robots["allegro_right"], "object").run(frames)
+    assert traj.held[10] and traj.held.sum() == 1 + np.isnan(frames).any(axis=(1, 2)).sum()
+    lost = frames.copy()
+    lost[10] = np.nan  # the same as a frame the tracker lost
+    assert np.array_equal(traj.q_r, Retargeter(robots["allegro_right"], "object").run(lost).q_r)
+    assert np.isfinite(traj.q_r).all()
