@@ -109,6 +109,45 @@ def ours(robot: sk.Hand, data: list, route: str, inputs: str, calibration: str =
     return tally.result()
 
 
+def ceiling(data: list, pad: float = 0.3) -> dict[str, float]:
+    """What the human object itself carries, before any robot: the human's calibration tips
+    (the synergies' mean posture at the person's size) moved by the human object's motion since
+    then (as the object route moves the robot's), against the human's tips."""
+    from synergy_kin._kernels.tracking import carried_points
+    from synergy_kin.human.tracking import Calibration
+    from synergy_kin.objects import fit_shape, fit_virtual_object
+    from synergy_kin.synergies import default_synergies
+
+    fit, tips = HandFit(), list(TIPS)
+    mean = default_synergies().for_hand(fit.hand).mean
+    assert mean is not None
+    q_ref = np.clip(mean, fit.hand.lower, fit.hand.upper)
+    landmarks, carried = [], []
+    for _, kp, _ in data:
+        fit.reset()
+        fit.to_model(kp.frames[0])
+        start = np.ascontiguousarray((fit.hand.positions(q_ref) @ fit.frame.T * fit.scale)[tips])
+        obj = fit_virtual_object("ellipsoid", start)
+        cal = Calibration(obj, start, obj, start, np.eye(3), pad)
+        out = np.full((len(kp), len(tips), 3), np.nan)
+        for i, frame in enumerate(kp.frames):
+            points = np.ascontiguousarray(frame[tips])
+            if np.isfinite(points).all():
+                now = fit_shape("ellipsoid", points)
+                out[i] = carried_points(
+                    points, now.center, now.axes, now.semi_axes, pad * float(now.semi_axes.max()),
+                    cal.human_points, cal.human_center, cal.human_inverse_shape, cal.robot_points,
+                    cal.robot_center, 1.0, np.eye(3),
+                )  # fmt: skip
+        landmarks.append(kp.frames)
+        carried.append(out)
+    lm, cr = np.concatenate(landmarks), np.concatenate(carried)
+    return {
+        "aperture_r": pearson(aperture(lm, THUMB_TIP, INDEX_TIP), aperture(cr, 0, 1)),
+        "spread_r": pearson(spread(lm[:, tips]), spread(cr)),
+    }
+
+
 def _excess(robot: sk.Hand, q: np.ndarray) -> float:
     """The largest excursion of q (T, nq) beyond the joint limits [rad]."""
     return float(max(0.0, np.max(q - robot.upper), np.max(robot.lower - q)))
@@ -219,6 +258,11 @@ def main() -> None:
                  f"{r['median_us']:.0f}", f"{r['p90_us']:.0f}", str(r["held"]),
                  _limits(r["excess"])]  # fmt: skip
         print(f"| {name} | {label} | " + " | ".join(cells) + " |")
+    top = ceiling(data)
+    print(
+        f"\nthe human object's own ceiling (the human's calibration tips carried by its motion, "
+        f"no robot): aperture r {top['aperture_r']:.3f}, spread r {top['spread_r']:.3f}"
+    )
     print("\nper motion, aperture r / spread r:\n")
     print("| robot | method | " + " | ".join(MOTIONS) + " |")
     print("|---|---|" + "---|" * len(MOTIONS))
