@@ -8,9 +8,10 @@ from typing import Any
 
 from synergy_kin.cli.console import warnings_to_stderr
 from synergy_kin.cli.values import names, xacro_args
+from synergy_kin.errors import UsageError
 from synergy_kin.hands import BUILTIN_HANDS, Hand, load_hand
 
-__all__ = ["register", "load", "add_hand_options"]
+__all__ = ["register", "load", "add_hand_options", "robot_source_of"]
 
 
 def add_hand_options(p: argparse.ArgumentParser) -> None:
@@ -21,6 +22,16 @@ def add_hand_options(p: argparse.ArgumentParser) -> None:
         metavar="NAME=VALUE",
         help="xacro argument for xacro sources (repeatable)",
     )
+
+
+def robot_source_of(args: argparse.Namespace) -> str:
+    """The robot hand of ``--robot`` or ``--config`` (exactly one of them)."""
+    if args.config is not None and args.robot is not None:
+        raise UsageError("give --robot NAME|PATH or --config FILE, not both")
+    source = args.config if args.config is not None else args.robot
+    if source is None:
+        raise UsageError("no robot hand given; pass --robot NAME|PATH or --config FILE")
+    return str(source)
 
 
 def load(

@@ -10,7 +10,7 @@ import numpy as np
 
 from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import Progress, warnings_to_stderr
-from synergy_kin.cli.hands import add_hand_options, load
+from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.values import (
     finite_float,
     float_rows,
@@ -36,9 +36,7 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
             if args.synergies
             else default_synergies()
         )
-    robot_source = args.config or args.robot
-    if robot_source is None:
-        raise UsageError("no robot hand given; pass --robot NAME|PATH or --config FILE")
+    robot_source = robot_source_of(args)
     if args.synergy is not None and args.zdot is not None:
         raise UsageError("give --synergy K or --zdot v1,v2,..., not both")
     human_q0 = floats(args.human_q0, "--human-q0") if args.human_q0 is not None else None

@@ -10,7 +10,7 @@ import numpy as np
 
 from synergy_kin._kernels.warmup import RETARGETING, precompile
 from synergy_kin.cli.console import Progress, warnings_to_stderr
-from synergy_kin.cli.hands import add_hand_options, load
+from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.values import floats, names, nonnegative_float, positive_float, positive_int
 from synergy_kin.errors import UsageError
 from synergy_kin.human import Recording, Retargeter, read_joint_angles, read_keypoints
@@ -75,9 +75,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     prepare_output_dir(args.out)
     if args.html:
         prepare_output_file(args.html, "HTML output")
-    robot_source = args.config or args.robot
-    if robot_source is None:
-        raise UsageError("no robot hand given; pass --robot NAME|PATH or --config FILE")
+    robot_source = robot_source_of(args)
     from synergy_kin.human.hand_fit import HandFit
 
     recording = _recording(args, HandFit().hand.joint_names)

@@ -146,3 +146,15 @@ def test_a_negative_value_after_a_space_names_the_fix(capsys, tmp_path):
     assert code == 2 and len(error_lines(err)) == 1
     assert "--robot-q0" in err and "--option=VALUE" in err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", ["map", "retarget"])
+def test_robot_and_config_together_are_refused(capsys, tmp_path, command):
+    cfg = tmp_path / "hand.toml"
+    code, _, err = run(capsys, "inspect", "modular", "--write-config", str(cfg))
+    assert code == 0, err
+    out = tmp_path / "o"
+    argv = [command, "--robot", "modular", "--config", str(cfg), "--out", str(out)]
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and len(error_lines(err)) == 1 and "not both" in err
+    assert not out.exists()
