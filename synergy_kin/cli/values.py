@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from synergy_kin._files import is_number
 from synergy_kin.errors import UsageError
 
 __all__ = [
@@ -106,7 +107,7 @@ def floats(text: str, what: str) -> np.ndarray:
     try:
         values = np.array([float(c) for c in cells if c], dtype=float)
     except ValueError:
-        bad = next(c for c in cells if c and not _is_number(c))
+        bad = next(c for c in cells if c and not is_number(c))
         raise UsageError(
             f"{what} {_shown(text)}: {_shown(bad, 20)} is not a number; give a comma list of "
             "numbers or the name of a file of them"
@@ -121,14 +122,6 @@ def float_rows(text: str, what: str) -> np.ndarray | None:
     if path is None:
         return None
     return _finite(_load(path, what, rows=True), what, text)
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def names(text: str | None, what: str) -> list[str] | None:

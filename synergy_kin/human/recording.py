@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from synergy_kin._files import is_number, read_npy
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.human.landmarks import N_LANDMARKS
 
@@ -183,12 +184,7 @@ def _npz(path: Path, keys: Sequence[str], what: str) -> tuple[np.ndarray, np.nda
 
 
 def _npy(path: Path, what: str) -> np.ndarray:
-    try:
-        return np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise ConfigurationError(
-            f"cannot read {path.name} as .npy ({exc}); give a numeric array of {what}"
-        ) from None
+    return read_npy(path, ConfigurationError, f"a numeric array of {what}")
 
 
 def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:
@@ -199,7 +195,7 @@ def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:
         raise ConfigurationError(f"cannot read {path.name}: {exc}; give a text CSV file") from None
     rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
     header = None
-    if rows and not _numeric(rows[0][0]):
+    if rows and not is_number(rows[0][0]):
         header = [c.strip() for c in rows.pop(0)]
     try:
         values = np.array([[float(c) for c in row] for row in rows], dtype=float)
@@ -211,14 +207,6 @@ def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:
     if values.ndim != 2 or values.shape[0] == 0:
         raise ConfigurationError(f"{path.name} holds no rows of {what} (or rows of unequal length)")
     return header, values
-
-
-def _numeric(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def read_keypoints(path: str | Path, fps: float | None = None) -> Recording:

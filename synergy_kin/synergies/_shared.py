@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin import _files
+from synergy_kin._files import is_number
 from synergy_kin.errors import SynergyError, SynergyWarning
 
 if TYPE_CHECKING:
@@ -41,15 +43,6 @@ def hand_of(hand: Any) -> Hand:
     if not hasattr(hand, "joint_names"):
         raise SynergyError(f"{hand!r} is not a hand; give a Hand, a built-in name or a path")
     return hand
-
-
-def is_number(cell: str) -> bool:
-    """Whether a CSV cell reads as a float."""
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def csv_rows(path: Path) -> tuple[list[tuple[int, list[str]]], dict[str, tuple[int, str]]]:
@@ -97,9 +90,4 @@ def numbers(cells: list[str], path: Path, lineno: int) -> list[float]:
 
 def read_npy(path: Path) -> np.ndarray:
     """The array of a ``.npy`` file (no pickles)."""
-    try:
-        return np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise SynergyError(
-            f"cannot read {path.name} as .npy ({exc}); give a numeric array file"
-        ) from None
+    return _files.read_npy(path, SynergyError, "a numeric array file")
