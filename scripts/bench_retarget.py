@@ -168,7 +168,7 @@ def peer_setup(robot: sk.Hand, fit: HandFit) -> tuple[list[str], list[int], np.n
     fingers = sorted((i for i in range(robot.n_points) if i != thumb), key=lambda i: common[i, 0])
     order = [thumb, *fingers]
     human_tips = [THUMB_TIP] + [8, 12, 16, 20][: len(fingers)]
-    to_base = fit.frame @ fit.hand.hand_frame.T @ robot.hand_frame  # rows: kp -> common -> base
+    to_base = fit.keypoint_to_common.T @ robot.hand_frame  # rows: kp -> common -> base
     from synergy_kin.synergies import default_synergies
 
     basis = default_synergies()

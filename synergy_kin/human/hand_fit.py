@@ -44,6 +44,9 @@ class HandFit:
         model_points = self.hand.positions(q_open)
         #: rows: the model's keypoint frame in its base coordinates
         self.frame = keypoint_frame(model_points)
+        #: the rotation from the keypoint frame to the human's common hand frame
+        #: (``common = keypoint_to_common @ kp``), through the model's ``hand_frame``
+        self.keypoint_to_common = self.hand.hand_frame @ self.frame.T
         self._bones = np.array(
             [np.linalg.norm(model_points[b] - model_points[a]) for a, b in BONES]
         )

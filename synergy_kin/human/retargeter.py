@@ -136,13 +136,12 @@ class Retargeter:
         self.human_keypoints = self._indices(human_keypoints)
         self.rotation = self._rotation(rotation)
         self.fit = HandFit()
-        model = self.fit.hand
         # the paradigmatic hand carrying only the landmarks tracked (fewer points per frame)
         self._landmark_hand = load_hand(
             "paradigmatic", reference_points=[PARADIGMATIC_FRAMES[i] for i in self.human_keypoints]
         )
         #: keypoint frame -> the human's common frame (row vectors: ``common = kp @ G``)
-        self._to_common = np.ascontiguousarray(self.fit.frame @ model.hand_frame.T)
+        self._to_common = np.ascontiguousarray(self.fit.keypoint_to_common.T)
         self.tracker = ObjectTracker(self.robot, self.solver, method, gain, center_weight, pad)
         self.calibration = self._calibration(calibration)
         default_q0 = (

@@ -100,13 +100,12 @@ class RetargetSceneInfo(SceneInfo):
 
 @functools.cache
 def _keypoint_to_common() -> np.ndarray:
-    """Rotation from the keypoint frame to the common hand frame, through the paradigmatic
-    hand's keypoint frame (rows: its axes in the model's base) and its ``hand_frame``."""
+    """Rotation from the keypoint frame to the common hand frame
+    (:attr:`synergy_kin.human.hand_fit.HandFit.keypoint_to_common`)."""
     # imported here: HandFit loads the paradigmatic hand, which only a drawing needs
     from synergy_kin.human.hand_fit import HandFit
 
-    fit = HandFit()
-    R = fit.hand.hand_frame @ fit.frame.T
+    R = HandFit().keypoint_to_common.copy()
     R.setflags(write=False)  # cached: shared by every call
     return R
 
