@@ -404,6 +404,7 @@ class Retargeter:
         held, ns = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
         nq_h = self.fit.hand.nq
         q_h, z = np.full((n, nq_h), np.nan), np.full((n, self.S_k.shape[1]), np.nan)
+        q_k = np.full((n, nq_h), np.nan)  # the rebuilt postures the robot followed
         error = np.full(n, np.nan)
         human = np.full((n, self.human_keypoints.size, 3), np.nan)
         for i in range(n):
@@ -420,9 +421,10 @@ class Retargeter:
                 if self.route == "synergies":
                     assert self.q_h is not None and self.z is not None
                     q_h[i], z[i], error[i] = self.q_h, self.z, self.reconstruction_error
+                    q_k[i] = self._q_k
         arrays = {"t": times, "q_r": q_r, "held": held, "ns": ns,
                   ("keypoints" if keypoints else "angles"): arr}  # fmt: skip
-        arrays.update(self._views(arr if keypoints else None, human, q_h, q_r))
+        arrays.update(self._views(arr if keypoints else None, human, q_k, q_r))
         if self.route == "synergies":
             arrays.update(q_h=q_h, z=z, reconstruction_error=error)
         return Trajectory(
@@ -439,7 +441,7 @@ class Retargeter:
         return self.calibration if isinstance(self.calibration, str) else "given frame"
 
     def _views(
-        self, keypoints: np.ndarray | None, human: np.ndarray, q_h: np.ndarray, q_r: np.ndarray
+        self, keypoints: np.ndarray | None, human: np.ndarray, q_k: np.ndarray, q_r: np.ndarray
     ) -> dict[str, np.ndarray]:
         """What a view of the run shows (after the run, untimed): the human hand and object in
         the keypoint frame, the robot's points and object in its base frame."""
@@ -451,8 +453,8 @@ class Retargeter:
         else:
             model = self.fit.hand
             landmarks = np.full((n, N_LANDMARKS, 3), np.nan)
-            for i in np.flatnonzero(np.isfinite(q_h).all(axis=1)):
-                landmarks[i] = scale * (model.positions(self._rebuilt(q_h[i])) @ self.fit.frame.T)
+            for i in np.flatnonzero(np.isfinite(q_k).all(axis=1)):
+                landmarks[i] = scale * (model.positions(q_k[i]) @ self.fit.frame.T)
         out: dict[str, np.ndarray] = {"landmarks": landmarks}
         p_r = np.array([self.robot.positions(q) for q in q_r])
         out["p_r"] = p_r
