@@ -12,12 +12,13 @@ replacing one Pinocchio frame-Jacobian call per point.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from synergy_kin._kernels.jit import kernel
 
 __all__ = ["configuration", "point_kinematics"]
 
 
-@njit(cache=True)
+@kernel
 def configuration(q, neutral, q_index, offset, rows, cols, gains):
     """Pinocchio's configuration vector from the hand's independent joints ``q``: ``neutral``
     with each movable joint ``r`` (at ``q_index[r]``) set to ``offset[r] + sum M[r, k] q[k]``,
@@ -30,7 +31,7 @@ def configuration(q, neutral, q_index, offset, rows, cols, gains):
     return qp
 
 
-@njit(cache=True)
+@kernel
 def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos, nq):
     """Positions (n, 3) and Jacobian (3n, nq) of the points in the base frame.
 

@@ -13,7 +13,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from synergy_kin._kernels.jit import kernel
 
 __all__ = [
     "EPS",
@@ -30,7 +31,7 @@ __all__ = [
 EPS = 2.220446049250313e-16
 
 
-@njit(cache=True)
+@kernel
 def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Thin SVD ``u, s, vt`` of a tall matrix with few columns (m x k, m >= k, k <= 3), singular
     values descending, by one-sided Jacobi rotations (Hestenes).
@@ -93,7 +94,7 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return u, norms, vt
 
 
-@njit(cache=True)
+@kernel
 def cholesky_factor(a: np.ndarray) -> tuple[np.ndarray, bool]:
     """Lower Cholesky factor L of a symmetric ``a`` (k x k, its lower triangle is read), and
     whether ``a`` is positive definite (L is only partly filled when not)."""
@@ -114,7 +115,7 @@ def cholesky_factor(a: np.ndarray) -> tuple[np.ndarray, bool]:
     return low, True
 
 
-@njit(cache=True)
+@kernel
 def cholesky_solve(gram: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, bool]:
     """Solve ``gram x = b`` for a symmetric positive definite ``gram`` (k x k, b of length k);
     ok flag False, and ``b`` returned, when the Cholesky factorization fails (not definite)."""
@@ -138,7 +139,7 @@ def cholesky_solve(gram: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, bool]:
 
 # Small products as loops: numba's ``@`` goes through BLAS wrappers that every kernel using one
 # compiles, and at these sizes their call costs more than the arithmetic.
-@njit(cache=True)
+@kernel
 def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``a @ x`` for a (m, n) matrix and an (n,) vector."""
     m, n = a.shape
@@ -151,7 +152,7 @@ def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@kernel
 def rmatvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``a.T @ x`` for a (m, n) matrix and an (m,) vector."""
     m, n = a.shape
@@ -163,7 +164,7 @@ def rmatvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@kernel
 def gram_rows(a: np.ndarray) -> np.ndarray:
     """``a @ a.T``, symmetric."""
     m, n = a.shape
@@ -177,7 +178,7 @@ def gram_rows(a: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@kernel
 def gram_cols(a: np.ndarray) -> np.ndarray:
     """``a.T @ a``, symmetric."""
     m, n = a.shape

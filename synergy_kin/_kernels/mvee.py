@@ -25,8 +25,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.layout import AXES, CENTER, SEMI_AXES, WEIGHTS
 from synergy_kin._kernels.linalg import EPS, svd_columns
 from synergy_kin._kernels.mvee_axes import match_previous
@@ -41,7 +41,7 @@ _ROUNDOFF_FACTOR = 100.0
 _ROOT_ITERATIONS = 80
 
 
-@njit(cache=True)
+@kernel
 def hull(
     points: np.ndarray, rank_tol: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:  # numba returns a tuple
@@ -69,7 +69,7 @@ def hull(
     return centroid, u[:n].copy(), s, vt, rank
 
 
-@njit(cache=True)
+@kernel
 def _uniform_g(z: np.ndarray, d: int):
     """Mean c, every g_i and n |c|^2 at uniform weights, for whitened z (rows of U); ok flag.
 
@@ -103,7 +103,7 @@ def _uniform_g(z: np.ndarray, d: int):
     return c, g, n * cc, True
 
 
-@njit(cache=True)
+@kernel
 def direct_weights(
     lev: np.ndarray, d: int, hint: np.ndarray, has_hint: bool
 ) -> tuple[np.ndarray, bool]:
@@ -207,7 +207,7 @@ def direct_weights(
     return u / total, True
 
 
-@njit(cache=True)
+@kernel
 def _moments(z: np.ndarray, u: np.ndarray, d: int):
     """c = sum u z, the Cholesky factor L of S = sum u z z^T - c c^T and the largest
     g_i = (z_i - c)^T S^-1 (z_i - c), for weights summing to 1; ok flag (False unless S > 0)."""
@@ -248,21 +248,7 @@ def _moments(z: np.ndarray, u: np.ndarray, d: int):
     return c, low, g_max, True
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-@njit(cache=True)
+@kernel
 def _shape(centroid, sigma, vt, d, c, chol, g_max):
     """Axes (3 x 3, columns; the first d fitted, the third to be completed), d semi-axes and the
     centre of the fitted ellipsoid in metres.
@@ -294,7 +280,7 @@ def _shape(centroid, sigma, vt, d, c, chol, g_max):
     return axes, semi, _centre_in_metres(centroid, sigma, vt, d, c)
 
 
-@njit(cache=True)
+@kernel
 def _centre_in_metres(centroid, sigma, vt, d, c):
     """The whitened centre c back in metres: centroid + V_d diag(sigma) c."""
     centre = centroid.copy()
@@ -306,15 +292,7 @@ def _centre_in_metres(centroid, sigma, vt, d, c):
     return centre
 
 
-
-
-
-
-
-
-
-
-@njit(cache=True)
+@kernel
 def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, semi) -> float:
     """max_i |diag(semi)^-1 axes^T (p_i - centre)|^2, with the operations of
     :func:`synergy_kin.objects.ellipsoid_contains` in the same order (so with the same
@@ -333,7 +311,7 @@ def _max_mahalanobis(points: np.ndarray, centre: np.ndarray, axes: np.ndarray, s
     return worst
 
 
-@njit(cache=True)
+@kernel
 def _closed_form(white, sigma, vt, centroid, d, tol, prev_weights, hint_ok):
     """The fit without iterations, when one applies: the simplex (n = d + 1, uniform weights) in
     closed form, else the direct weights of n = d + 2 (:func:`direct_weights`) if they meet the
@@ -374,7 +352,7 @@ def _closed_form(white, sigma, vt, centroid, d, tol, prev_weights, hint_ok):
     return False, axes, semi, centre, weights, 0.0, False, start, has_start
 
 
-@njit(cache=True)
+@kernel
 def _iterative(white, sigma, vt, centroid, d, tol, max_iter, start, has_start, prev_weights,
                prev_ok):  # fmt: skip
     """The fit by the active-set Newton method; ``(axes, semi, centre, weights, g_max,
@@ -397,7 +375,7 @@ def _iterative(white, sigma, vt, centroid, d, tol, max_iter, start, has_start, p
     return axes, semi, centre, weights, g_max, iterations, converged
 
 
-@njit(cache=True)
+@kernel
 def _finish(points, axes, semi, centre, weights, d, thickness, has_prev, prev, out):
     """Complete the axes to a right-handed frame and the missing semi-axes with the thickness,
     match the previous fit's axes, enlarge to contain every point exactly, write ``out``."""
@@ -432,7 +410,7 @@ def _finish(points, axes, semi, centre, weights, d, thickness, has_prev, prev, o
         out[WEIGHTS + i] = weights[i]
 
 
-@njit(cache=True)
+@kernel
 def _degenerate(points, centroid, degenerate_radius, has_prev, prev, out):
     """All points coincide (rank 0): a sphere of ``degenerate_radius`` at the point."""
     n = points.shape[0]
@@ -448,7 +426,7 @@ def _degenerate(points, centroid, degenerate_radius, has_prev, prev, out):
         out[WEIGHTS + i] = 1.0 / n
 
 
-@njit(cache=True)
+@kernel
 def fit_direct(points, tol, rank_tol, thickness_fraction, prev, prev_rank, has_prev, out):
     """:func:`fit` when a closed form applies; ``(rank, iterations, gap, converged, solved)``,
     ``solved`` False (and ``out`` untouched) when :func:`fit` must iterate (or the points
@@ -467,7 +445,7 @@ def fit_direct(points, tol, rank_tol, thickness_fraction, prev, prev_rank, has_p
     return d, 0, g_max / d - 1.0, converged, True
 
 
-@njit(cache=True)
+@kernel
 def fit(
     points: np.ndarray,
     tol: float,

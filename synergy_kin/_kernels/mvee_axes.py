@@ -4,7 +4,8 @@ fit."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from synergy_kin._kernels.jit import kernel
 
 __all__ = ["match_previous"]
 
@@ -16,7 +17,7 @@ _PERMUTATIONS = np.array(
 )
 
 
-@njit(cache=True)
+@kernel
 def _rank_order(semi: np.ndarray):
     """Rank of each entry in descending order: where axis i of a fit would sit once sorted.
 
@@ -32,12 +33,12 @@ def _rank_order(semi: np.ndarray):
     return ra, rb, rc
 
 
-@njit(cache=True)
+@kernel
 def _dot_cols(a: np.ndarray, i: int, b: np.ndarray, k: int) -> float:
     return a[0, i] * b[0, k] + a[1, i] * b[1, k] + a[2, i] * b[2, k]
 
 
-@njit(cache=True)
+@kernel
 def _dominant_permutation(dots: np.ndarray):
     """The permutation taking each row's clearly largest |entry|, if those are distinct columns
     (it then beats every other permutation term by term); ok flag."""
@@ -63,7 +64,7 @@ def _dominant_permutation(dots: np.ndarray):
     return perm, True
 
 
-@njit(cache=True)
+@kernel
 def match_previous(
     axes: np.ndarray, semi: np.ndarray, prev_axes: np.ndarray, prev_semi: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:

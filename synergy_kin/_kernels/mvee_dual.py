@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from synergy_kin._kernels.jit import kernel
 
 __all__ = ["SINGULAR", "solve_dual", "fit_weights", "centre_and_cholesky"]
 
@@ -23,7 +24,7 @@ _ARMIJO = 1e-4
 SINGULAR = -1
 
 
-@njit(cache=True)
+@kernel
 def _lifted_moment(x: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Q = X^T diag(u) X."""
     n, m = x.shape
@@ -36,13 +37,13 @@ def _lifted_moment(x: np.ndarray, u: np.ndarray) -> np.ndarray:
     return q
 
 
-@njit(cache=True)
+@kernel
 def _logdet(q: np.ndarray) -> float:
     sign, value = np.linalg.slogdet(q)
     return value if sign > 0.0 else -math.inf
 
 
-@njit(cache=True)
+@kernel
 def _newton_step(x, u, q, active, uw, du, slope):
     """Step u[active] += t du, t <= 1, keeping u >= 0 and increasing log det; returns u, Q."""
     delta = math.sqrt(max(slope, 0.0))
@@ -80,7 +81,7 @@ def _newton_step(x, u, q, active, uw, du, slope):
         t, block = max(0.5 * t, damped), -1
 
 
-@njit(cache=True)
+@kernel
 def solve_dual(
     x: np.ndarray, u0: np.ndarray, tol: float, max_iter: int
 ) -> tuple[np.ndarray, np.ndarray, float, int, bool]:
@@ -158,7 +159,7 @@ def solve_dual(
     return u, q, math.nan, SINGULAR, False  # unreachable: the loop returns at max_iter
 
 
-@njit(cache=True)
+@kernel
 def _cold_start(z: np.ndarray) -> np.ndarray:
     """Starting weights: uniform for few points, else Kumar-Yildirim's 2d extreme points.
 
@@ -188,7 +189,7 @@ def _cold_start(z: np.ndarray) -> np.ndarray:
     return u / u.sum()
 
 
-@njit(cache=True)
+@kernel
 def fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):
     """Solve the dual from ``start``, else the previous weights if usable, else a cold start,
     else (unconverged) uniform weights."""
@@ -212,7 +213,7 @@ def fit_weights(x, tol, max_iter, start, has_start, prev_weights, prev_ok):
     return u, q, w_max, 0, False
 
 
-@njit(cache=True)
+@kernel
 def centre_and_cholesky(q: np.ndarray, d: int) -> tuple[np.ndarray, np.ndarray, bool]:
     """Whitened centre c and Cholesky factor of S = Q_zz - c c^T (the Schur complement of
     Q = [[sum u z z^T, c], [c^T, 1]], so max g = max omega - 1); ok False unless S > 0."""

@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.layout import (
     AXES,
     CENTER,
@@ -34,7 +34,7 @@ __all__ = [
 MIN_AXIS_RATIO = 1e-2
 
 
-@njit(cache=True)
+@kernel
 def object_matrix(
     points: np.ndarray, center: np.ndarray, axes: np.ndarray, ellipsoid: bool
 ) -> np.ndarray:
@@ -61,7 +61,7 @@ def object_matrix(
     return A
 
 
-@njit(cache=True)
+@kernel
 def observable_strains(A: np.ndarray) -> np.ndarray:
     """The ellipsoid strains the points can show: their spread along each axis (the norm of the
     strain's column of A) above :data:`MIN_AXIS_RATIO` times the largest spread (none if all
@@ -75,7 +75,7 @@ def observable_strains(A: np.ndarray) -> np.ndarray:
     return spread > (MIN_AXIS_RATIO * MIN_AXIS_RATIO) * top if top > 0.0 else spread > 1.0
 
 
-@njit(cache=True)
+@kernel
 def ellipsoid_matrix(points, buf):
     """A of the ellipsoid in the fit buffer ``buf`` at ``points``, and its observable strains.
 
@@ -85,7 +85,7 @@ def ellipsoid_matrix(points, buf):
     return A, observable_strains(A)
 
 
-@njit(cache=True)
+@kernel
 def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> tuple[np.ndarray, bool]:
     """``A^# ṗ`` over the observable columns (``mask``) by Cholesky on the column-scaled normal
     equations; ok flag (False when they are not positive definite or the result is not finite;

@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.linalg import (
     cholesky_factor,
     cholesky_solve,
@@ -40,7 +40,7 @@ __all__ = [
 DLS_OK, DLS_UNDAMPED, DLS_NOT_DEFINITE, DLS_NEEDS_SIGMA = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@kernel
 def gram_sigma(J: np.ndarray, rank: int):
     """The smaller Gram matrix of J and σ_rank(J) (``rank`` 0: all); NaN when the eigenvalues do
     not converge (NaN or inf in J)."""
@@ -54,7 +54,7 @@ def gram_sigma(J: np.ndarray, rank: int):
     return gram, math.sqrt(max(w[n - r], 0.0))
 
 
-@njit(cache=True)
+@kernel
 def _lam2(g: np.ndarray, rank: int, damping: float, threshold: float, lam2: float) -> float:
     """``lam2`` when given (>= 0); else damping² without a threshold, or when σ_rank(J) >
     threshold for sure, by a Cholesky factorisation of ``gram - threshold² I`` (it exists iff
@@ -74,7 +74,7 @@ def _lam2(g: np.ndarray, rank: int, damping: float, threshold: float, lam2: floa
     return damping * damping if definite else -1.0
 
 
-@njit(cache=True)
+@kernel
 def dls(J, rhs, rank, damping, threshold, lam2):
     """``J^T (J J^T + λ² I)^-1 rhs`` by Cholesky on the smaller Gram matrix, λ² given (``lam2``
     >= 0) or found away from singularities (``lam2`` < 0, see :func:`_lam2`); returns the
@@ -95,7 +95,7 @@ def dls(J, rhs, rank, damping, threshold, lam2):
     return (rmatvec(J, b) if m <= n else b), DLS_OK
 
 
-@njit(cache=True)
+@kernel
 def qp_objective(J, target, rank, damping, threshold, lam2):
     """The DLS objective as a QP: ``P = J^T J + λ² I``, ``c = -J^T target``, λ² as in
     :func:`dls`; status ``DLS_OK`` or ``DLS_NEEDS_SIGMA``."""
@@ -109,7 +109,7 @@ def qp_objective(J, target, rank, damping, threshold, lam2):
     return P, c, DLS_OK
 
 
-@njit(cache=True)
+@kernel
 def clip(x, lb, ub):
     """``x`` clipped to ``[lb, ub]``, entry by entry (in place; returns ``x``)."""
     for i in range(x.shape[0]):
@@ -117,7 +117,7 @@ def clip(x, lb, ub):
     return x
 
 
-@njit(cache=True)
+@kernel
 def step_bounds(q, lower, upper, velocity, dt):
     """Joint-velocity bounds that keep ``q + q̇ dt`` within the limits and ``|q̇|`` within speed."""
     n = q.shape[0]

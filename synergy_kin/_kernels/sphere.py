@@ -16,7 +16,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from synergy_kin._kernels.jit import kernel
 
 __all__ = ["FEW_POINTS", "meb_few", "meb", "enclosing_ball"]
 
@@ -26,7 +27,7 @@ __all__ = ["FEW_POINTS", "meb_few", "meb", "enclosing_ball"]
 SPHERE_SLACK = 1e-10
 
 
-@njit(cache=True)
+@kernel
 def _diametral(rel: np.ndarray, a: int | np.int64, b: int | np.int64):
     cx = 0.5 * (rel[a, 0] + rel[b, 0])
     cy = 0.5 * (rel[a, 1] + rel[b, 1])
@@ -35,7 +36,7 @@ def _diametral(rel: np.ndarray, a: int | np.int64, b: int | np.int64):
     return cx, cy, cz, dx * dx + dy * dy + dz * dz
 
 
-@njit(cache=True)
+@kernel
 def _circumcircle(rel: np.ndarray, a: int, b: int, c: int):
     """Smallest sphere through three points (centre in their plane); ok False if collinear.
 
@@ -64,7 +65,7 @@ def _circumcircle(rel: np.ndarray, a: int, b: int, c: int):
     return cx, cy, cz, r2, True
 
 
-@njit(cache=True)
+@kernel
 def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):
     """Sphere through four points; ok False if they are (numerically) coplanar.
 
@@ -98,7 +99,7 @@ def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):
     return cx, cy, cz, far, True
 
 
-@njit(cache=True)
+@kernel
 def _reach2(rel: np.ndarray, support: np.ndarray, k: int, cx: float, cy: float, cz: float):
     """Largest squared distance from the centre to the k support points."""
     r2 = 0.0
@@ -109,7 +110,7 @@ def _reach2(rel: np.ndarray, support: np.ndarray, k: int, cx: float, cy: float, 
     return r2
 
 
-@njit(cache=True)
+@kernel
 def _small_meb(rel: np.ndarray, support: np.ndarray, k: int):
     """Enclosing ball of <= 4 points from its 2- and 3-point candidates (degenerate supports).
 
@@ -136,7 +137,7 @@ def _small_meb(rel: np.ndarray, support: np.ndarray, k: int):
     return best_x, best_y, best_z, best
 
 
-@njit(cache=True)
+@kernel
 def _support_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     if k == 1:
         p = support[0]
@@ -155,7 +156,7 @@ def _support_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     return cx, cy, cz, r2
 
 
-@njit(cache=True)
+@kernel
 def _welzl(rel, front, end, first, r2_max):
     """Minimum ball of the points ``front[:end]`` with point ``first`` on its boundary; reorders
     ``front`` (move-to-front).
@@ -221,7 +222,7 @@ def _welzl(rel, front, end, first, r2_max):
         level = child
 
 
-@njit(cache=True)
+@kernel
 def _farthest(rel: np.ndarray, cx: float, cy: float, cz: float):
     """Largest squared distance from the centre to a point, and that point (the first)."""
     worst, pivot = -1.0, 0
@@ -233,7 +234,7 @@ def _farthest(rel: np.ndarray, cx: float, cy: float, cz: float):
     return worst, pivot
 
 
-@njit(cache=True)
+@kernel
 def _barycentric_ok(rel: np.ndarray, support: np.ndarray, k: int) -> bool:
     """Whether the circumcentre of 1-4 affinely independent points lies in their convex hull.
 
@@ -268,7 +269,7 @@ def _barycentric_ok(rel: np.ndarray, support: np.ndarray, k: int) -> bool:
     return min(s0, s1, s2) >= 0.0 and s0 + s1 + s2 <= total
 
 
-@njit(cache=True)
+@kernel
 def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     """Centre and largest squared distance of the ball of a hinted support, and whether it is
     the minimum: well defined (affinely independent support), its centre in their convex hull
@@ -291,7 +292,7 @@ def _warm_ball(rel: np.ndarray, support: np.ndarray, k: int, r2_max: float):
     return cx, cy, cz, worst, True
 
 
-@njit(cache=True)
+@kernel
 def _encloses(rel: np.ndarray, cx: float, cy: float, cz: float, r2: float) -> bool:
     """Whether every point is in the ball, to Welzl's in-ball slack."""
     bound = r2 * (1.0 + SPHERE_SLACK)
@@ -302,7 +303,7 @@ def _encloses(rel: np.ndarray, cx: float, cy: float, cz: float, r2: float) -> bo
     return True
 
 
-@njit(cache=True)
+@kernel
 def _smallest_over_supports(rel: np.ndarray, support: np.ndarray, r2_max: float):
     """The smallest ball, among those through 2, 3 or 4 points (their minimum ball in their
     affine hull, the formulas of Welzl's supports), that encloses every point: the minimum
@@ -330,7 +331,7 @@ def _smallest_over_supports(rel: np.ndarray, support: np.ndarray, r2_max: float)
     return bx, by, bz, size
 
 
-@njit(cache=True)
+@kernel
 def _warm_start(points: np.ndarray, hint: np.ndarray, rel: np.ndarray, support: np.ndarray):
     """Fill ``rel`` (the points relative to the first) and ``support`` (the hint's indices), and
     try the hint: returns the farthest point from the first and its squared distance, the bound
@@ -365,7 +366,7 @@ def _warm_start(points: np.ndarray, hint: np.ndarray, rel: np.ndarray, support: 
 FEW_POINTS = 8
 
 
-@njit(cache=True)
+@kernel
 def meb_few(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, bool]:
     """:func:`meb` for at most :data:`FEW_POINTS` points, by enumerating the supports (exact;
     ~30 candidates for a hand's five fingertips) after the same warm start."""
@@ -386,7 +387,7 @@ def meb_few(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np
     return centre, radius, support[:k].copy(), warm
 
 
-@njit(cache=True)
+@kernel
 def meb(points: np.ndarray, hint: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, bool]:
     """Minimum enclosing ball of ``points`` (n, 3): centre (3,), radius, support (sorted indices)
     and whether the hinted support (sorted distinct indices, 1-4 of them, or empty; ignored when

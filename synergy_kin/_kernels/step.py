@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.layout import STRAIN, TRANSLATION
 from synergy_kin._kernels.linalg import matvec
 from synergy_kin._kernels.objects import normal_rates
@@ -14,7 +14,7 @@ from synergy_kin._kernels.objects import normal_rates
 __all__ = ["object_target", "euler"]
 
 
-@njit(cache=True)
+@kernel
 def object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):
     """``A_r R K_c A_h^# J_h q̇_h`` by the normal equations of A_h (see
     :func:`synergy_kin.objects.object_rates`); ok flag False when they are singular (the caller
@@ -28,7 +28,7 @@ def object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):
     return matvec(A_r, matvec(R_params, rates)), ok
 
 
-@njit(cache=True)
+@kernel
 def euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):
     """One explicit Euler step of both hands and of z; flag: both configurations finite."""
     finite = True

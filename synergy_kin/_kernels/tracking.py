@@ -15,14 +15,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.linalg import svd_columns
 
 __all__ = ["kabsch", "shape_matrix", "carried_points", "tracking_task"]
 
 
-@njit(cache=True)
+@kernel
 def _cross_into(a: np.ndarray, i: int, j: int, k: int) -> None:
     """Column k of ``a`` = column i x column j."""
     a[0, k] = a[1, i] * a[2, j] - a[2, i] * a[1, j]
@@ -30,7 +30,7 @@ def _cross_into(a: np.ndarray, i: int, j: int, k: int) -> None:
     a[2, k] = a[0, i] * a[1, j] - a[1, i] * a[0, j]
 
 
-@njit(cache=True)
+@kernel
 def _complete_second(u: np.ndarray) -> None:
     """Column 1 of ``u`` = a unit vector orthogonal to column 0 (for a zero singular value)."""
     for m in range(3):
@@ -45,7 +45,7 @@ def _complete_second(u: np.ndarray) -> None:
         u[m, 1] /= norm
 
 
-@njit(cache=True)
+@kernel
 def kabsch(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """The rotation R minimising ``sum |R (p_i - p̄) - (q_i - q̄)|²`` for point sets (n, 3)
     (a flat or collinear set: the rotation about its normal or line is completed right-handed)."""
@@ -75,7 +75,7 @@ def kabsch(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     return r
 
 
-@njit(cache=True)
+@kernel
 def shape_matrix(axes: np.ndarray, semi: np.ndarray, pad: float, inverse: bool) -> np.ndarray:
     """``U diag(s + pad) U^T`` (or its inverse) of unit axes U (columns) and semi-axes s [m]."""
     m = np.zeros((3, 3))
@@ -89,7 +89,7 @@ def shape_matrix(axes: np.ndarray, semi: np.ndarray, pad: float, inverse: bool) 
     return m
 
 
-@njit(cache=True)
+@kernel
 def carried_points(
     points: np.ndarray,
     center: np.ndarray,
@@ -130,7 +130,7 @@ def carried_points(
     return out
 
 
-@njit(cache=True)
+@kernel
 def tracking_task(
     targets: np.ndarray, points: np.ndarray, J: np.ndarray, center_weight: float, gain: float
 ) -> tuple[np.ndarray, np.ndarray]:

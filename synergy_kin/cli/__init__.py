@@ -1,36 +1,77 @@
 """Command-line interface ``synergy-kin``: parses arguments and calls the library, nothing more.
 
-Every error the library raises on purpose is printed as one line on stderr and exits with code 2.
+Every error the library raises on purpose is printed as one line on stderr and exits with code 2;
+an interrupted command (Ctrl-C) prints one line and exits with 130, its outputs left as they were.
+The parser and the argument checks import none of the heavy dependencies, so that a mistyped
+command fails at once; each command imports what it uses.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from synergy_kin.cli.console import announce_compilation
-from synergy_kin.cli.parser import build_parser
+from synergy_kin._lazy import lazy_attributes
 from synergy_kin.errors import SynergyKinError
 
-__all__ = ["main", "build_parser"]
+if TYPE_CHECKING:
+    from synergy_kin.cli.parser import build_parser
+
+# the parser imports the commands, and they the kernels: not before entry() can defer them
+__getattr__, __dir__ = lazy_attributes(__name__, {"build_parser": "synergy_kin.cli.parser"})
+
+__all__ = ["main", "entry", "build_parser"]
+
+#: Exit code of a command stopped by Ctrl-C (128 + SIGINT), as shells report it.
+INTERRUPTED = 130
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` is, or was raised while handling, a KeyboardInterrupt (numba's compiled
+    code turns one raised inside it into a SystemError)."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__  # type: ignore[assignment]
+    return False
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``synergy-kin``; returns the exit code."""
+    from synergy_kin.cli.console import error
+    from synergy_kin.cli.parser import build_parser
+
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, or a usage error already printed on one line
         return int(exc.code or 0)
-    np.set_printoptions(precision=4, suppress=True)
-    announce_compilation()
     try:
         return int(args.func(args))
     except SynergyKinError as exc:
-        print(f"synergy-kin: error: {exc}", file=sys.stderr)
+        error(str(exc))
         return 2
     except BrokenPipeError:  # output piped into head & co.: stop quietly
         sys.stderr.close()
         return 0
+    except (KeyboardInterrupt, SystemError) as exc:
+        if not _interrupted(exc):
+            raise
+        error("interrupted; nothing was written (outputs are replaced only by a finished run)")
+        return INTERRUPTED
+
+
+def entry() -> int:
+    """The ``synergy-kin`` executable: :func:`main` in a process whose compiled kernels are
+    deferred (:func:`synergy_kin._kernels.jit.defer`), so that a first run after an install
+    starts at once while they compile in the background (``SYNERGY_KIN_COMPILE=wait`` compiles
+    them first, in parallel; ``lazy`` leaves numba to compile each on first use)."""
+    if os.environ.get("SYNERGY_KIN_COMPILE", "background") == "background":
+        from synergy_kin._kernels import jit
+
+        jit.defer()
+    return main()

@@ -2,7 +2,7 @@
 
 import sys
 
-from synergy_kin.cli import main
+from synergy_kin.cli import entry
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(entry())

@@ -1,52 +1,87 @@
-"""What the command line prints besides results: warnings, the compile notice, progress."""
+"""What the command line prints besides results: errors, warnings, notes, the compile notices,
+progress. Every line it prints on stderr starts with ``synergy-kin:``."""
 
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 import warnings
-from collections.abc import Iterator
-
-from numba.core import event as numba_event
-from tqdm import tqdm
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 from synergy_kin.errors import SynergyKinWarning
 
-__all__ = ["warnings_to_stderr", "Progress", "announce_compilation", "CompileNotice"]
+__all__ = [
+    "PREFIX",
+    "error",
+    "note",
+    "warnings_to_stderr",
+    "Progress",
+    "CompileNotice",
+    "start_kernels",
+]
+
+#: The first word of every line the command line prints on stderr.
+PREFIX = "synergy-kin:"
+
+
+def error(message: str) -> None:
+    """Print an error as one ``synergy-kin: error:`` line on stderr."""
+    print(f"{PREFIX} error: {message}", file=sys.stderr, flush=True)
+
+
+def note(message: str) -> None:
+    """Print a note (a choice made, a compilation) as one ``synergy-kin:`` line on stderr."""
+    print(f"{PREFIX} {message}", file=sys.stderr, flush=True)
 
 
 @contextlib.contextmanager
-def warnings_to_stderr() -> Iterator[None]:
-    """Print the library's warnings as one ``synergy-kin: warning:`` line each."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", SynergyKinWarning)
-        try:
+def warnings_to_stderr(quiet: bool = False) -> Iterator[None]:
+    """Print the library's warnings as one ``synergy-kin: warning:`` line each (none when
+    ``quiet``), each distinct message once."""
+    caught: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", SynergyKinWarning)
             yield
-        finally:
-            for w in caught:
-                if issubclass(w.category, SynergyKinWarning):
-                    print(f"synergy-kin: warning: {w.message}", file=sys.stderr)
-                else:
-                    warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    finally:
+        # after the recording ends: a warning shown while recording would be recorded again
+        said: set[str] = set()
+        for w in caught:
+            if not issubclass(w.category, SynergyKinWarning):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            elif not quiet and str(w.message) not in said:
+                said.add(str(w.message))
+                print(f"{PREFIX} warning: {w.message}", file=sys.stderr)
 
 
 class Progress:
     """A progress bar (tqdm) on stderr, only when stderr is an interactive terminal and not
     ``quiet``: a log or a pipe gets no bar updates. A context manager; the instance is the
-    ``progress(step, total)`` callback of :meth:`synergy_kin.Mapper.run`."""
+    ``progress(step, total)`` callback of :meth:`synergy_kin.Mapper.run` and
+    :meth:`synergy_kin.Retargeter.run`, which also gives ``poll`` (e.g. a background
+    compilation's) a look at each call."""
 
-    def __init__(self, label: str, quiet: bool = False) -> None:
+    def __init__(
+        self, label: str, quiet: bool = False, poll: Callable[[], object] | None = None
+    ) -> None:
         self.label = label
         self.enabled = not quiet and sys.stderr.isatty()
-        self._bar: tqdm | None = None
+        self._poll = poll
+        self._bar: Any = None
 
     def __enter__(self) -> Progress:
         return self
 
     def __call__(self, step: int, total: int) -> None:
+        if self._poll is not None:
+            self._poll()
         if not self.enabled:
             return
         if self._bar is None:
+            from tqdm import tqdm
+
             # shown only once a run has lasted a second (short runs print nothing)
             self._bar = tqdm(total=total, desc=self.label, file=sys.stderr, delay=1.0, leave=False)
         self._bar.update(step - self._bar.n)
@@ -56,32 +91,72 @@ class Progress:
             self._bar.close()
 
 
-class CompileNotice(numba_event.Listener):
-    """Tells a terminal once that numba is compiling: the first run after an install is otherwise
-    a silent minute (later runs load the cached machine code and never compile)."""
+class CompileNotice:
+    """Says once per process when numba compiles in it (a kernel the warm-up does not cover),
+    unless quiet: on a terminal and in a log alike."""
 
     def __init__(self) -> None:
-        self.registered = self.said = False
+        self.registered = self.said = self.quiet = False
 
-    def on_start(self, event: numba_event.Event) -> None:
-        if not self.said and sys.stderr.isatty():
+    def on_start(self, name: str) -> None:
+        """numba starts compiling the kernel ``name``."""
+        if not (self.said or self.quiet):
             self.said = True
-            print(
-                "synergy-kin: compiling the per-step kernels (first run after an install or "
-                "update; later runs load them from numba's cache)",
-                file=sys.stderr,
-                flush=True,
+            note(
+                f"compiling {name} and what it calls (numba: a path the warm-up does not cover, "
+                "once per install; a few seconds)"
             )
 
-    def on_end(self, event: numba_event.Event) -> None:
-        pass
+    def listen(self, quiet: bool) -> None:
+        """Hear numba's compilations from now on (registered once per process)."""
+        self.quiet = quiet
+        if self.registered:
+            return
+        from numba.core import event
+
+        notice = self
+
+        class Listener(event.Listener):
+            def on_start(self, ev: event.Event) -> None:
+                notice.on_start(getattr(ev.data.get("dispatcher"), "__name__", "a kernel"))
+
+            def on_end(self, ev: event.Event) -> None:
+                pass
+
+        event.register("numba:compile", Listener())
+        self.registered = True
 
 
 _NOTICE = CompileNotice()
 
 
-def announce_compilation() -> None:
-    """Register the compile notice (once per process)."""
-    if not _NOTICE.registered:
-        _NOTICE.registered = True
-        numba_event.register("numba:compile", _NOTICE)
+def start_kernels(groups: Sequence[str], quiet: bool = False) -> Callable[[], object] | None:
+    """Get the compiled kernels of ``groups`` going for a run: in a process whose kernels are
+    deferred (the ``synergy-kin`` executable), a background compilation when numba's cache is
+    cold (returns its ``poll`` for :class:`Progress`); otherwise compile them first in parallel
+    (``SYNERGY_KIN_COMPILE`` unset or ``wait``) or leave numba to compile on demand
+    (``lazy``). Every compilation is said once on stderr, unless ``quiet``."""
+    from synergy_kin import warmup
+    from synergy_kin._kernels import jit
+
+    if jit.is_deferred():
+        compilation = warmup.BackgroundCompile(groups, notify=None if quiet else note)
+
+        def poll() -> object:
+            was = compilation.compiled
+            if compilation.poll() and not was:
+                _NOTICE.listen(quiet)
+            return None
+
+        if compilation.compiled:
+            _NOTICE.listen(quiet)
+        return poll
+    if os.environ.get("SYNERGY_KIN_COMPILE", "wait") != "lazy" and warmup.is_cold(groups):
+        if not quiet:
+            note(
+                "first run after an install: compiling the per-step kernels (numba, in "
+                f"parallel: about {warmup.COMPILE_SECONDS // max(warmup._cpus(), 1)} s here)"
+            )
+        warmup.precompile(groups=groups)
+    _NOTICE.listen(quiet)
+    return None

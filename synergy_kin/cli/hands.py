@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.console import note, warnings_to_stderr
 from synergy_kin.cli.values import names, xacro_args
 from synergy_kin.errors import UsageError
-from synergy_kin.hands import BUILTIN_HANDS, Hand, load_hand
+from synergy_kin.hands.builtin import BUILTIN_HANDS
+
+if TYPE_CHECKING:
+    from synergy_kin.hands import Hand
 
 __all__ = ["register", "load", "add_hand_options", "robot_source_of"]
 
@@ -43,6 +45,8 @@ def load(
 ) -> Hand:
     """The hand ``source`` with the command line's reference points, root link and xacro
     arguments; the choices made for a hand that is not built in are printed on stderr."""
+    from synergy_kin.hands import load_hand
+
     with warnings_to_stderr():
         hand = load_hand(
             source,
@@ -51,12 +55,14 @@ def load(
             xacro_args=xacro_args(args.xacro_arg),
         )
     if not quiet and source not in BUILTIN_HANDS:
-        for note in hand.notes:
-            print(f"synergy-kin: {hand.name}: {note}", file=sys.stderr)
+        for line in hand.notes:
+            note(f"{hand.name}: {line}")
     return hand
 
 
 def _cmd_hands(args: argparse.Namespace) -> int:
+    from synergy_kin.hands import load_hand
+
     for name in args.hands or list(BUILTIN_HANDS):
         with warnings_to_stderr():
             hand = load_hand(name)

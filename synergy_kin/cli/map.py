@@ -4,12 +4,11 @@ write the run's directory, show it in the browser."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from synergy_kin._kernels.warmup import precompile
-from synergy_kin.cli.console import Progress, warnings_to_stderr
+from synergy_kin.cli.console import Progress, start_kernels, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.values import (
     finite_float,
@@ -21,15 +20,21 @@ from synergy_kin.cli.values import (
     positive_int,
 )
 from synergy_kin.errors import UsageError
-from synergy_kin.mapping import Mapper, Trajectory, method_names
-from synergy_kin.solvers import qp_backends, solver_names
-from synergy_kin.synergies import SynergyBasis, default_synergies
+from synergy_kin.mapping.method import method_names
+from synergy_kin.solvers.qp import QP_BACKENDS
+from synergy_kin.solvers.solver import solver_names
+
+if TYPE_CHECKING:
+    from synergy_kin.mapping import Mapper, Trajectory
 
 __all__ = ["register"]
 
 
 def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dict[str, Any]]:
     """Build the Mapper and the synergy input of ``map`` / ``view``."""
+    from synergy_kin.mapping import Mapper
+    from synergy_kin.synergies import SynergyBasis, default_synergies
+
     with warnings_to_stderr():
         basis = (
             SynergyBasis.load(args.synergies, mean=args.mean)
@@ -90,9 +95,11 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     if args.html:
         prepare_output_file(args.html, "HTML output")
     mapper, zdot, inputs = _mapper_from_args(args)
-    precompile()  # the inputs hold: compile the step's kernels now if this is a first run
+    from synergy_kin.warmup import MAPPING
+
+    poll = start_kernels(MAPPING, args.quiet)  # the inputs hold: a first run compiles now
     duration = args.duration if args.duration is not None else (None if np.ndim(zdot) == 2 else 1.0)
-    with Progress(f"mapping onto {mapper.robot.name}", quiet=args.quiet) as progress:
+    with Progress(f"mapping onto {mapper.robot.name}", quiet=args.quiet, poll=poll) as progress:
         out, traj = map_to_directory(
             mapper, zdot, duration, args.dt, args.out, inputs, progress=progress
         )
@@ -137,7 +144,11 @@ def _add_map_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", choices=method_names(), default="ellipsoid")
     p.add_argument("--solver", choices=solver_names(), default="dls")
     p.add_argument(
-        "--qp-backend", choices=qp_backends(), default=None, help="QP backend (default: daqp)"
+        "--qp-backend",
+        default=None,
+        metavar="NAME",
+        help=f"QP backend: {', '.join(QP_BACKENDS)} or another qpsolvers backend installed "
+        "(default: daqp)",
     )
     p.add_argument("--damping", type=nonnegative_float, help="DLS/QP damping [m] (default 1e-3)")
     p.add_argument(

@@ -7,6 +7,7 @@ from typing import NoReturn
 
 from synergy_kin import __version__
 from synergy_kin.cli import hands, map, quality, retarget, synergies
+from synergy_kin.cli.console import PREFIX
 
 __all__ = ["build_parser"]
 
@@ -18,7 +19,8 @@ class _Parser(argparse.ArgumentParser):
         if message.endswith("expected one argument"):
             # argparse reads a value that starts with '-' (a negative number) as an option
             message += " (a value that starts with '-' is written --option=VALUE)"
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        # one prefix for every error line, the parser's and the library's
+        self.exit(2, f"{PREFIX} error: {message} (see {self.prog} --help)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -3,28 +3,27 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
-from synergy_kin._kernels.warmup import precompile
-from synergy_kin.cli.console import warnings_to_stderr
-from synergy_kin.solvers import solver_names
-from synergy_kin.synergies import SynergyBasis
+from synergy_kin.cli.console import note, start_kernels, warnings_to_stderr
+from synergy_kin.solvers.solver import solver_names
 
 __all__ = ["register"]
 
 
 def _cmd_quality(args: argparse.Namespace) -> int:
     from synergy_kin.paper import write_quality_report
+    from synergy_kin.synergies import SynergyBasis
+    from synergy_kin.warmup import MAPPING
 
     with warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
-    precompile()  # a first run: the mapping kernels, in parallel
+    start_kernels(MAPPING)
     out = write_quality_report(
         args.out, synergies=basis, synergy_name=args.synergies, solver=args.solver,
         rigid_body=not args.no_fig4,
-        progress=lambda msg: print(f"synergy-kin: {msg}", file=sys.stderr),
+        progress=note,
     )  # fmt: skip
     print(f"quality report: {Path(out) / 'quality_report.md'}")
     return 0

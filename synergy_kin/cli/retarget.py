@@ -4,23 +4,27 @@ angles), write the run's directory, optionally its browser view."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from synergy_kin._kernels.warmup import RETARGETING, precompile
-from synergy_kin.cli.console import Progress, warnings_to_stderr
+from synergy_kin.cli.console import Progress, start_kernels, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.values import floats, names, nonnegative_float, positive_float, positive_int
 from synergy_kin.errors import UsageError
-from synergy_kin.human import Recording, Retargeter, read_joint_angles, read_keypoints
-from synergy_kin.human.retargeter import CALIBRATIONS, ROUTES
-from synergy_kin.solvers import qp_backends, solver_names
+from synergy_kin.human.routes import CALIBRATIONS, ROUTES
+from synergy_kin.solvers.qp import QP_BACKENDS
+from synergy_kin.solvers.solver import solver_names
+
+if TYPE_CHECKING:
+    from synergy_kin.human import Recording
 
 __all__ = ["register"]
 
 
 def _recording(args: argparse.Namespace, joint_names: tuple[str, ...]) -> Recording:
+    from synergy_kin.human import read_joint_angles, read_keypoints
+
     if (args.keypoints is None) == (args.joint_angles is None):
         raise UsageError("give one input: --keypoints FILE or --joint-angles FILE")
     if args.keypoints is not None:
@@ -69,8 +73,10 @@ def _rotation(text: str | None) -> np.ndarray | None:
 
 
 def _cmd_retarget(args: argparse.Namespace) -> int:
+    from synergy_kin.human import Retargeter
     from synergy_kin.io import prepare_output_dir, prepare_output_file
     from synergy_kin.io.retarget_output import retarget_to_directory
+    from synergy_kin.warmup import RETARGETING
 
     prepare_output_dir(args.out)
     if args.html:
@@ -115,8 +121,8 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         "feed_forward": args.feed_forward, "center_weight": args.center_weight,
         "rotation": args.rotation, "left": args.left,
     }  # fmt: skip
-    precompile(groups=RETARGETING)  # the inputs hold: compile now if this is a first run
-    with Progress(f"retargeting onto {robot.name}", quiet=args.quiet) as progress:
+    poll = start_kernels(RETARGETING, args.quiet)  # the inputs hold: a first run compiles now
+    with Progress(f"retargeting onto {robot.name}", quiet=args.quiet, poll=poll) as progress:
         out, traj, record = retarget_to_directory(retargeter, recording, args.out, inputs, progress)
     fid = record["fidelity"]
     print(
@@ -160,7 +166,12 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--method", choices=("ellipsoid", "sphere"), default="ellipsoid")
     p.add_argument("--solver", choices=solver_names(), default="qp", help="(default: qp)")
-    p.add_argument("--qp-backend", choices=qp_backends(), default=None)
+    p.add_argument(
+        "--qp-backend",
+        default=None,
+        metavar="NAME",
+        help=f"QP backend: {', '.join(QP_BACKENDS)} or another qpsolvers backend installed",
+    )
     p.add_argument("--damping", type=nonnegative_float, help="DLS/QP damping [m]")
     p.add_argument(
         "--human-keypoints",

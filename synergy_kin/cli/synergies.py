@@ -9,8 +9,6 @@ import numpy as np
 
 from synergy_kin.cli.console import warnings_to_stderr
 from synergy_kin.cli.values import positive_int
-from synergy_kin.hands import load_hand
-from synergy_kin.synergies import SynergyBasis, default_synergies, learn_synergies
 
 __all__ = ["register"]
 
@@ -21,6 +19,9 @@ def _ratios(values: np.ndarray, limit: int = 10) -> str:
 
 
 def _cmd_synergies_learn(args: argparse.Namespace) -> int:
+    from synergy_kin.hands import load_hand
+    from synergy_kin.synergies import learn_synergies
+
     with warnings_to_stderr():
         hand = load_hand(args.hand)
         basis = learn_synergies(args.postures, hand, args.components)
@@ -35,6 +36,8 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
 
 
 def _cmd_synergies_show(args: argparse.Namespace) -> int:
+    from synergy_kin.synergies import SynergyBasis, default_synergies
+
     with warnings_to_stderr():
         if args.file is None:
             basis = default_synergies()

@@ -28,24 +28,73 @@ Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian)
 ``analysis`` (the whole chain, :func:`analyse_grasp`).
 """
 
+from typing import TYPE_CHECKING
+
+from synergy_kin._lazy import lazy_attributes
 from synergy_kin._math import skew
-from synergy_kin.grasp.analysis import GraspAnalysis, analyse_grasp
-from synergy_kin.grasp.contacts import Contacts, contact_jacobian, hard_finger_contacts
-from synergy_kin.grasp.force_closure import (
-    contact_constraints,
-    contact_forces,
-    force_closure_cost,
-    penalty,
-)
-from synergy_kin.grasp.grasp_matrix import grasp_matrix, grasp_pinv
-from synergy_kin.grasp.internal_forces import ForceClosureResult, optimise_internal_forces
-from synergy_kin.grasp.quasistatic import QuasistaticMaps, quasistatic_maps
-from synergy_kin.grasp.stiffness import stiffness_matrix
-from synergy_kin.grasp.subspaces import (
-    RANK_RTOL,
-    RigidBodyMotions,
-    internal_force_basis,
-    rigid_body_motions,
+
+if TYPE_CHECKING:
+    from synergy_kin.grasp.analysis import (
+        GraspAnalysis,
+        analyse_grasp,
+    )
+    from synergy_kin.grasp.contacts import (
+        Contacts,
+        contact_jacobian,
+        hard_finger_contacts,
+    )
+    from synergy_kin.grasp.force_closure import (
+        contact_constraints,
+        contact_forces,
+        force_closure_cost,
+        penalty,
+    )
+    from synergy_kin.grasp.grasp_matrix import (
+        grasp_matrix,
+        grasp_pinv,
+    )
+    from synergy_kin.grasp.internal_forces import (
+        ForceClosureResult,
+        optimise_internal_forces,
+    )
+    from synergy_kin.grasp.quasistatic import (
+        QuasistaticMaps,
+        quasistatic_maps,
+    )
+    from synergy_kin.grasp.stiffness import (
+        stiffness_matrix,
+    )
+    from synergy_kin.grasp.subspaces import (
+        RANK_RTOL,
+        RigidBodyMotions,
+        internal_force_basis,
+        rigid_body_motions,
+    )
+
+__getattr__, __dir__ = lazy_attributes(
+    __name__,
+    {
+        "GraspAnalysis": "synergy_kin.grasp.analysis",
+        "analyse_grasp": "synergy_kin.grasp.analysis",
+        "Contacts": "synergy_kin.grasp.contacts",
+        "contact_jacobian": "synergy_kin.grasp.contacts",
+        "hard_finger_contacts": "synergy_kin.grasp.contacts",
+        "contact_constraints": "synergy_kin.grasp.force_closure",
+        "contact_forces": "synergy_kin.grasp.force_closure",
+        "force_closure_cost": "synergy_kin.grasp.force_closure",
+        "penalty": "synergy_kin.grasp.force_closure",
+        "grasp_matrix": "synergy_kin.grasp.grasp_matrix",
+        "grasp_pinv": "synergy_kin.grasp.grasp_matrix",
+        "ForceClosureResult": "synergy_kin.grasp.internal_forces",
+        "optimise_internal_forces": "synergy_kin.grasp.internal_forces",
+        "QuasistaticMaps": "synergy_kin.grasp.quasistatic",
+        "quasistatic_maps": "synergy_kin.grasp.quasistatic",
+        "stiffness_matrix": "synergy_kin.grasp.stiffness",
+        "RANK_RTOL": "synergy_kin.grasp.subspaces",
+        "RigidBodyMotions": "synergy_kin.grasp.subspaces",
+        "internal_force_basis": "synergy_kin.grasp.subspaces",
+        "rigid_body_motions": "synergy_kin.grasp.subspaces",
+    },
 )
 
 __all__ = [

@@ -38,6 +38,7 @@ def project_sources(kind: str) -> Path:
     locations = list(spec.submodule_search_locations or ()) if spec is not None else []
     return Path(locations[0]) if locations else _PROJECT_ROOT / kind
 
+
 #: Names accepted by :func:`synergy_kin.load_hand` in place of a path.
 BUILTIN_HANDS: tuple[str, ...] = (
     "paradigmatic",

@@ -33,6 +33,7 @@ from synergy_kin.hands.frame import open_configuration
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.human.landmarks import N_LANDMARKS, PARADIGMATIC_FRAMES, TIPS, mirror_left
 from synergy_kin.human.recording import check_angles, check_keypoints, frame_times
+from synergy_kin.human.routes import CALIBRATIONS, ROUTES
 from synergy_kin.human.tracking import ObjectTracker
 from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import fit_virtual_object
@@ -40,16 +41,12 @@ from synergy_kin.solvers import DlsSolver, Solver, make_solver
 
 __all__ = ["ROUTES", "CALIBRATIONS", "Retargeter"]
 
-#: The routes of :class:`Retargeter`.
-ROUTES: tuple[str, ...] = ("object", "synergies")
 #: The damping [m] of a solver given by name: the tracking follows the keypoints' noise less
 #: (chosen on ``scripts/bench_retarget.py``: the jerk falls 4.5 times from 1e-3, the aperture and
 #: spread r stay).
 TRACKING_DAMPING = 0.3
 #: Points closer together than this [m] are one point: no object, the frame is held.
 COINCIDENT = 1e-6
-#: The named calibrations (a frame can be given instead).
-CALIBRATIONS: tuple[str, ...] = ("reference", "first", "open")
 
 
 class Retargeter:
@@ -274,8 +271,10 @@ class Retargeter:
             points = self._keypoints(frame)[self.human_keypoints]
             if not np.isfinite(points).all() or np.ptp(points, axis=0).max() < COINCIDENT:
                 return None  # lost, or a tracker's glitch that put every point at one place
-            if self.fit.scale is None and isinstance(self.calibration, str) and (
-                self.calibration != "first"
+            if (
+                self.fit.scale is None
+                and isinstance(self.calibration, str)
+                and (self.calibration != "first")
             ):
                 self.fit.to_model(self._keypoints(frame))  # the person's size, for a model posture
             return np.ascontiguousarray(points @ self._to_common)

@@ -1,4 +1,3 @@
-# ruff: noqa: I001  (registration order: the paper's methods first, then the baselines)
 """The synergy mapping: methods behind one interface, the Mapper's state and step loop, the
 recorded trajectory.
 
@@ -8,13 +7,63 @@ ellipsoid), ``sphere`` (the virtual sphere of T-RO 2013 and SynGrasp), and the b
 with :func:`register_method`.
 """
 
-from synergy_kin.mapping.method import MappingMethod, method_class, method_names, register_method
-from synergy_kin.mapping.object_mapping import EllipsoidMapping, ObjectMapping, SphereMapping
-from synergy_kin.mapping.joint_to_joint import JointToJoint, joint_to_joint_matrix
-from synergy_kin.mapping.fingertip import Fingertip
-from synergy_kin.mapping.state import MappingState
-from synergy_kin.mapping.trajectory import ARRAY_KEYS, FIELDS, Trajectory, field_shape
-from synergy_kin.mapping.mapper import Mapper
+from typing import TYPE_CHECKING
+
+from synergy_kin._lazy import lazy_attributes
+
+if TYPE_CHECKING:
+    from synergy_kin.mapping.fingertip import (
+        Fingertip,
+    )
+    from synergy_kin.mapping.joint_to_joint import (
+        JointToJoint,
+        joint_to_joint_matrix,
+    )
+    from synergy_kin.mapping.mapper import (
+        Mapper,
+    )
+    from synergy_kin.mapping.method import (
+        MappingMethod,
+        method_class,
+        method_names,
+        register_method,
+    )
+    from synergy_kin.mapping.object_mapping import (
+        EllipsoidMapping,
+        ObjectMapping,
+        SphereMapping,
+    )
+    from synergy_kin.mapping.state import (
+        MappingState,
+    )
+    from synergy_kin.mapping.trajectory import (
+        ARRAY_KEYS,
+        FIELDS,
+        Trajectory,
+        field_shape,
+    )
+
+__getattr__, __dir__ = lazy_attributes(
+    __name__,
+    {
+        "MappingMethod": "synergy_kin.mapping.method",
+        "method_class": "synergy_kin.mapping.method",
+        "method_names": "synergy_kin.mapping.method",
+        "register_method": "synergy_kin.mapping.method",
+        "EllipsoidMapping": "synergy_kin.mapping.object_mapping",
+        "ObjectMapping": "synergy_kin.mapping.object_mapping",
+        "SphereMapping": "synergy_kin.mapping.object_mapping",
+        "JointToJoint": "synergy_kin.mapping.joint_to_joint",
+        "joint_to_joint_matrix": "synergy_kin.mapping.joint_to_joint",
+        "Fingertip": "synergy_kin.mapping.fingertip",
+        "MappingState": "synergy_kin.mapping.state",
+        "ARRAY_KEYS": "synergy_kin.mapping.trajectory",
+        "FIELDS": "synergy_kin.mapping.trajectory",
+        "Trajectory": "synergy_kin.mapping.trajectory",
+        "field_shape": "synergy_kin.mapping.trajectory",
+        "Mapper": "synergy_kin.mapping.mapper",
+    },
+)
 
 __all__ = [
     "MappingMethod",

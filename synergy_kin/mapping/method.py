@@ -11,6 +11,7 @@ follows. A new method is one file: a :class:`MappingMethod` subclass decorated w
 
 from __future__ import annotations
 
+import importlib
 from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING, Any, ClassVar, Literal, TypeVar
 
@@ -22,7 +23,7 @@ if TYPE_CHECKING:
     from synergy_kin.hands import Hand
     from synergy_kin.mapping.state import MappingState
 
-__all__ = ["MappingMethod", "register_method", "method_class", "method_names"]
+__all__ = ["BUILTIN_METHODS", "MappingMethod", "register_method", "method_class", "method_names"]
 
 
 class MappingMethod(ABC):
@@ -88,6 +89,14 @@ class MappingMethod(ABC):
 
 
 _REGISTRY: dict[str, type[MappingMethod]] = {}
+#: The built-in methods and the modules that register them, imported on first use: every process
+#: knows them (a worker too) without importing them all.
+BUILTIN_METHODS: dict[str, str] = {
+    "ellipsoid": "synergy_kin.mapping.object_mapping",
+    "sphere": "synergy_kin.mapping.object_mapping",
+    "joint_to_joint": "synergy_kin.mapping.joint_to_joint",
+    "fingertip": "synergy_kin.mapping.fingertip",
+}
 M = TypeVar("M", bound=type[MappingMethod])
 
 
@@ -101,15 +110,17 @@ def register_method(cls: M) -> M:
 
 
 def method_names() -> tuple[str, ...]:
-    """The registered method names, in registration order."""
-    return tuple(_REGISTRY)
+    """The method names: the built-in ones, then those registered, in registration order."""
+    return tuple(dict.fromkeys([*BUILTIN_METHODS, *_REGISTRY]))
 
 
 def method_class(method: str | type[MappingMethod]) -> type[MappingMethod]:
     """The method class registered as ``method`` (or ``method`` itself, a subclass)."""
     if isinstance(method, type) and issubclass(method, MappingMethod):
         return method
+    if isinstance(method, str) and method not in _REGISTRY and method in BUILTIN_METHODS:
+        importlib.import_module(BUILTIN_METHODS[method])
     cls = _REGISTRY.get(method) if isinstance(method, str) else None
     if cls is None:
-        raise MappingError(f"unknown method {method!r}; choose one of {', '.join(_REGISTRY)}")
+        raise MappingError(f"unknown method {method!r}; choose one of {', '.join(method_names())}")
     return cls

@@ -36,8 +36,9 @@ class ObjectMapping(MappingMethod):
         n_params = layout.SPHERE_PARAMS if self.object_kind == "sphere" else layout.ELLIPSOID_PARAMS
         # R on the translation and rotation rates, strains unchanged
         self.rotation_params = np.eye(n_params)
-        t, r = slice(layout.TRANSLATION, layout.TRANSLATION + 3), slice(
-            layout.ROTATION, layout.ROTATION + 3
+        t, r = (
+            slice(layout.TRANSLATION, layout.TRANSLATION + 3),
+            slice(layout.ROTATION, layout.ROTATION + 3),
         )
         self.rotation_params[t, t] = self.rotation_params[r, r] = rotation
 

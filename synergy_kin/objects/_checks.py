@@ -42,4 +42,3 @@ def positive_float(value: float, name: str, upper: float = math.inf) -> float:
         bound = "" if math.isinf(upper) else f" and <= {upper:g}"
         raise GeometryError(f"{name} must be a finite number > 0{bound}, got {value!r}; fix it")
     return x
-

@@ -92,8 +92,6 @@ def affine_hull(
     return centroid, vt[:rank].T.copy(), int(rank)
 
 
-
-
 @dataclass(frozen=True, eq=False)
 class EllipsoidFit:
     """An enclosing ellipsoid ``{x : (x - center)^T M (x - center) <= 1}``.
@@ -283,7 +281,6 @@ def mvee(
             f"weights {previous.weights.shape}; pass an EllipsoidFit of 3-D points"
         )
     return fit_unchecked(arr, tol, previous, thickness_fraction)
-
 
 
 def fit_unchecked(

@@ -24,33 +24,92 @@ Modules, in the order of the flow:
 - :mod:`~synergy_kin.paper.report`: :func:`write_quality_report`, Markdown, CSV and JSON.
 """
 
-from synergy_kin.paper.analysis import analyse_hand_grasp
-from synergy_kin.paper.basis import resolve_synergies
-from synergy_kin.paper.figure import plot_rigid_body
-from synergy_kin.paper.objects import OBJECT_KINDS, GraspObject
-from synergy_kin.paper.parameters import QualityParameters
-from synergy_kin.paper.placement import Placement, place_points_on_object
-from synergy_kin.paper.report import write_quality_report
-from synergy_kin.paper.rigid_body import RigidBodyResults, RigidBodyRun, rigid_body_experiment
-from synergy_kin.paper.setups import (
-    HUMAN_CONTACTS,
-    HUMAN_HAND,
-    ROBOT_CONTACTS,
-    GraspSetup,
-    HandGrasp,
-    grasp_setup,
-)
-from synergy_kin.paper.tables import (
-    COLUMN_METHODS,
-    COLUMNS,
-    ROWS,
-    TABLE_NAMES,
-    QualityCell,
-    QualityResults,
-    QualityTable,
-    mapped_synergy_matrices,
-    quality_table,
-    quality_tables,
+from typing import TYPE_CHECKING
+
+from synergy_kin._lazy import lazy_attributes
+
+if TYPE_CHECKING:
+    from synergy_kin.paper.analysis import (
+        analyse_hand_grasp,
+    )
+    from synergy_kin.paper.basis import (
+        resolve_synergies,
+    )
+    from synergy_kin.paper.figure import (
+        plot_rigid_body,
+    )
+    from synergy_kin.paper.objects import (
+        OBJECT_KINDS,
+        GraspObject,
+    )
+    from synergy_kin.paper.parameters import (
+        QualityParameters,
+    )
+    from synergy_kin.paper.placement import (
+        Placement,
+        place_points_on_object,
+    )
+    from synergy_kin.paper.report import (
+        write_quality_report,
+    )
+    from synergy_kin.paper.rigid_body import (
+        RigidBodyResults,
+        RigidBodyRun,
+        rigid_body_experiment,
+    )
+    from synergy_kin.paper.setups import (
+        HUMAN_CONTACTS,
+        HUMAN_HAND,
+        ROBOT_CONTACTS,
+        GraspSetup,
+        HandGrasp,
+        grasp_setup,
+    )
+    from synergy_kin.paper.tables import (
+        COLUMN_METHODS,
+        COLUMNS,
+        ROWS,
+        TABLE_NAMES,
+        QualityCell,
+        QualityResults,
+        QualityTable,
+        mapped_synergy_matrices,
+        quality_table,
+        quality_tables,
+    )
+
+__getattr__, __dir__ = lazy_attributes(
+    __name__,
+    {
+        "analyse_hand_grasp": "synergy_kin.paper.analysis",
+        "resolve_synergies": "synergy_kin.paper.basis",
+        "plot_rigid_body": "synergy_kin.paper.figure",
+        "OBJECT_KINDS": "synergy_kin.paper.objects",
+        "GraspObject": "synergy_kin.paper.objects",
+        "QualityParameters": "synergy_kin.paper.parameters",
+        "Placement": "synergy_kin.paper.placement",
+        "place_points_on_object": "synergy_kin.paper.placement",
+        "write_quality_report": "synergy_kin.paper.report",
+        "RigidBodyResults": "synergy_kin.paper.rigid_body",
+        "RigidBodyRun": "synergy_kin.paper.rigid_body",
+        "rigid_body_experiment": "synergy_kin.paper.rigid_body",
+        "HUMAN_CONTACTS": "synergy_kin.paper.setups",
+        "HUMAN_HAND": "synergy_kin.paper.setups",
+        "ROBOT_CONTACTS": "synergy_kin.paper.setups",
+        "GraspSetup": "synergy_kin.paper.setups",
+        "HandGrasp": "synergy_kin.paper.setups",
+        "grasp_setup": "synergy_kin.paper.setups",
+        "COLUMN_METHODS": "synergy_kin.paper.tables",
+        "COLUMNS": "synergy_kin.paper.tables",
+        "ROWS": "synergy_kin.paper.tables",
+        "TABLE_NAMES": "synergy_kin.paper.tables",
+        "QualityCell": "synergy_kin.paper.tables",
+        "QualityResults": "synergy_kin.paper.tables",
+        "QualityTable": "synergy_kin.paper.tables",
+        "mapped_synergy_matrices": "synergy_kin.paper.tables",
+        "quality_table": "synergy_kin.paper.tables",
+        "quality_tables": "synergy_kin.paper.tables",
+    },
 )
 
 __all__ = [

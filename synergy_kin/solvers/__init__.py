@@ -1,4 +1,3 @@
-# ruff: noqa: I001  (registration order: the paper's pseudo-inverse first)
 """Joint-velocity solvers: ``q̇`` with ``J q̇ ≈ ṗ*`` for the robot's reference points.
 
 One small interface (:class:`Solver`, which declares whether it enforces the joint limits) and a
@@ -11,11 +10,49 @@ registry by name (:func:`register_solver`, :func:`make_solver`), with three solv
 ``pinv`` and ``dls`` ignore joint limits; ``qp`` keeps them exactly.
 """
 
-from synergy_kin.solvers.solver import Solver, make_solver, register_solver, solver_names
-from synergy_kin.solvers.limits import JointLimits
-from synergy_kin.solvers.pinv import PinvSolver
-from synergy_kin.solvers.dls import DlsSolver, smallest_singular_value
-from synergy_kin.solvers.qp import QP_BACKENDS, QpSolver, qp_backends
+from typing import TYPE_CHECKING
+
+from synergy_kin._lazy import lazy_attributes
+
+if TYPE_CHECKING:
+    from synergy_kin.solvers.dls import (
+        DlsSolver,
+        smallest_singular_value,
+    )
+    from synergy_kin.solvers.limits import (
+        JointLimits,
+    )
+    from synergy_kin.solvers.pinv import (
+        PinvSolver,
+    )
+    from synergy_kin.solvers.qp import (
+        QP_BACKENDS,
+        QpSolver,
+        qp_backends,
+    )
+    from synergy_kin.solvers.solver import (
+        Solver,
+        make_solver,
+        register_solver,
+        solver_names,
+    )
+
+__getattr__, __dir__ = lazy_attributes(
+    __name__,
+    {
+        "Solver": "synergy_kin.solvers.solver",
+        "make_solver": "synergy_kin.solvers.solver",
+        "register_solver": "synergy_kin.solvers.solver",
+        "solver_names": "synergy_kin.solvers.solver",
+        "JointLimits": "synergy_kin.solvers.limits",
+        "PinvSolver": "synergy_kin.solvers.pinv",
+        "DlsSolver": "synergy_kin.solvers.dls",
+        "smallest_singular_value": "synergy_kin.solvers.dls",
+        "QP_BACKENDS": "synergy_kin.solvers.qp",
+        "QpSolver": "synergy_kin.solvers.qp",
+        "qp_backends": "synergy_kin.solvers.qp",
+    },
+)
 
 __all__ = [
     "Solver",

@@ -58,9 +58,7 @@ class JointLimits:
         """
         q = np.ascontiguousarray(q, dtype=float)
         if q.shape != self.lower.shape:
-            raise SolverError(
-                f"q has shape {q.shape}; give one angle per joint {self.lower.shape}"
-            )
+            raise SolverError(f"q has shape {q.shape}; give one angle per joint {self.lower.shape}")
         return kernels.step_bounds(q, self.lower, self.upper, self.velocity, float(dt))
 
     def clip_velocity(self, q: np.ndarray, qdot: np.ndarray, dt: float) -> np.ndarray:

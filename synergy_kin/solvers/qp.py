@@ -13,9 +13,7 @@ from __future__ import annotations
 from ctypes import c_int
 from typing import Any
 
-import daqp
 import numpy as np
-import qpsolvers
 
 from synergy_kin._kernels import solve as kernels
 from synergy_kin.errors import SolverError
@@ -43,6 +41,8 @@ _BACKEND_OPTIONS: dict[str, dict[str, float]] = {"proxqp": {"eps_abs": 1e-10, "e
 def qp_backends() -> tuple[str, ...]:
     """The backends a :class:`QpSolver` can use here: the tested ones first, then any other
     qpsolvers backend that is installed."""
+    import qpsolvers  # imported here: a second to import, only a QP needs it
+
     installed = tuple(qpsolvers.available_solvers)
     return tuple(b for b in QP_BACKENDS if b in installed) + tuple(
         b for b in installed if b not in QP_BACKENDS
@@ -55,6 +55,9 @@ class _Daqp:
     constraint senses are made once per problem size."""
 
     def __init__(self) -> None:
+        import daqp
+
+        self._solve = daqp.solve
         self._n = -1
         self._no_rows = np.zeros((0, 0))
         self._sense = np.zeros(0, dtype=c_int)
@@ -65,7 +68,7 @@ class _Daqp:
         n = c.shape[0]
         if n != self._n:
             self._n, self._no_rows, self._sense = n, np.zeros((0, n)), np.zeros(n, dtype=c_int)
-        x, _, exitflag, _ = daqp.solve(P, c, self._no_rows, ub, lb, self._sense)
+        x, _, exitflag, _ = self._solve(P, c, self._no_rows, ub, lb, self._sense)
         return np.asarray(x) if exitflag > 0 else None
 
 
@@ -94,7 +97,7 @@ class QpSolver(DlsSolver):
         max_damping: float = DEFAULT_MAX_DAMPING,
     ) -> None:
         super().__init__(damping, singular_threshold, max_damping)
-        if backend not in qpsolvers.available_solvers:
+        if backend != QP_BACKENDS[0] and backend not in qp_backends():
             known = ", ".join(qp_backends()) or "none"
             if backend in QP_BACKENDS:
                 raise SolverError(f"QP backend {backend!r} is not installed; pip install {backend}")
@@ -108,6 +111,8 @@ class QpSolver(DlsSolver):
     ) -> np.ndarray | None:
         if self._daqp is not None:
             return self._daqp(P, c, lb, ub)
+        import qpsolvers
+
         return qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
 
     def solve(

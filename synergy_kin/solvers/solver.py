@@ -10,6 +10,7 @@ name to decide). A new solver is one file: a :class:`Solver` subclass decorated 
 
 from __future__ import annotations
 
+import importlib
 from abc import ABC, abstractmethod
 from typing import Any, ClassVar, TypeVar
 
@@ -18,7 +19,14 @@ import numpy as np
 from synergy_kin.errors import SolverError
 from synergy_kin.solvers.limits import JointLimits
 
-__all__ = ["Solver", "register_solver", "make_solver", "solver_names"]
+__all__ = [
+    "BUILTIN_SOLVERS",
+    "Solver",
+    "register_solver",
+    "make_solver",
+    "solver_names",
+    "solver_class",
+]
 
 
 class Solver(ABC):
@@ -69,6 +77,12 @@ class Solver(ABC):
 
 
 _REGISTRY: dict[str, type[Solver]] = {}
+#: The built-in solvers and the modules that register them, imported on first use.
+BUILTIN_SOLVERS: dict[str, str] = {
+    "pinv": "synergy_kin.solvers.pinv",
+    "dls": "synergy_kin.solvers.dls",
+    "qp": "synergy_kin.solvers.qp",
+}
 S = TypeVar("S", bound=type[Solver])
 
 
@@ -81,8 +95,16 @@ def register_solver(cls: S) -> S:
 
 
 def solver_names() -> tuple[str, ...]:
-    """The registered solver names, in registration order."""
-    return tuple(_REGISTRY)
+    """The solver names: the built-in ones, then those registered, in registration order."""
+    return tuple(dict.fromkeys([*BUILTIN_SOLVERS, *_REGISTRY]))
+
+
+def solver_class(name: str) -> type[Solver] | None:
+    """The solver class registered as ``name`` (a built-in one imported on first use), or
+    None."""
+    if name not in _REGISTRY and name in BUILTIN_SOLVERS:
+        importlib.import_module(BUILTIN_SOLVERS[name])
+    return _REGISTRY.get(name)
 
 
 def make_solver(solver: str | Solver, **options: Any) -> Solver:
@@ -96,9 +118,9 @@ def make_solver(solver: str | Solver, **options: Any) -> Solver:
                 "would be ignored; build the instance with them, or pass the solver by name"
             )
         return solver
-    cls = _REGISTRY.get(solver) if isinstance(solver, str) else None
+    cls = solver_class(solver) if isinstance(solver, str) else None
     if cls is None:
-        raise SolverError(f"unknown solver {solver!r}; choose one of {', '.join(_REGISTRY)}")
+        raise SolverError(f"unknown solver {solver!r}; choose one of {', '.join(solver_names())}")
     try:
         return cls(**options)
     except TypeError as exc:

@@ -277,6 +277,7 @@ class SynergyBasis:
                 "or name the rows"
             )
         return basis._replace(joint_names=names)
+
     # ------------------------------------------------------------------------------- PCA
     @classmethod
     def from_postures(

@@ -16,15 +16,51 @@ into a viewer (the human's 21 keypoints as a skeleton beside the robot hand;
 :mod:`.retarget_scene`).
 """
 
-from synergy_kin.viz.html_export import export_html
-from synergy_kin.viz.live import LiveView, show
-from synergy_kin.viz.retarget_scene import (
-    RetargetSceneInfo,
-    build_retarget_scene,
-    export_retarget_html,
+from typing import TYPE_CHECKING
+
+from synergy_kin._lazy import lazy_attributes
+
+if TYPE_CHECKING:
+    from synergy_kin.viz.html_export import (
+        export_html,
+    )
+    from synergy_kin.viz.live import (
+        LiveView,
+        show,
+    )
+    from synergy_kin.viz.retarget_scene import (
+        RetargetSceneInfo,
+        build_retarget_scene,
+        export_retarget_html,
+    )
+    from synergy_kin.viz.scene import (
+        SceneInfo,
+        build_scene,
+        frame_indices,
+    )
+    from synergy_kin.viz.style import (
+        HUMAN_COLOR,
+        ROBOT_COLOR,
+        SCENE_ROOT,
+    )
+
+__getattr__, __dir__ = lazy_attributes(
+    __name__,
+    {
+        "export_html": "synergy_kin.viz.html_export",
+        "LiveView": "synergy_kin.viz.live",
+        "show": "synergy_kin.viz.live",
+        "RetargetSceneInfo": "synergy_kin.viz.retarget_scene",
+        "build_retarget_scene": "synergy_kin.viz.retarget_scene",
+        "export_retarget_html": "synergy_kin.viz.retarget_scene",
+        "SceneInfo": "synergy_kin.viz.scene",
+        "build_scene": "synergy_kin.viz.scene",
+        "frame_indices": "synergy_kin.viz.scene",
+        "HUMAN_COLOR": "synergy_kin.viz.style",
+        "ROBOT_COLOR": "synergy_kin.viz.style",
+        "SCENE_ROOT": "synergy_kin.viz.style",
+    },
 )
-from synergy_kin.viz.scene import SceneInfo, build_scene, frame_indices
-from synergy_kin.viz.style import HUMAN_COLOR, ROBOT_COLOR, SCENE_ROOT
 
 __all__ = [
     "HUMAN_COLOR",

@@ -103,7 +103,7 @@ def test_quality_command_writes_the_report(capsys, tmp_path):
     assert "Syn [1-3]" in text and "mu" in text
 
 
-def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch):
+def test_a_compilation_is_announced_once_on_a_terminal_and_in_a_log(monkeypatch):
     import io
 
     from synergy_kin.cli import console as cli
@@ -112,11 +112,12 @@ def test_first_compilation_is_announced_once_and_only_to_a_terminal(monkeypatch)
         def isatty(self) -> bool:
             return True
 
-    for stream, lines in ((Terminal(), 1), (io.StringIO(), 0)):
+    for stream, quiet, lines in ((Terminal(), False, 1), (io.StringIO(), False, 1),
+                                 (io.StringIO(), True, 0)):  # fmt: skip
         monkeypatch.setattr(sys, "stderr", stream)
         notice = cli.CompileNotice()
+        notice.quiet = quiet
         for _ in range(3):  # numba reports every function it compiles
-            notice.on_start(None)
-            notice.on_end(None)
+            notice.on_start("meb_few")
         assert stream.getvalue().count("\n") == lines
-        assert lines == 0 or "compiling" in stream.getvalue()
+        assert lines == 0 or stream.getvalue().startswith("synergy-kin: compiling meb_few")

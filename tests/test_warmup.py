@@ -24,7 +24,7 @@ event.register("numba:compile", Listener())
 # signatures are the run's), and precompile() again must find the cache warm.
 SCRIPT = """
 import numpy as np
-from synergy_kin._kernels import warmup
+from synergy_kin import warmup
 assert warmup.is_cold()
 assert warmup.precompile()
 {listen}import synergy_kin as sk
@@ -52,7 +52,7 @@ def test_a_mapping_after_the_warm_up_compiles_nothing(tmp_path):
 
 # The same for a retargeting run (both routes, keypoints and angles) after precompile(RETARGETING).
 RETARGET_SCRIPT = """
-from synergy_kin._kernels import warmup
+from synergy_kin import warmup
 assert warmup.is_cold(warmup.RETARGETING)
 assert warmup.precompile(groups=warmup.RETARGETING)
 {listen}import synergy_kin as sk

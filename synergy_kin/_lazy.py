@@ -1,0 +1,33 @@
+"""Lazy package attributes (PEP 562): a package names what it offers and imports each module only
+when one of its names is first used, so that ``import synergy_kin`` (and the command line's
+argument checks) need none of the heavy dependencies."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from typing import Any
+
+__all__ = ["lazy_attributes"]
+
+
+def lazy_attributes(
+    package: str, exports: Mapping[str, str]
+) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
+    """``__getattr__`` and ``__dir__`` for ``package`` whose name ``n`` comes from module
+    ``exports[n]``; a name whose module is ``package.n`` is that module (a subpackage)."""
+    namespace = importlib.import_module(package).__dict__
+
+    def __getattr__(name: str) -> Any:
+        module = exports.get(name)
+        if module is None:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        imported = importlib.import_module(module)
+        value = imported if module == f"{package}.{name}" else getattr(imported, name)
+        namespace[name] = value  # imported once: later look-ups are plain attributes
+        return value
+
+    def __dir__() -> list[str]:
+        return sorted(set(namespace) | set(exports))
+
+    return __getattr__, __dir__
