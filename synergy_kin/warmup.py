@@ -254,7 +254,7 @@ class BackgroundCompile:
             if now >= self._next:
                 self._next = now + self.POLL_INTERVAL
                 if jit.is_cached(_entry_points(self.groups)):
-                    jit.use_compiled()
+                    jit.use_compiled(after_python=True)
         return self.compiled
 
 

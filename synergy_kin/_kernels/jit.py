@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 import types
 from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
@@ -32,6 +33,7 @@ __all__ = [
     "use_compiled",
     "kernels",
     "is_cached",
+    "describe",
     "NUMBA_MATH",
 ]
 
@@ -41,6 +43,9 @@ F = TypeVar("F", bound=Callable[..., Any])
 _FUNCTIONS: dict[str, Callable[..., Any]] = {}
 #: Whether kernels are deferred (plain Python) rather than compiled.
 _deferred = False
+#: When they were deferred, and switched to machine code [s, monotonic clock].
+_deferred_at: float | None = None
+_compiled_at: float | None = None
 
 
 def _key(func: Callable[..., Any]) -> str:
@@ -92,9 +97,9 @@ def kernel(func: F) -> F:
 def defer() -> bool:
     """Run the kernels as plain Python until :func:`use_compiled`. Only a process that has not
     yet imported a kernel can defer them; returns whether they are deferred."""
-    global _deferred
+    global _deferred, _deferred_at
     if not _FUNCTIONS:
-        _deferred = True
+        _deferred, _deferred_at = True, time.monotonic()
     return _deferred
 
 
@@ -108,11 +113,12 @@ def kernels() -> dict[str, Callable[..., Any]]:
     return dict(_FUNCTIONS)
 
 
-def use_compiled() -> None:
+def use_compiled(after_python: bool = False) -> None:
     """Swap every deferred kernel for numba's dispatcher, in every ``synergy_kin`` module that
     holds it (by name or ``from`` import); a no-op unless deferred. The dispatchers load cached
-    machine code at their first call (compiling what the cache lacks)."""
-    global _deferred
+    machine code at their first call (compiling what the cache lacks). ``after_python``: a run
+    has gone on with the plain Python kernels so far (for :func:`describe`)."""
+    global _deferred, _compiled_at
     if not _deferred:
         return
     by_id = {id(f): f for f in _FUNCTIONS.values()}
@@ -124,9 +130,19 @@ def use_compiled() -> None:
         if namespace.get("math") is NUMBA_MATH:
             namespace["math"] = math
         for attr, value in list(namespace.items()):
-            if by_id.get(id(value)) is value:
+            if id(value) in by_id and by_id[id(value)] is value:
                 namespace[attr] = compiled[id(value)]
     _deferred = False
+    _compiled_at = time.monotonic() if after_python else None
+
+
+def describe() -> str:
+    """How the kernels have run in this process, for a run's record."""
+    if _deferred:
+        return "plain Python (numba's machine code was not cached yet)"
+    if _compiled_at is None or _deferred_at is None:
+        return "compiled (numba)"
+    return f"plain Python for {_compiled_at - _deferred_at:.1f} s, then compiled (numba)"
 
 
 def is_cached(functions: Iterable[Callable[..., Any]]) -> bool | None:

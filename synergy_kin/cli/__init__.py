@@ -43,14 +43,14 @@ def _interrupted(exc: BaseException) -> bool:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``synergy-kin``; returns the exit code."""
     from synergy_kin.cli.console import error
-    from synergy_kin.cli.parser import build_parser
 
-    parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:  # --help, or a usage error already printed on one line
-        return int(exc.code or 0)
-    try:
+        from synergy_kin.cli.parser import build_parser
+
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as exc:  # --help, or a usage error already printed on one line
+            return int(exc.code or 0)
         return int(args.func(args))
     except SynergyKinError as exc:
         error(str(exc))

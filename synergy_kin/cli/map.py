@@ -64,6 +64,11 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
             f"the synergy basis has {basis.nz} synergies; --synergy / --zdot ask "
             f"for synergy {max(indices) + 1}"
         )
+    method_options: dict[str, Any] = {}
+    if args.pad is not None:
+        if args.method != "ellipsoid":
+            raise UsageError(f"--pad is an option of the ellipsoid method, not {args.method}")
+        method_options["pad"] = args.pad
     options: dict[str, Any] = {}
     if args.damping is not None:
         options["damping"] = args.damping
@@ -73,11 +78,12 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
         human, robot, args.method, args.solver, basis,
         synergy_indices=indices, human_q0=human_q0, robot_q0=robot_q0, k_sc=args.k_sc,
         align_frames=not args.no_align_frames,
-        **options,
+        **method_options, **options,
     )  # fmt: skip
     inputs = {
         "human": args.human, "robot": robot_source, "root_link": args.root_link,
-        "method": args.method, "solver": args.solver, "solver_options": options,
+        "method": args.method, "method_options": method_options, "solver": args.solver,
+        "solver_options": options,
         "synergies": args.synergies or "default", "synergy_indices": indices,
         "zdot": np.asarray(zdot).tolist(), "duration": args.duration, "dt": args.dt,
         "k_sc": args.k_sc if args.k_sc is not None else "r_robot / r_human at every step",
@@ -151,6 +157,13 @@ def _add_map_options(p: argparse.ArgumentParser) -> None:
         "(default: daqp)",
     )
     p.add_argument("--damping", type=nonnegative_float, help="DLS/QP damping [m] (default 1e-3)")
+    p.add_argument(
+        "--pad",
+        type=nonnegative_float,
+        metavar="FRACTION",
+        help="ellipsoid: pass each strain on as the rate of its semi-axis padded by this "
+        "fraction of the largest (retargeting's 0.3; default 0, the paper)",
+    )
     p.add_argument(
         "--synergy",
         type=positive_int,

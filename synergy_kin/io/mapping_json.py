@@ -33,8 +33,11 @@ __all__ = ["map_to_directory", "versions"]
 
 
 def versions() -> dict[str, str]:
-    """Versions of Python and of the packages that shape the results."""
-    out = {"python": platform.python_version()}
+    """Versions of Python and of the packages that shape the results, and how the compiled
+    kernels ran (a first run's are plain Python until numba's cache is filled)."""
+    from synergy_kin._kernels import jit
+
+    out = {"python": platform.python_version(), "kernels": jit.describe()}
     for dist in ("synergy_kin", "pin", "numpy", "scipy", "qpsolvers", "daqp", "proxsuite"):
         try:
             out[dist] = metadata.version(dist)

@@ -12,7 +12,25 @@ import numpy as np  # noqa: E402
 
 from synergy_kin.mapping import Trajectory  # noqa: E402
 
-__all__ = ["plot_object_centres", "plot_joints", "plot_retarget"]
+__all__ = ["plot_object_centres", "plot_joints", "plot_retarget", "centre_jumps"]
+
+#: A step of an object centre this many times the run's median step, and at least
+#: :data:`JUMP_MIN` [m], is a jump of the fit rather than of the motion.
+JUMP_FACTOR = 5.0
+JUMP_MIN = 5e-4
+
+
+def centre_jumps(centers: np.ndarray) -> np.ndarray:
+    """The samples (indices into ``centers``, (N, 3) [m]) where a virtual object's centre jumps:
+    a step far above the run's median step. The minimum-volume ellipsoid's centre does so where
+    its points pass near a plane (three or more fingertips nearly coplanar) and the points that
+    support it change: the true fit, which a mapping of rates does not carry to the robot."""
+    steps = np.linalg.norm(np.diff(np.asarray(centers, dtype=float), axis=0), axis=1)
+    finite = steps[np.isfinite(steps)]
+    if finite.size < 3:
+        return np.zeros(0, dtype=int)
+    limit = max(JUMP_FACTOR * float(np.median(finite)), JUMP_MIN)
+    return np.flatnonzero(steps > limit) + 1
 
 
 def plot_object_centres(traj: Trajectory, path: str | Path, title: str = "") -> Path:
@@ -29,15 +47,26 @@ def plot_object_centres(traj: Trajectory, path: str | Path, title: str = "") -> 
     steps = np.diff(traj.center_h, axis=0) * k[1:]
     human = np.cumsum(np.vstack([np.zeros(3), steps]), axis=0) @ R_h.T
     robot = (traj.center_r - traj.center_r[0]) @ R_r.T
+    jumps = centre_jumps(traj.center_h)
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.6), constrained_layout=True)
     for i, label in enumerate("xyz"):
         ax = axes[i]
         ax.plot(t, 1e3 * human[:, i], color="tab:red", label="human x k_sc")
         ax.plot(t, 1e3 * robot[:, i], color="tab:blue", ls="--", label="robot")
+        for j, at in enumerate(jumps):
+            label_j = "human ellipsoid's support switches" if j == 0 else None
+            ax.axvline(t[at], color="0.5", ls=":", lw=1, label=label_j)
         ax.set_xlabel("t [s]")
         ax.set_ylabel(f"centre {label} displacement, common frame [mm]")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
+    if jumps.size:
+        fig.text(
+            0.5, 0.005, "dotted: the human's tips pass near a plane and its minimum-volume "
+            "ellipsoid changes the points that support it; its centre jumps (the true fit), a "
+            "jump that no rate carries to the robot (README, 'Python')", ha="center", fontsize=7,
+            color="0.35",
+        )  # fmt: skip
     ax = axes[3]
     ax.plot(1e3 * human[:, 0], 1e3 * human[:, 1], color="tab:red", label="human x k_sc")
     ax.plot(1e3 * robot[:, 0], 1e3 * robot[:, 1], color="tab:blue", ls="--", label="robot")

@@ -51,6 +51,9 @@ class QualityParameters:
         Placement solves for the object's pose with the joints (the grasp nearest the start).
     length_scale : float
         Placement: object translation [m] that weighs like one radian of joint motion.
+    ellipsoid_pad : float
+        The virtual ellipsoid's ``pad`` (:mod:`synergy_kin.mapping.object_mapping`; 0, the
+        paper's strains as they are).
     """
 
     mu: float = 0.8
@@ -67,6 +70,7 @@ class QualityParameters:
     face_margin: float = 0.1
     move_object: bool = True
     length_scale: float = 0.05
+    ellipsoid_pad: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("mu", "fmin", "fmax", "k", "Ks", "Kq", "Kz", "ik_tol", "length_scale"):
@@ -82,6 +86,8 @@ class QualityParameters:
         make_solver(self.solver)
         if self.ik_solver not in ("dls", "pinv"):
             raise MappingError(f"ik_solver must be 'dls' or 'pinv', got {self.ik_solver!r}")
+        if not (isinstance(self.ellipsoid_pad, int | float) and self.ellipsoid_pad >= 0.0):
+            raise MappingError(f"ellipsoid_pad must be a number >= 0, got {self.ellipsoid_pad!r}")
         if int(self.ik_max_iter) < 1:
             raise MappingError(f"ik_max_iter must be >= 1, got {self.ik_max_iter!r}")
 
@@ -96,6 +102,10 @@ class QualityParameters:
             "fmax": self.fmax,
             "k": self.k,
         }
+
+    def method_options(self, method: str) -> dict[str, Any]:
+        """The mapping method's options of these parameters (the ellipsoid's ``pad``)."""
+        return {"pad": self.ellipsoid_pad} if method == "ellipsoid" and self.ellipsoid_pad else {}
 
     def as_dict(self) -> dict[str, Any]:
         """The parameters as a JSON-ready dictionary."""

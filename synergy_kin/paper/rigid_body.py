@@ -274,6 +274,7 @@ def rigid_body_experiment(
                 human_q0=setup.human.q,
                 robot_q0=setup.robot.q,
                 k_sc=k_sc,
+                **params.method_options(COLUMN_METHODS[col]),
             )
             traj = mapper.run(zdot, duration, dt)
             t = traj.t

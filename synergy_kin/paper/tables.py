@@ -68,6 +68,7 @@ def mapped_synergy_matrices(
     solver: str = "pinv",
     k_sc: float | None = None,
     methods: Sequence[str] = COLUMNS,
+    params: QualityParameters | None = None,
 ) -> dict[str, FloatArray]:
     """The synergy matrix of each column at the grasp configurations.
 
@@ -86,12 +87,15 @@ def mapped_synergy_matrices(
         Scaling factor of the mapping; default the set-up's.
     methods : sequence of str
         Columns (default :data:`COLUMNS`).
+    params : QualityParameters, optional
+        Their mapping options (:meth:`QualityParameters.method_options`).
 
     Returns
     -------
     dict of str to ndarray
         The synergy matrix of each column [rad per synergy unit].
     """
+    options = params or QualityParameters()
     S = np.asarray(S_h, dtype=float)
     out: dict[str, FloatArray] = {}
     for col in methods:
@@ -109,6 +113,7 @@ def mapped_synergy_matrices(
             human_q0=setup.human.q,
             robot_q0=setup.robot.q,
             k_sc=setup.k_sc if k_sc is None else k_sc,
+            **options.method_options(COLUMN_METHODS[col]),
         )
         out[col] = mapper.synergy_matrix()
     return out
@@ -253,7 +258,9 @@ def quality_table(
     QualityTable
     """
     params = params or QualityParameters()
-    mats = mapped_synergy_matrices(setup, S_h, solver=params.solver, methods=columns)
+    mats = mapped_synergy_matrices(
+        setup, S_h, solver=params.solver, methods=columns, params=params
+    )
     cells = []
     for label, subset in rows:
         line = []

@@ -115,3 +115,36 @@ def test_hand_frames_make_closing_motions_correspond(human):
     assert v_h[2] < 0  # human: towards its palm
     assert v_r[0] > 0 and abs(v_r[0]) > abs(v_r[1])  # robot: towards its palm, +x of its base
     assert np.allclose(robot.hand_frame @ v_r, human.hand_frame @ v_h)
+
+
+# ------------------------------------------------------------------------------ padded strain
+
+
+def test_padded_strain_passes_each_strain_on_as_the_rate_of_its_padded_semi_axis(human):
+    """``pad``: the robot object's strain rates are the human's times ``s_j / (s_j + pad s_max)``
+    of the human's semi-axes; translation and rotation rates as without it; pad 0 is the paper."""
+    robot = sk.load_hand("dlr_hit2")
+    S = random_synergies(human.nq, 3)
+    plain = Mapper(human, robot, "ellipsoid", "dls", S)
+    padded = Mapper(human, robot, "ellipsoid", "dls", S, pad=0.3)
+    zero = Mapper(human, robot, "ellipsoid", "dls", S, pad=0.0)
+    semi = plain.state().object_h.semi_axes
+    weights = semi / (semi + 0.3 * semi.max())
+    v_plain, v_padded = plain.object_velocity_matrix(), padded.object_velocity_matrix()
+    np.testing.assert_allclose(v_padded[:6], v_plain[:6], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(v_padded[6:], weights[:, None] * v_plain[6:], rtol=1e-12,
+                               atol=1e-15)  # fmt: skip
+    assert weights.max() < 1 / 1.3 + 1e-12 and weights.min() < weights.max()  # a real change
+    np.testing.assert_array_equal(zero.synergy_matrix(), plain.synergy_matrix())
+    # the step's vector path and the matrix agree
+    zdot = np.array([1.0, -0.5, 0.3])
+    st = padded.state()
+    target = padded.method.robot_target(st, padded.S_h @ zdot)
+    np.testing.assert_allclose(target, padded.point_velocity_map() @ padded.S_h @ zdot,
+                               rtol=1e-9, atol=1e-15)  # fmt: skip
+
+
+@pytest.mark.parametrize("pad", [-0.1, float("nan"), "0.3"])
+def test_a_bad_pad_is_refused(human, pad):
+    with pytest.raises(sk.MappingError, match="pad must be"):
+        Mapper(human, sk.load_hand("modular"), "ellipsoid", pad=pad)

@@ -1,0 +1,111 @@
+"""The synergy-kin executable on a first run (an empty numba cache) and under Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+from conftest import ROOT
+
+from synergy_kin.cli import INTERRUPTED, _interrupted
+
+MAP = ["map", "--robot", "modular", "--zdot", "1,0.5", "--duration", "0.1"]
+NOTICE = "synergy-kin: first run after an install"
+
+
+def _cli(argv: list[str], env: dict[str, str], cwd) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "synergy_kin.cli", *argv], env=env, cwd=cwd,
+        capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+
+
+def _cold(env: dict[str, str]) -> bool:
+    code = "from synergy_kin import warmup; print(warmup.is_cold(warmup.MAPPING))"
+    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True,
+                         text=True, timeout=300)  # fmt: skip
+    return out.stdout.strip() != "False"
+
+
+def test_a_first_run_says_once_that_it_compiles_in_the_background_and_a_later_run_is_compiled(
+    tmp_path,
+):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    for key in ("SYNERGY_KIN_COMPILE", "SYNERGY_KIN_PRECOMPILE"):
+        env.pop(key, None)
+    first = _cli([*MAP, "--out", "first"], env, tmp_path)
+    assert first.returncode == 0, first.stderr
+    notices = [line for line in first.stderr.splitlines() if line.startswith(NOTICE)]
+    assert len(notices) == 1 and "background" in notices[0], first.stderr
+    record = json.loads((tmp_path / "first" / "mapping.json").read_text())
+    assert record["versions"]["kernels"].startswith("plain Python")
+    quiet = _cli([*MAP, "--out", "quiet", "--quiet"], env, tmp_path)  # still cold, or compiling
+    assert quiet.returncode == 0 and quiet.stderr == "", quiet.stderr
+    deadline = time.monotonic() + 900
+    while _cold(env):  # the background compilation fills the cache
+        assert time.monotonic() < deadline, "the background compilation never finished"
+        time.sleep(2)
+    warm = _cli([*MAP, "--out", "warm"], env, tmp_path)
+    assert warm.returncode == 0 and NOTICE not in warm.stderr, warm.stderr
+    record = json.loads((tmp_path / "warm" / "mapping.json").read_text())
+    assert record["versions"]["kernels"] == "compiled (numba)"
+    # the same motion either way: the plain Python kernels compute what the machine code does
+    with np.load(tmp_path / "first" / "trajectory.npz") as a, np.load(
+        tmp_path / "warm" / "trajectory.npz"
+    ) as b:
+        # 1e-6 rad: the ellipsoid fit's own tolerance (tests/_kernels/test_jit.py)
+        np.testing.assert_allclose(a["q_r"], b["q_r"], rtol=0, atol=1e-6)
+
+
+def _interrupt(argv: list[str], cwd, seconds: float = 6.0) -> subprocess.CompletedProcess[str]:
+    """Start the command, let it run ``seconds``, then press Ctrl-C (SIGINT)."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "synergy_kin.cli", *argv], cwd=cwd, stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    time.sleep(seconds)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def test_ctrl_c_during_a_map_stops_with_one_line_and_writes_nothing(tmp_path):
+    argv = ["map", "--robot", "allegro_right", "--zdot", "1,0.5", "--duration", "400",
+            "--quiet", "--out", "run"]  # fmt: skip
+    done = _interrupt(argv, tmp_path)
+    assert done.returncode == INTERRUPTED, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("synergy-kin: error: interrupted"), lines
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no output, no temporary left
+
+
+def test_ctrl_c_during_a_retarget_stops_with_one_line_and_writes_nothing(tmp_path):
+    from synergy_kin.human import synthetic_recording
+
+    keypoints, _ = synthetic_recording("synergies", seconds=240.0)
+    np.save(tmp_path / "kp.npy", keypoints.frames)
+    argv = ["retarget", "--robot", "allegro_right", "--keypoints", "kp.npy", "--fps", "30",
+            "--quiet", "--out", "run"]  # fmt: skip
+    done = _interrupt(argv, tmp_path)
+    assert done.returncode == INTERRUPTED, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("synergy-kin: error: interrupted"), lines
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["kp.npy"]
+
+
+def test_an_interrupt_inside_compiled_code_is_recognised():
+    """numba turns a KeyboardInterrupt raised inside its machine code into a SystemError."""
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as inner:
+            raise SystemError("CPUDispatcher(...) returned a result with an exception set") from inner
+    except SystemError as exc:
+        assert _interrupted(exc)
+    assert not _interrupted(SystemError("a genuine one"))
+    assert not _interrupted(ValueError("x"))
