@@ -8,7 +8,6 @@ import os
 import subprocess
 import sys
 
-import numpy as np
 from conftest import ROOT
 
 from synergy_kin._kernels import jit
