@@ -104,7 +104,8 @@ def test_an_interrupt_inside_compiled_code_is_recognised():
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt as inner:
-            raise SystemError("CPUDispatcher(...) returned a result with an exception set") from inner
+            message = "CPUDispatcher(...) returned a result with an exception set"
+            raise SystemError(message) from inner
     except SystemError as exc:
         assert _interrupted(exc)
     assert not _interrupted(SystemError("a genuine one"))
