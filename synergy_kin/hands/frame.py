@@ -23,7 +23,7 @@ import pinocchio as pin
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
 
-__all__ = ["open_configuration", "estimate_hand_frame"]
+__all__ = ["open_configuration", "estimate_hand_frame", "finger_chain"]
 
 _THUMB = re.compile(r"thumb|(^|[_\W])th(\d|[_\W]|$|j\d|distal|middle|proximal|tip|base|hub)", re.I)
 
@@ -51,7 +51,7 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     for choice in hand.tip_choices:
         fid = model.getFrameId(choice.frame)
         tip = data.oMf[fid].act(np.asarray(choice.offset, dtype=float))
-        chain = _own_chain(hand, choice.joint)
+        chain = finger_chain(hand, choice.joint)
         base = data.oMi[model.getJointId(chain[0])].translation
         flexion = _flexion(hand, data, choice, tip, q_open)
         fingers.append(([*chain, choice.frame], base, tip, flexion))
@@ -82,7 +82,7 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     )
 
 
-def _own_chain(hand: Hand, last: str) -> list[str]:
+def finger_chain(hand: Hand, last: str) -> list[str]:
     """The finger's own movable joints, root to ``last``: the joints supporting it that support
     no other finger's end."""
     model = hand.model

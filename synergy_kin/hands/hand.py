@@ -14,7 +14,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,6 +23,9 @@ import yourdfpy
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
+
+if TYPE_CHECKING:
+    from synergy_kin.hands.collision import CollisionModel
 from synergy_kin.hands.description import (
     load_structure,
     missing_meshes,
@@ -232,6 +235,8 @@ class Hand:
         )
         self.data = self.model.createData()
         self._neutral = pin.neutral(self.model)
+        self._velocity_coupling: np.ndarray | None = None
+        self._collision: CollisionModel | None = None
         self._base_rot, self._base_pos = np.eye(3), np.zeros(3)
         if root_link is not None:
             pin.framesForwardKinematics(self.model, self.data, self._neutral)
@@ -385,6 +390,42 @@ class Hand:
         return self._generic_rank
 
     @property
+    def velocity_coupling(self) -> np.ndarray:
+        """C (nv, nq): Pinocchio's joint velocities from the hand's, ``v = C q̇`` (the joint
+        coupling's derivative), so that any Pinocchio Jacobian ``J`` (rows, nv) is ``J C`` in the
+        hand's joint order."""
+        if self._velocity_coupling is None:
+            C = np.zeros((self.model.nv, self.nq))
+            np.add.at(C, (self._coupling_v, self._coupling_cols), self._coupling_gains)
+            C.setflags(write=False)
+            self._velocity_coupling = C
+        return self._velocity_coupling
+
+    def collision_model(self) -> CollisionModel:
+        """The hand's self-collision geometry and pairs (:mod:`synergy_kin.hands.collision`),
+        built on first use."""
+        if self._collision is None:
+            from synergy_kin.hands.collision import CollisionModel
+
+            self._collision = CollisionModel(self)
+        return self._collision
+
+    def to_pinocchio_unchecked(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`to_pinocchio` of a checked float array (nq,): a loop's path."""
+        return self._to_pinocchio(q)
+
+    def point_kinematics(self, data: pin.Data) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (n, 3) [m] and Jacobian (3n, nq) of the reference points in the base frame
+        from ``data`` after ``pinocchio.computeJointJacobians`` (see :meth:`kinematics`)."""
+        upd = pin.updateFramePlacement
+        world = np.array([upd(self.model, data, fid).translation for fid in self._ref_ids])
+        # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
+        return point_kinematics(
+            data.J.reshape(6, -1), world, self._supports, self._coupling_v, self._coupling_cols,
+            self._coupling_gains, self._base_rot, self._base_pos, self.nq,
+        )  # fmt: skip
+
+    @property
     def n_points(self) -> int:
         """Number of reference points."""
         return len(self._ref_ids)
@@ -484,15 +525,8 @@ class Hand:
             in the base frame's axes; a mimic joint's motion is included in its leader's column.
         """
         qp = self._to_pinocchio(self.as_configuration(q) if check else np.asarray(q))
-        model, data = self.model, self.data
-        pin.computeJointJacobians(model, data, qp)  # also runs forward kinematics
-        upd = pin.updateFramePlacement
-        world = np.array([upd(model, data, fid).translation for fid in self._ref_ids])
-        # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
-        return point_kinematics(
-            data.J.reshape(6, -1), world, self._supports, self._coupling_v, self._coupling_cols,
-            self._coupling_gains, self._base_rot, self._base_pos, self.nq,
-        )  # fmt: skip
+        pin.computeJointJacobians(self.model, self.data, qp)  # also runs forward kinematics
+        return self.point_kinematics(self.data)
 
     def positions(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Reference-point positions (n x 3) in the hand base frame at ``q`` [m]."""

@@ -61,11 +61,10 @@ def plot_object_centres(traj: Trajectory, path: str | Path, title: str = "") -> 
         ax.grid(alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
     if jumps.size:
-        fig.text(
-            0.5, 0.005, "dotted: the human's tips pass near a plane and its minimum-volume "
-            "ellipsoid changes the points that support it; its centre jumps (the true fit), a "
-            "jump that no rate carries to the robot (README, 'Python')", ha="center", fontsize=7,
-            color="0.35",
+        fig.supxlabel(
+            "dotted: the human's tips pass near a plane and its minimum-volume ellipsoid changes "
+            "the points that support it; its centre jumps (the true fit), a jump that no rate "
+            "carries to the robot (README, 'Python')", fontsize=7, color="0.35",
         )  # fmt: skip
     ax = axes[3]
     ax.plot(1e3 * human[:, 0], 1e3 * human[:, 1], color="tab:red", label="human x k_sc")

@@ -1,0 +1,165 @@
+"""A hand's self-collision geometry: the links of each finger, the pairs that can collide, and
+their signed distances with witness points and normals (coal, through Pinocchio).
+
+Each collision geometry belongs to the finger whose own chain of joints moves it (the joints of
+that finger that support no other fingertip, :func:`synergy_kin.hands.frame.finger_chain`), or
+to no finger (the palm, a base, anything moved by joints several fingers share). The pairs are
+every geometry of one finger against every geometry of another: links of one finger are never
+checked against each other (adjacent ones touch by construction), nor against the palm. A link
+that a URDF gives no collision geometry gets a capsule fitted to its visual geometry
+(:func:`synergy_kin.hands.capsules.fitted_capsule`).
+
+Distances are computed for the pairs whose bounding spheres come within ``reach`` [m] of each
+other (the rest are far: the limits they feed do not bind), by coal's GJK/EPA: negative when the
+geometries overlap (their penetration depth).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+
+from synergy_kin.errors import HandError
+
+if TYPE_CHECKING:
+    from synergy_kin.hands.hand import Hand
+
+__all__ = ["CollisionModel", "PairDistance"]
+
+
+@dataclass(frozen=True)
+class PairDistance:
+    """One pair's distance now.
+
+    Attributes
+    ----------
+    pair
+        Index of the pair in :attr:`CollisionModel.pairs`.
+    distance
+        Signed distance [m] (negative: penetration depth).
+    point_a, point_b
+        Witness points on each geometry [m, the model's world frame].
+    normal
+        Unit vector from a toward b [world frame]: the distance grows as b moves along it.
+    """
+
+    pair: int
+    distance: float
+    point_a: np.ndarray
+    point_b: np.ndarray
+    normal: np.ndarray
+
+
+class CollisionModel:
+    """The collision geometry of ``hand`` and the pairs of links of different fingers.
+
+    Parameters
+    ----------
+    hand
+        The hand; its tips define the fingers.
+
+    Attributes
+    ----------
+    geometry
+        Pinocchio's collision geometry model (the hand's reduced model's joints), with one
+        collision pair registered per pair of :attr:`pairs`.
+    finger
+        The finger index (a tip of ``hand.tip_frames``) of each geometry, -1 for none.
+    pairs
+        ``(a, b)`` geometry indices of the pairs checked.
+    source
+        Where the geometry came from, for messages.
+    """
+
+    def __init__(self, hand: Hand) -> None:
+        from synergy_kin.hands.capsules import add_fitted_capsules
+        from synergy_kin.hands.frame import finger_chain
+
+        self.hand = hand
+        geometry, self.source = _collision_geometry(hand)
+        self.geometry = add_fitted_capsules(hand, geometry)
+        if not self.geometry.geometryObjects:
+            raise HandError(
+                f"{hand.name} has no collision or visual geometry; give its links <collision> "
+                "elements, or turn the self-collision limit off"
+            )
+        model = hand.model
+        owner: dict[int, int] = {}
+        for k, tip in enumerate(hand.tip_choices):
+            for joint in finger_chain(hand, tip.joint):
+                owner[int(model.getJointId(joint))] = k
+        self.finger = np.array(
+            [owner.get(int(g.parentJoint), -1) for g in self.geometry.geometryObjects], dtype=int
+        )
+        self.pairs: tuple[tuple[int, int], ...] = tuple(
+            (a, b)
+            for a in range(len(self.finger))
+            for b in range(a + 1, len(self.finger))
+            if self.finger[a] >= 0 and self.finger[b] >= 0 and self.finger[a] != self.finger[b]
+        )
+        for a, b in self.pairs:
+            self.geometry.addCollisionPair(pin.CollisionPair(a, b))
+        self.radius = np.array([_bounding_radius(g) for g in self.geometry.geometryObjects])
+        self._a = np.array([a for a, _ in self.pairs], dtype=int)
+        self._b = np.array([b for _, b in self.pairs], dtype=int)
+        # the velocity coordinates that move each geometry (its joint's supports)
+        self.supports = np.zeros((len(self.finger), model.nv), dtype=bool)
+        for g, obj in enumerate(self.geometry.geometryObjects):
+            for j in model.supports[obj.parentJoint]:
+                joint = model.joints[j]
+                if j > 0 and joint.nv > 0:
+                    self.supports[g, joint.idx_v : joint.idx_v + joint.nv] = True
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The geometries' names."""
+        return tuple(g.name for g in self.geometry.geometryObjects)
+
+    def data(self) -> pin.GeometryData:
+        """A fresh geometry data for this model (one per loop state)."""
+        data = pin.GeometryData(self.geometry)
+        for request in data.distanceRequests:
+            request.enable_signed_distance = True
+        return data
+
+    def candidates(self, centres: np.ndarray, reach: float) -> np.ndarray:
+        """The pairs whose bounding spheres (``centres`` (G, 3) [m], :attr:`radius`) are within
+        ``reach`` [m] of touching."""
+        gap = np.linalg.norm(centres[self._b] - centres[self._a], axis=1)
+        return np.flatnonzero(gap - self.radius[self._a] - self.radius[self._b] < reach)
+
+    def distances(self, data: pin.GeometryData, reach: float) -> list[PairDistance]:
+        """The signed distances of the pairs within ``reach`` [m] (bounding spheres), from the
+        placements in ``data`` (``pinocchio.updateGeometryPlacements`` first)."""
+        centres = np.array([m.translation for m in data.oMg])
+        out = []
+        for k in self.candidates(centres, reach):
+            result = pin.computeDistance(self.geometry, data, int(k))
+            p_a = np.array(result.getNearestPoint1())
+            p_b = np.array(result.getNearestPoint2())
+            normal = np.array(result.normal)
+            norm = float(np.linalg.norm(normal))
+            if norm > 0.0:
+                normal = normal / norm
+            out.append(PairDistance(int(k), float(result.min_distance), p_a, p_b, normal))
+        return out
+
+
+def _collision_geometry(hand: Hand) -> tuple[pin.GeometryModel, str]:
+    """The URDF's collision geometry, meshes included when they are found."""
+    meshes = not hand.missing_meshes
+    geometry = hand.geometry_model("collision", meshes=meshes)
+    source = "the URDF's collision geometry" + ("" if meshes else " (primitives: meshes missing)")
+    return geometry, source
+
+
+def _bounding_radius(obj: pin.GeometryObject) -> float:
+    """The radius [m] of a sphere about the geometry's placement that holds it."""
+    geometry = obj.geometry
+    geometry.computeLocalAABB()
+    box = geometry.aabb_local
+    far = np.maximum(np.abs(np.asarray(box.min_)), np.abs(np.asarray(box.max_)))
+    return float(np.linalg.norm(far))  # the box's farthest corner
