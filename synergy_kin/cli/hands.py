@@ -7,6 +7,7 @@ import sys
 from typing import Any
 
 from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import names, xacro_args
 from synergy_kin.errors import UsageError
 from synergy_kin.hands import BUILTIN_HANDS, Hand, load_hand
@@ -72,12 +73,15 @@ def _cmd_hands(args: argparse.Namespace) -> int:
 
 
 def _cmd_inspect(args: argparse.Namespace) -> int:
-    from synergy_kin.hands.inspect import describe_hand, write_config
+    from synergy_kin.hands.inspect import HAND_CONFIG, describe_hand, write_config
+    from synergy_kin.io import prepare_output_file
 
+    if args.write_config:
+        prepare_output_file(args.write_config, HAND_CONFIG, force=args.force)
     hand = load(args.source, args, names(args.points, "--points"), args.root_link, quiet=True)
     print(describe_hand(hand))
     if args.write_config:
-        print(f"wrote {write_config(hand, args.write_config)}")
+        print(f"wrote {write_config(hand, args.write_config, force=args.force)}")
     return 0
 
 
@@ -88,6 +92,7 @@ def register(sub: Any) -> None:
     p.add_argument("--root-link", help="cut the hand out of a bigger model at this link")
     p.add_argument("--points", help="reference frames, comma list (default: the tips)")
     p.add_argument("--write-config", metavar="FILE", help="write an editable hand config (.toml)")
+    add_force_option(p)
     add_hand_options(p)
     p.set_defaults(func=_cmd_inspect)
     p = sub.add_parser(

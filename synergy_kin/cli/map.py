@@ -11,6 +11,7 @@ import numpy as np
 from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import Progress, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
+from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.cli.values import (
     finite_float,
     float_rows,
@@ -82,29 +83,34 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
 
 
 def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajectory]:
-    """Build the mapping, check every output path and (for a view) the meshes, run, write."""
-    from synergy_kin.io import prepare_output_dir, prepare_output_file
+    """Check every output path, build the mapping, run, write (a view without ``--out`` writes
+    no directory)."""
     from synergy_kin.io.mapping_json import map_to_directory
 
-    prepare_output_dir(args.out)
-    if args.html:
-        prepare_output_file(args.html, "HTML output")
+    check_run_outputs(args.out, args.html, args.command, args.force)
     mapper, zdot, inputs = _mapper_from_args(args)
     precompile()  # the inputs hold: compile the step's kernels now if this is a first run
     duration = args.duration if args.duration is not None else (None if np.ndim(zdot) == 2 else 1.0)
     with Progress(f"mapping onto {mapper.robot.name}", quiet=args.quiet) as progress:
-        out, traj = map_to_directory(
-            mapper, zdot, duration, args.dt, args.out, inputs, progress=progress
-        )
+        if args.out is None:
+            mapper.reset()
+            traj = mapper.run(zdot, duration, args.dt, progress=progress)
+        else:
+            out, traj = map_to_directory(
+                mapper, zdot, duration, args.dt, args.out, inputs, progress=progress,
+                command=args.command, force=args.force,
+            )  # fmt: skip
+    where = "" if args.out is None else f"; outputs in {out}/"
     print(
         f"{mapper.human.name} -> {mapper.robot.name} ({args.method}, {args.solver}): "
-        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples; outputs in {out}/"
+        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples{where}"
     )
     if args.html:
         from synergy_kin import viz
 
         with warnings_to_stderr():
-            print(f"view: {viz.export_html(traj, mapper.human, mapper.robot, args.html)}")
+            page = viz.export_html(traj, mapper.human, mapper.robot, args.html, force=args.force)
+        print(f"view: {page}")
     return mapper, traj
 
 
@@ -176,6 +182,7 @@ def _add_map_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--quiet", action="store_true", help="do not list the choices made, no progress bar"
     )
+    add_force_option(p)
     add_hand_options(p)
 
 
@@ -193,7 +200,9 @@ def register(sub: Any) -> None:
 
     p = sub.add_parser("view", help="map, then show the motion in the browser (meshcat)")
     _add_map_options(p)
-    p.add_argument("--out", default="synergy_kin_view", help="directory for the plots and data")
+    p.add_argument(
+        "--out", default=None, help="also write the run's directory here (default: none)"
+    )
     p.add_argument("--html", help="write a self-contained HTML file instead of serving live")
     p.add_argument("--open", action="store_true", help="open the live view in a browser")
     p.set_defaults(func=_cmd_view)

@@ -9,6 +9,7 @@ from typing import Any
 
 from synergy_kin._kernels.warmup import precompile
 from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.solvers import solver_names
 from synergy_kin.synergies import SynergyBasis
 
@@ -18,12 +19,13 @@ __all__ = ["register"]
 def _cmd_quality(args: argparse.Namespace) -> int:
     from synergy_kin.paper import write_quality_report
 
+    check_run_outputs(args.out, None, "quality", args.force)
     with warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
     precompile()  # a first run: the mapping kernels, in parallel
     out = write_quality_report(
         args.out, synergies=basis, synergy_name=args.synergies, solver=args.solver,
-        rigid_body=not args.no_fig4,
+        rigid_body=not args.no_fig4, force=args.force,
         progress=lambda msg: print(f"synergy-kin: {msg}", file=sys.stderr),
     )  # fmt: skip
     print(f"quality report: {Path(out) / 'quality_report.md'}")
@@ -38,4 +40,5 @@ def register(sub: Any) -> None:
     p.add_argument("--mean", help="mean posture file for --synergies")
     p.add_argument("--solver", choices=solver_names(), default="pinv", help="J_r^# (default: pinv)")
     p.add_argument("--no-fig4", action="store_true", help="skip the rigid-body experiment")
+    add_force_option(p)
     p.set_defaults(func=_cmd_quality)

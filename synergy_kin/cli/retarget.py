@@ -11,6 +11,7 @@ import numpy as np
 from synergy_kin._kernels.warmup import RETARGETING, precompile
 from synergy_kin.cli.console import Progress, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
+from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.cli.values import floats, names, nonnegative_float, positive_float, positive_int
 from synergy_kin.errors import UsageError
 from synergy_kin.human import Recording, Retargeter, read_joint_angles, read_keypoints
@@ -69,12 +70,9 @@ def _rotation(text: str | None) -> np.ndarray | None:
 
 
 def _cmd_retarget(args: argparse.Namespace) -> int:
-    from synergy_kin.io import prepare_output_dir, prepare_output_file
     from synergy_kin.io.retarget_output import retarget_to_directory
 
-    prepare_output_dir(args.out)
-    if args.html:
-        prepare_output_file(args.html, "HTML output")
+    check_run_outputs(args.out, args.html, "retarget", args.force)
     robot_source = robot_source_of(args)
     from synergy_kin.human.hand_fit import HandFit
 
@@ -117,7 +115,9 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     }  # fmt: skip
     precompile(groups=RETARGETING)  # the inputs hold: compile now if this is a first run
     with Progress(f"retargeting onto {robot.name}", quiet=args.quiet) as progress:
-        out, traj, record = retarget_to_directory(retargeter, recording, args.out, inputs, progress)
+        out, traj, record = retarget_to_directory(
+            retargeter, recording, args.out, inputs, progress, force=args.force
+        )
     fid = record["fidelity"]
     print(
         f"{recording.source} -> {robot.name} ({route}, {retargeter.solver.name}): "
@@ -129,7 +129,8 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         from synergy_kin import viz
 
         with warnings_to_stderr():
-            print(f"view: {viz.export_retarget_html(traj, robot, args.html)}")
+            page = viz.export_retarget_html(traj, robot, args.html, force=args.force)
+        print(f"view: {page}")
     return 0
 
 
@@ -202,5 +203,6 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--html", help="also write a self-contained meshcat HTML view here")
     p.add_argument("--quiet", action="store_true", help="no notes, no progress bar")
+    add_force_option(p)
     add_hand_options(p)
     p.set_defaults(func=_cmd_retarget)

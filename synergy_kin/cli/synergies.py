@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import positive_int
 from synergy_kin.hands import load_hand
 from synergy_kin.synergies import SynergyBasis, default_synergies, learn_synergies
@@ -21,10 +22,14 @@ def _ratios(values: np.ndarray, limit: int = 10) -> str:
 
 
 def _cmd_synergies_learn(args: argparse.Namespace) -> int:
+    from synergy_kin.io import prepare_output_file
+    from synergy_kin.synergies.formats import basis_file_kind
+
+    prepare_output_file(args.out, basis_file_kind(args.out), force=args.force)
     with warnings_to_stderr():
         hand = load_hand(args.hand)
         basis = learn_synergies(args.postures, hand, args.components)
-        basis.save(args.out)
+        basis.save(args.out, force=args.force)
     ratio = basis.explained_variance_ratio
     assert ratio is not None  # a learnt basis has one
     print(f"{basis.source}: {basis.nz} synergies of {hand.name} ({basis.nq} joints)")
@@ -87,6 +92,7 @@ def register(sub: Any) -> None:
         metavar="K",
         help="synergies to keep (default: every component of non-zero variance)",
     )
+    add_force_option(p)
     p.set_defaults(func=_cmd_synergies_learn)
     p = syn.add_parser(
         "show",

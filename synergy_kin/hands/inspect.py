@@ -5,16 +5,46 @@ Used by ``synergy-kin inspect``; the text is for people, :func:`write_config` fo
 
 from __future__ import annotations
 
+import hashlib
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 
 from synergy_kin.hands.hand import Hand
-from synergy_kin.io import write_atomic
+from synergy_kin.io import FileKind, file_head, write_atomic
 from synergy_kin.objects import min_enclosing_sphere
 
-__all__ = ["finger_chains", "describe_hand", "config_text", "write_config"]
+__all__ = ["HAND_CONFIG", "finger_chains", "describe_hand", "config_text", "write_config"]
+
+# The first line of a written config: the digest of the lines below it tells a config as written
+# (which a later run may overwrite) from one the user has edited (theirs from then on).
+_FIRST_LINE = "# Hand config written by synergy-kin inspect; sha256 of the lines below: {}"
+_FIRST_LINE_RE = re.compile(re.escape(_FIRST_LINE).replace(r"\{\}", "([0-9a-f]{16})") + "\n")
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _is_unedited_config(path: Path) -> bool:
+    try:
+        text = file_head(path, 1 << 20).decode()
+    except UnicodeDecodeError:
+        return False
+    match = _FIRST_LINE_RE.match(text)
+    return match is not None and match.group(1) == _digest(text[match.end() :])
+
+
+#: The kind of file :func:`write_config` writes: an existing file is overwritten only when it is
+#: a config written so and not edited since (its first line's digest matches), or with ``force``.
+HAND_CONFIG = FileKind(
+    "hand config",
+    "a config is recognised by its first line '# Hand config written by synergy-kin inspect; "
+    "sha256 ...', whose digest an edit no longer matches",
+    _is_unedited_config,
+)
 
 
 def finger_chains(hand: Hand) -> dict[str, list[str]]:
@@ -96,11 +126,16 @@ def _toml_list(values: list) -> str:
 
 
 def config_text(hand: Hand) -> str:
-    """A hand config (TOML) reproducing ``hand``'s choices, with comments to edit them."""
+    """A hand config (TOML) reproducing ``hand``'s choices, with comments to edit them.
+
+    Its first line, ``# Hand config written by synergy-kin inspect; sha256 of the lines below:
+    HEX``, holds the first 16 hex digits of the SHA-256 of the rest: a config whose digest still
+    matches is one synergy-kin wrote and nobody edited (:data:`HAND_CONFIG`).
+    """
     urdf = str(hand.source.resolve()) if hand.source is not None else "EDIT: path of the URDF"
     out = [
-        f"# Hand config written by synergy-kin inspect for {hand.name}; edit and pass it with",
-        "# --config (or load_hand). Vectors are in the hand's joint order, [rad].",
+        f"# for {hand.name}: edit it and pass it with --config (or load_hand); once edited, it",
+        "# is not overwritten without --force. Vectors are in the hand's joint order, [rad].",
         f"name = {json.dumps(hand.name)}",
         f"urdf = {json.dumps(urdf)}",
     ]
@@ -131,9 +166,21 @@ def config_text(hand: Hand) -> str:
     out.append("[joint_to_joint]")
     for name in hand.joint_names:
         out.append(f'# "{name}" = "index_j2"')
-    return "\n".join(out) + "\n"
+    body = "\n".join(out) + "\n"
+    return _FIRST_LINE.format(_digest(body)) + "\n" + body
 
 
-def write_config(hand: Hand, path: str | Path) -> Path:
-    """Write :func:`config_text` to ``path`` atomically; returns the path."""
-    return write_atomic(path, config_text(hand), "config file")
+def write_config(hand: Hand, path: str | Path, *, force: bool = False) -> Path:
+    """Write :func:`config_text` to ``path`` atomically; returns the path.
+
+    Parameters
+    ----------
+    hand
+        The hand whose choices the config reproduces.
+    path
+        The ``.toml`` file. An existing file is replaced only when it is a config written so and
+        unedited (:data:`HAND_CONFIG`), or with ``force``.
+    force
+        Overwrite an existing file that is not an unedited config.
+    """
+    return write_atomic(path, config_text(hand), HAND_CONFIG, force=force)

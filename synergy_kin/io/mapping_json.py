@@ -9,8 +9,10 @@
 ``DIR/trajectory.png``
     the virtual-object centre, human scaled by k_sc against robot; ``DIR/joints.png`` the joints.
 
-Everything is written into a temporary sibling directory that is renamed to DIR at the end
-(:func:`synergy_kin.io.atomic.atomic_directory`), so a failed run leaves no half-written output.
+Everything is written into a temporary sibling directory that is swapped onto DIR at the end
+(:func:`synergy_kin.io.atomic.atomic_directory`), so a failed run leaves no half-written output;
+its marker ``DIR/.synergy_kin_output`` (written last) names the command, and an existing DIR is
+replaced only when it is empty or such an output (of the same command, or with ``force``).
 """
 
 from __future__ import annotations
@@ -62,6 +64,9 @@ def map_to_directory(
     out: str | Path,
     inputs: dict[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    *,
+    command: str = "map",
+    force: bool = False,
 ) -> tuple[Path, Trajectory]:
     """Run ``mapper`` from its start and write mapping.json, trajectory.npz and the plots.
 
@@ -72,22 +77,28 @@ def map_to_directory(
     zdot, duration, dt
         As :meth:`synergy_kin.Mapper.run`.
     out
-        The output directory (replaced if it exists, written atomically).
+        The output directory, written atomically. An existing one is replaced only when it is
+        empty or an earlier output of ``command`` (any command's with ``force``); see
+        :mod:`synergy_kin.io.atomic`.
     inputs
         The run's inputs as the caller names them, stored as they are in mapping.json.
     progress
         Passed to :meth:`synergy_kin.Mapper.run`.
+    command
+        What the output's marker records as its writer (``"map"``, ``"view"``).
+    force
+        Let an earlier output of another command be replaced.
 
     Returns
     -------
     (Path, Trajectory)
     """
-    prepare_output_dir(out)  # fail before the run, not after it
+    prepare_output_dir(out, command, force=force)  # fail before the run, not after it
     mapper.reset()
     start = mapper.state()
     S_r = mapper.synergy_matrix()
     traj = mapper.run(zdot, duration, dt, progress=progress)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command, force=force) as tmp:
         human, robot = mapper.human, mapper.robot
         record = {
             "inputs": inputs or {},

@@ -11,8 +11,9 @@
 ``DIR/trajectory.png``
     aperture and spread of both hands and the robot's joints against time.
 
-Everything is written into a temporary sibling directory renamed to DIR at the end, so a failed
-run leaves no half-written output.
+Everything is written into a temporary sibling directory swapped onto DIR at the end, so a failed
+run leaves no half-written output; an existing DIR is replaced only when it is empty or an earlier
+``retarget`` output (any synergy_kin output with ``force``): :mod:`synergy_kin.io.atomic`.
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ def retarget_to_directory(
     out: str | Path,
     inputs: dict[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    *,
+    force: bool = False,
 ) -> tuple[Path, Trajectory, dict[str, Any]]:
     """Run ``retargeter`` on ``recording`` from the start and write the run's directory.
 
@@ -61,18 +64,21 @@ def retarget_to_directory(
     recording
         Keypoints or joint angles with their times.
     out
-        The output directory (replaced if it exists, written atomically).
+        The output directory, written atomically. An existing one is replaced only when it is
+        empty or an earlier ``retarget`` output (see :mod:`synergy_kin.io.atomic`).
     inputs
         The run's inputs as the caller names them, stored as they are in retarget.json.
     progress
         Called with (frames done, frames) along the run.
+    force
+        Let an earlier output of another command be replaced.
 
     Returns
     -------
     (Path, Trajectory, dict)
         The directory, the trajectory and the record written to retarget.json.
     """
-    prepare_output_dir(out)  # fail before the run, not after it
+    prepare_output_dir(out, "retarget", force=force)  # fail before the run, not after it
     traj = retargeter.run(recording.frames, t=recording.t, progress=progress)
     robot = retargeter.robot
     thumb, index = thumb_and_index(robot)
@@ -111,7 +117,7 @@ def retarget_to_directory(
             "median": float(np.median(error)) if error.size else float("nan"),
             "max": float(np.max(error)) if error.size else float("nan"),
         }
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, "retarget", force=force) as tmp:
         (tmp / "retarget.json").write_text(json.dumps(_json_ready(record), indent=2))
         traj.save_npz(tmp / "trajectory.npz")
         title = f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name})"

@@ -355,6 +355,7 @@ def write_quality_report(
     rigid_body: bool = True,
     rigid_options: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
+    force: bool = False,
 ) -> Path:
     """Compute (unless given) and write Tables I-II and Fig. 4 into a directory, atomically.
 
@@ -363,8 +364,9 @@ def write_quality_report(
     ``quality_cells.csv`` (every cell at full precision, with the optimum cost also where force
     closure fails), ``fig4_rigid_body.png``, ``fig4_rms.csv``, ``fig4_paths.csv`` and
     ``parameters.json`` (everything, machine-readable). All are written into a temporary sibling
-    directory renamed to ``out_dir`` at the end (an existing directory is replaced), so a failure
-    leaves no partial output.
+    directory swapped onto ``out_dir`` at the end, so a failure leaves no partial output; an
+    existing directory is replaced only when it is empty or an earlier ``quality`` output (any
+    synergy_kin output with ``force``), as :mod:`synergy_kin.io.atomic` says.
 
     Parameters
     ----------
@@ -381,6 +383,8 @@ def write_quality_report(
         Extra keyword arguments of :func:`rigid_body_experiment`.
     progress : callable, optional
         Called with a short message before each stage.
+    force : bool
+        Let an earlier output of another command be replaced.
 
     Returns
     -------
@@ -389,7 +393,8 @@ def write_quality_report(
     """
     from synergy_kin.io.mapping_json import versions
 
-    out = prepare_output_dir(out_dir)  # fail before the computation, not after it
+    # fail before the computation, not after it
+    out = prepare_output_dir(out_dir, "quality", force=force)
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
     if results is None:
@@ -412,7 +417,7 @@ def write_quality_report(
             **dict(rigid_options or {}),
         )
     say(f"writing {out}")
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, "quality", force=force) as tmp:
         files = _write_tables_csv(results, tmp)
         md = [
             "# Grasp quality of the mapped synergies (Gioioso et al., section IV)",

@@ -337,11 +337,19 @@ class SynergyBasis:
         basis = cls(**read_basis(path, mean))
         return basis if hand is None else basis.for_hand(hand)
 
-    def save(self, path: str | os.PathLike, *, extra: Mapping[str, Any] | None = None) -> Path:
+    def save(
+        self,
+        path: str | os.PathLike,
+        *,
+        extra: Mapping[str, Any] | None = None,
+        force: bool = False,
+    ) -> Path:
         """Write the basis to ``path`` (format by suffix), atomically: a temporary file in the same
         directory is renamed onto ``path`` once complete.
 
         ``extra`` arrays (``.npz`` only) are stored alongside, e.g. the postures it was learnt from.
-        Returns the path.
+        An existing file is overwritten only when it is a basis synergy_kin wrote
+        (:func:`~synergy_kin.synergies.formats.basis_file_kind`), or with ``force``. Returns the
+        path.
         """
-        return write_basis(self, path, extra)
+        return write_basis(self, path, extra, force=force)

@@ -55,13 +55,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from synergy_kin.errors import SynergyError
-from synergy_kin.io import write_atomic
+from synergy_kin.io import FileKind, file_head, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
 
 if TYPE_CHECKING:
     from synergy_kin.synergies.basis import SynergyBasis
 
-__all__ = ["read_basis", "read_mean", "write_basis", "npz_bytes"]
+__all__ = ["read_basis", "read_mean", "write_basis", "basis_file_kind", "npz_bytes"]
 
 _FORMATS = (".csv", ".txt", ".npy", ".npz", ".mat")
 # the earliest date a zip entry can carry, fixed: the archive's bytes depend on the data only
@@ -301,12 +301,73 @@ def _read_mat(path: Path) -> dict[str, Any]:
     return fields
 
 
+# ------------------------------------------------------------------- recognising our files
+# What write_basis puts in each format so that a later save may overwrite the file: the CSV's
+# first comment, an entry named _MARK in an archive; a .npy holds a bare array and no mark.
+_CSV_FIRST = "# synergy basis ("
+_MARK = "synergy_kin"
+
+
+def _is_our_csv(path: Path) -> bool:
+    return file_head(path, len(_CSV_FIRST)) == _CSV_FIRST.encode()
+
+
+def _is_our_npz(path: Path) -> bool:
+    try:
+        with zipfile.ZipFile(path) as zf:
+            return f"{_MARK}.npy" in zf.namelist()
+    except (OSError, zipfile.BadZipFile):
+        return False
+
+
+def _is_our_mat(path: Path) -> bool:
+    from scipy.io import whosmat  # lazily, as for reading
+
+    try:
+        return any(name == _MARK for name, _, _ in whosmat(path))
+    except Exception:  # scipy raises assorted errors on files that are not .mat
+        return False
+
+
+_KINDS = {
+    ".csv": FileKind(
+        "synergy basis file", f"a CSV basis is recognised by its first line {_CSV_FIRST}...",
+        _is_our_csv,
+    ),
+    ".npz": FileKind(
+        "synergy basis file", f"a .npz basis is recognised by its array {_MARK!r}", _is_our_npz
+    ),
+    ".mat": FileKind(
+        "synergy basis file", f"a .mat basis is recognised by its variable {_MARK!r}", _is_our_mat
+    ),
+    ".npy": FileKind(
+        "synergy basis file", "a .npy file holds a bare array, with no mark to recognise",
+        lambda _path: False,
+    ),
+}  # fmt: skip
+
+
+def basis_file_kind(path: str | os.PathLike) -> FileKind:
+    """How an existing basis file at ``path`` (format by suffix) is recognised as one
+    :func:`write_basis` wrote, which a later save may overwrite: a CSV by its first line ``#
+    synergy basis (``, a ``.npz`` by its array ``synergy_kin`` (the version), a ``.mat`` by its
+    variable ``synergy_kin``; a ``.npy`` never is (overwriting one takes ``force``)."""
+    suffix = _suffix(Path(path))
+    return _KINDS[".csv" if suffix == ".txt" else suffix]
+
+
 # ---------------------------------------------------------------------------------- writing
 def write_basis(
-    basis: SynergyBasis, path: str | os.PathLike, extra: Mapping[str, Any] | None = None
+    basis: SynergyBasis,
+    path: str | os.PathLike,
+    extra: Mapping[str, Any] | None = None,
+    *,
+    force: bool = False,
 ) -> Path:
     """Write ``basis`` to ``path`` (format by suffix), atomically (:func:`synergy_kin.io.
-    write_atomic`: a temporary file in the same directory renamed onto ``path``).
+    write_atomic`: a temporary file in the same directory renamed onto ``path``). An existing
+    file is overwritten only when it is a basis written so (:func:`basis_file_kind`), or with
+    ``force``.
 
     Parameters
     ----------
@@ -318,6 +379,8 @@ def write_basis(
         file; its directory must exist.
     extra
         Arrays stored alongside the basis (``.npz`` only), under names the basis does not use.
+    force
+        Overwrite an existing file that is not a basis written by synergy_kin.
 
     Returns
     -------
@@ -326,6 +389,7 @@ def write_basis(
     """
     path = Path(path)
     suffix = _suffix(path)
+    kind = basis_file_kind(path)
     if extra and suffix != ".npz":
         raise SynergyError(f"extra arrays can only be saved to .npz, not {suffix}; use .npz")
     if not path.parent.is_dir():
@@ -355,6 +419,7 @@ def write_basis(
         data = buf.getvalue()
     elif suffix == ".npz":
         arrays = _arrays(basis)
+        arrays[_MARK] = np.array(_version())
         for key, value in (extra or {}).items():
             if key in arrays:
                 raise SynergyError(f"extra array name {key!r} is taken; choose another name")
@@ -362,8 +427,14 @@ def write_basis(
         data = npz_bytes(arrays)
     else:
         data = _mat_bytes(basis)
-    write_atomic(path, data, "synergy basis file")
+    write_atomic(path, data, kind, force=force)
     return path
+
+
+def _version() -> str:
+    from synergy_kin import __version__
+
+    return f"synergy_kin {__version__}"
 
 
 def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
@@ -435,7 +506,7 @@ def _csv_text(basis: SynergyBasis) -> str:
 def _mat_bytes(basis: SynergyBasis) -> bytes:
     from scipy.io import savemat  # lazily: scipy.io is only needed for .mat files
 
-    arrays: dict[str, Any] = {"S": np.asarray(basis.S)}
+    arrays: dict[str, Any] = {"S": np.asarray(basis.S), _MARK: _version()}
     if basis.mean is not None:
         # a column, as SynGrasp stores qm
         arrays["qm"] = np.asarray(basis.mean).reshape(-1, 1)

@@ -49,7 +49,7 @@ from synergy_kin.viz._checks import _check_retarget, _finite_frames
 from synergy_kin.viz._transforms import _transform, _translation
 from synergy_kin.viz.camera import _view
 from synergy_kin.viz.hand_drawing import _HandDrawing
-from synergy_kin.viz.html_export import _write_page
+from synergy_kin.viz.html_export import HTML_VIEW, _write_page
 from synergy_kin.viz.scene import (
     _DISPLAY,
     SceneInfo,
@@ -319,6 +319,8 @@ def export_retarget_html(
     traj: Trajectory,
     robot: Hand,
     path: str | Path,
+    *,
+    force: bool = False,
     **options: Any,
 ) -> Path:
     """Write the scene of a retargeting run and its animation as one self-contained HTML file.
@@ -334,7 +336,11 @@ def export_retarget_html(
     traj, robot
         As :func:`build_retarget_scene`.
     path
-        The HTML file to write (replaced if it exists); missing parent directories are created.
+        The HTML file to write; missing parent directories are created. An existing file is
+        replaced only when it is an earlier view (:data:`~synergy_kin.viz.html_export.HTML_VIEW`),
+        or with ``force``.
+    force
+        Overwrite an existing file that is not an earlier view.
     **options
         Keyword arguments of :func:`build_retarget_scene` (``spacing``, ``max_frames``,
         ``speed``, ``loop``, ``play``, ``robot_color``, ``point_radius``, ``camera``).
@@ -347,12 +353,12 @@ def export_retarget_html(
     Raises
     ------
     OutputError
-        ``path`` is a directory or its directory cannot be created or written.
+        ``path`` is a directory, a file that is not an earlier view (without ``force``), or its
+        directory cannot be created or written.
     HandError, ConfigurationError
         As :func:`build_retarget_scene`.
     """
-    path = prepare_output_file(path, "HTML output")
+    path = prepare_output_file(path, HTML_VIEW, force=force)
     _check_retarget(traj, robot)  # before a server is started for nothing
-    return _write_page(
-        path, _retarget_title(traj, robot), build_retarget_scene, traj, robot, **options
-    )
+    title = _retarget_title(traj, robot)
+    return _write_page(path, title, force, build_retarget_scene, traj, robot, **options)

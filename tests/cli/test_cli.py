@@ -28,6 +28,7 @@ def test_map_writes_the_documented_outputs(capsys, tmp_path):
     )
     assert code == 0, err
     assert sorted(p.name for p in out.iterdir()) == [
+        ".synergy_kin_output",
         "joints.png",
         "mapping.json",
         "trajectory.npz",
@@ -43,6 +44,10 @@ def test_map_writes_the_documented_outputs(capsys, tmp_path):
         assert data["q_r"].shape == (21, 9) and data["t"][-1] == pytest.approx(0.2)
     assert str(out) in stdout
     assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary left behind
+    marker = json.loads((out / ".synergy_kin_output").read_text())
+    assert marker["command"] == "map" and marker["version"] == record["versions"]["synergy_kin"]
+    assert marker["files"] == ["joints.png", "mapping.json", "trajectory.npz", "trajectory.png"]
+    assert marker["time"].endswith("Z")
 
 
 def test_map_single_synergy_and_time_series(capsys, tmp_path):

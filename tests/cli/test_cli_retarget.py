@@ -27,7 +27,7 @@ from synergy_kin.synergies import default_synergies
 FPS = 30.0
 T = 36  # 1.2 s at 30 fps
 LOST = (5, 17, 18)  # frames where the tracker lost the hand (never the first: it calibrates)
-OUTPUTS = ["retarget.json", "trajectory.npz", "trajectory.png"]
+OUTPUTS = [".synergy_kin_output", "retarget.json", "trajectory.npz", "trajectory.png"]
 
 
 def _rotation() -> np.ndarray:

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import json
+
 import paper_cases as cases
 import pytest
 
 import synergy_kin.paper.report as report_module
+from synergy_kin.io import MARKER
 from synergy_kin.paper import ROWS, QualityResults, RigidBodyResults, write_quality_report
 
 
@@ -54,8 +57,9 @@ def test_write_quality_report_is_atomic(tmp_path, small_results, rigid, monkeypa
         write_quality_report(tmp_path / "new", results=small_results, rigid=rigid)
     assert list(tmp_path.iterdir()) == []  # neither the directory nor a temporary one
     old = tmp_path / "old"
-    old.mkdir()
+    old.mkdir()  # an earlier report: its files and its marker
     (old / "keep.txt").write_text("previous run")
+    (old / MARKER).write_text(json.dumps({"command": "quality", "files": ["keep.txt"]}))
     with pytest.raises(RuntimeError, match="plot failed"):
         write_quality_report(old, results=small_results, rigid=rigid)
     assert [p.name for p in tmp_path.iterdir()] == ["old"]

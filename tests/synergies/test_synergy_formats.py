@@ -66,7 +66,8 @@ def test_npz_bytes_are_reproducible(tmp_path, rng, hand):
 def test_save_is_atomic(tmp_path, rng, hand, monkeypatch):
     basis = sample_basis(rng, hand)
     target = tmp_path / "basis.npz"
-    target.write_bytes(b"old")
+    basis.save(target)  # an earlier save, which a later one may replace
+    old = target.read_bytes()
 
     def fail(*args):
         raise OSError(28, "No space left on device")
@@ -75,7 +76,7 @@ def test_save_is_atomic(tmp_path, rng, hand, monkeypatch):
     with pytest.raises(OutputError, match="cannot write") as exc:
         basis.save(target)
     assert "\n" not in str(exc.value)
-    assert target.read_bytes() == b"old" and os.listdir(tmp_path) == ["basis.npz"]
+    assert target.read_bytes() == old and os.listdir(tmp_path) == ["basis.npz"]
 
 
 def test_mat_with_syngrasp_wrist_row(tmp_path, rng, hand):

@@ -50,14 +50,23 @@ def test_export_html_is_self_contained(html_file, tmp_path_factory):
 def test_export_html_replaces_and_checks_its_path(traj, hands, tmp_path):
     human, robot = hands
     out = tmp_path / "view.html"
-    out.write_text("old")
-    viz.export_html(traj, human, robot, out, max_frames=10)
-    assert out.read_text(encoding="utf-8") != "old"
+    out.write_text(cases.EARLIER_VIEW)
+    viz.export_html(traj, human, robot, out, max_frames=10)  # an earlier view: replaced
+    assert out.read_text(encoding="utf-8") != cases.EARLIER_VIEW
+    assert f'<meta name="generator" content="synergy_kin {sk.__version__}">' in out.read_text()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["view.html"]
+    mine = tmp_path / "mine.html"
+    mine.write_text("<html>the user's page</html>")
+    with pytest.raises(OutputError, match="not one synergy_kin wrote"):
+        viz.export_html(traj, human, robot, mine, max_frames=10)
+    assert mine.read_text() == "<html>the user's page</html>"
+    viz.export_html(traj, human, robot, mine, max_frames=10, force=True)
+    assert viz.html_export.HTML_VIEW.recognise(mine)
+    mine.unlink()
     viz.export_html(traj, human, robot, tmp_path / "new" / "view.html", max_frames=10)
     assert (tmp_path / "new" / "view.html").is_file()  # missing parents are created
     (tmp_path / "plain").write_text("a file, not a directory")
-    with pytest.raises(OutputError, match="cannot create the directory"):
+    with pytest.raises(OutputError, match="plain' is a file"):
         viz.export_html(traj, human, robot, tmp_path / "plain" / "view.html")
     with pytest.raises(OutputError, match="is a directory"):
         viz.export_html(traj, human, robot, tmp_path)

@@ -280,10 +280,11 @@ def test_bad_runs_raise_one_line_errors(case, tmp_path, monkeypatch):
     with pytest.raises(ConfigurationError, match=match):
         viz.export_retarget_html(traj, robot, out)
     assert not out.exists()
-    out.write_text("old")
+    out.write_text(cases.EARLIER_VIEW)
     with pytest.raises(ConfigurationError, match=match):
         viz.export_retarget_html(traj, robot, out)
-    assert out.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["view.html"]
+    assert out.read_text() == cases.EARLIER_VIEW
+    assert [p.name for p in tmp_path.iterdir()] == ["view.html"]
 
 
 # --------------------------------------------------------------------------------- HTML export
@@ -317,7 +318,7 @@ def test_export_is_one_self_contained_page(html_file):
 def test_export_title_names_the_route_and_replaces_the_file(tmp_path):
     robot = sk.load_hand("allegro_right")
     out = tmp_path / "view.html"
-    out.write_text("old")
+    out.write_text(cases.EARLIER_VIEW)
     viz.export_retarget_html(_run("allegro_right", "synergies"), robot, out, max_frames=4)
     text = out.read_text(encoding="utf-8")
     assert "<title>synergy_kin: human keypoints -&gt; allegro_right (synergies)</title>" in text
@@ -327,10 +328,11 @@ def test_export_title_names_the_route_and_replaces_the_file(tmp_path):
 def test_export_failing_in_the_server_leaves_no_file(tmp_path):
     robot = sk.load_hand("modular")
     out = tmp_path / "view.html"
-    out.write_text("old")
+    out.write_text(cases.EARLIER_VIEW)
     with pytest.raises(ConfigurationError, match="speed"):
         viz.export_retarget_html(_run("modular"), robot, out, speed=-1.0)
-    assert out.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["view.html"]
+    assert out.read_text() == cases.EARLIER_VIEW
+    assert [p.name for p in tmp_path.iterdir()] == ["view.html"]
 
 
 @needs_chromium

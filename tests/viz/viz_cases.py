@@ -42,3 +42,10 @@ def trajectory() -> sk.Trajectory:
     S = np.linalg.qr(np.random.default_rng(0).normal(size=(human.nq, 2)))[0]
     mapper = sk.Mapper(human, robot, method="ellipsoid", solver="dls", synergies=S)
     return mapper.run(np.array([0.6, 0.4]), duration=N_STEPS * 0.01, dt=0.01)
+
+
+#: The head of a page an earlier export wrote (its generator tag): a later export may replace it.
+EARLIER_VIEW = (
+    '<!DOCTYPE html><html><head><title>old</title> <meta name="generator" '
+    'content="synergy_kin 0.0.0"></head><body></body></html>'
+)

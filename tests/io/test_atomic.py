@@ -1,0 +1,135 @@
+"""The atomic writer's rules, below the command line: what may be replaced, and the swap that
+keeps an earlier output through a failure at any point."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from synergy_kin.errors import OutputError
+from synergy_kin.io import (
+    MARKER,
+    FileKind,
+    atomic_directory,
+    prepare_output_dir,
+    prepare_output_file,
+    read_marker,
+    write_atomic,
+)
+
+OURS = FileKind("test file", "a test file is recognised by its first line OURS", lambda p: (
+    p.read_bytes().startswith(b"OURS")
+))  # fmt: skip
+
+
+def _write(out: Path, command: str = "map", **files: str) -> None:
+    with atomic_directory(out, command) as tmp:
+        for name, text in files.items():
+            (tmp / name).write_text(text)
+
+
+def test_the_marker_is_written_last_and_lists_the_files(tmp_path):
+    out = tmp_path / "run"
+    _write(out, "map", a="1", b="2")
+    record = read_marker(out)
+    assert record is not None and record["command"] == "map" and record["files"] == ["a", "b"]
+    assert set(record) == {"command", "version", "time", "files"}
+    assert sorted(os.listdir(out)) == [MARKER, "a", "b"]
+
+
+def test_a_rerun_replaces_and_an_interrupted_block_keeps_the_earlier_output(tmp_path):
+    out = tmp_path / "run"
+    _write(out, a="1")
+    _write(out, b="2")
+    assert sorted(os.listdir(out)) == [MARKER, "b"]
+    with pytest.raises(KeyboardInterrupt), atomic_directory(out, "map") as tmp:
+        (tmp / "c").write_text("3")
+        raise KeyboardInterrupt
+    assert sorted(os.listdir(out)) == [MARKER, "b"] and (out / "b").read_text() == "2"
+    assert os.listdir(tmp_path) == ["run"]
+
+
+def test_a_failed_rename_puts_the_earlier_output_back(tmp_path, monkeypatch):
+    out = tmp_path / "run"
+    _write(out, a="1")
+    real = os.rename
+    calls = []
+
+    def rename(src, dst):
+        calls.append((Path(src).name, Path(dst).name))
+        if len(calls) == 2:  # the new output going in
+            raise OSError(5, "Input/output error")
+        real(src, dst)
+
+    monkeypatch.setattr(os, "rename", rename)
+    with pytest.raises(OutputError, match="Input/output error"):
+        _write(out, b="2")
+    assert sorted(os.listdir(out)) == [MARKER, "a"] and (out / "a").read_text() == "1"
+    assert os.listdir(tmp_path) == ["run"]
+    assert calls[0][0] == "run" and calls[1][1] == "run" and calls[2][1] == "run"
+
+
+def test_the_directory_is_checked_again_before_the_swap(tmp_path):
+    out = tmp_path / "run"
+    _write(out, a="1")
+    with pytest.raises(OutputError, match="did not write"), atomic_directory(out, "map") as tmp:
+        (tmp / "b").write_text("2")
+        (out / "mine.txt").write_text("written meanwhile")  # the user, during the run
+    assert sorted(os.listdir(out)) == [MARKER, "a", "mine.txt"]
+
+
+@pytest.mark.parametrize(
+    "marker",
+    ["not json", json.dumps(["map"]), json.dumps({"command": "map"}),
+     json.dumps({"command": 1, "files": []})],
+)  # fmt: skip
+def test_a_directory_with_an_invalid_marker_is_not_an_output(tmp_path, marker):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / MARKER).write_text(marker)
+    with pytest.raises(OutputError, match="not a synergy_kin output"):
+        prepare_output_dir(out, "map", force=True)
+
+
+def test_a_dangling_symlink_is_refused(tmp_path):
+    (tmp_path / "link").symlink_to(tmp_path / "nowhere")
+    for check in (lambda p: prepare_output_dir(p, "map"), lambda p: prepare_output_file(p, OURS)):
+        with pytest.raises(OutputError, match="does not exist"):
+            check(tmp_path / "link")
+    assert not (tmp_path / "nowhere").exists()
+
+
+def test_an_output_through_a_symlink_is_written_at_its_target(tmp_path):
+    out = tmp_path / "runs" / "2026"
+    _write(out, a="1")
+    link = tmp_path / "latest"
+    link.symlink_to(out)
+    _write(link, b="2")
+    assert link.is_symlink() and sorted(os.listdir(out)) == [MARKER, "b"]
+
+
+def test_files_are_overwritten_when_recognised_or_forced(tmp_path):
+    path = tmp_path / "f.txt"
+    write_atomic(path, "OURS 1", OURS)
+    write_atomic(path, "OURS 2", OURS)  # recognised: replaced
+    path.write_text("the user's")
+    with pytest.raises(OutputError, match="first line OURS"):
+        write_atomic(path, "OURS 3", OURS)
+    assert path.read_text() == "the user's"
+    write_atomic(path, "OURS 4", OURS, force=True)
+    assert path.read_text() == "OURS 4" and os.listdir(tmp_path) == ["f.txt"]
+    with pytest.raises(OutputError, match="is a directory"):
+        write_atomic(tmp_path, "OURS", OURS, force=True)
+
+
+def test_a_refused_path_creates_nothing(tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "x").write_text("x")
+    with pytest.raises(OutputError):
+        prepare_output_dir(tmp_path / "mine", "map", force=True)
+    prepare_output_dir(tmp_path / "new" / "deeper", "map")
+    prepare_output_file(tmp_path / "pages" / "v.html", OURS)
+    assert os.listdir(tmp_path) == ["mine"]
