@@ -101,14 +101,25 @@ class Trajectory:
         return cls(arrays, **names, meta=meta)
 
     def summary(self) -> dict[str, Any]:
-        """A JSON-ready summary: duration, samples, end configurations, object travel [m]."""
-        travel_h = float(np.sum(np.linalg.norm(np.diff(self.center_h, axis=0), axis=1)))
-        travel_r = float(np.sum(np.linalg.norm(np.diff(self.center_r, axis=0), axis=1)))
-        return {
-            "samples": len(self),
-            "duration": float(self.t[-1] - self.t[0]),
-            "q_r_end": self.q_r[-1].tolist(),
-            "q_h_end": self.q_h[-1].tolist(),
-            "center_travel_h": travel_h,
-            "center_travel_r": travel_r,
-        }
+        """A JSON-ready summary of what the trajectory holds: samples, duration [s], the last
+        configurations (``q_r_end``, ``q_h_end``: the last sample without NaN), the distance the
+        virtual-object centres travel [m] (``center_travel_h`` / ``_r``, over the samples that
+        have one: a retargeting run has none on the frames it held) and ``frames_held``. A key
+        whose array the trajectory does not hold is left out (a retargeting run's object route
+        has no ``q_h``)."""
+        arrays = self.arrays
+        out: dict[str, Any] = {"samples": len(self), "duration": float(self.t[-1] - self.t[0])}
+        for key in ("q_r", "q_h"):
+            if key in arrays:
+                rows = np.flatnonzero(np.isfinite(arrays[key]).all(axis=1))
+                if rows.size:
+                    out[f"{key}_end"] = arrays[key][rows[-1]].tolist()
+        for side in ("h", "r"):
+            if f"center_{side}" in arrays:
+                center = arrays[f"center_{side}"]
+                center = center[np.isfinite(center).all(axis=1)]
+                steps = np.linalg.norm(np.diff(center, axis=0), axis=1)
+                out[f"center_travel_{side}"] = float(np.sum(steps))
+        if "held" in arrays:
+            out["frames_held"] = int(np.sum(arrays["held"]))
+        return out

@@ -68,3 +68,36 @@ def test_qp_run_into_limits_never_leaves_them(human, backend):
     at_limit = np.isclose(q, robot.lower, atol=1e-12) | np.isclose(q, robot.upper, atol=1e-12)
     assert at_limit[-1].any(), "the run should have driven some joint into its limit"
     assert np.all(np.abs(traj.qdot_r) <= robot.velocity_limit)
+
+
+def test_summary_of_a_mapping_run(human):
+    robot = sk.load_hand("modular")
+    traj = Mapper(human, robot, "ellipsoid", "dls", random_synergies(human.nq, 2)).run(
+        [0.5, 0.2], duration=0.1, dt=0.01
+    )
+    summary = traj.summary()
+    assert list(summary) == ["samples", "duration", "q_r_end", "q_h_end", "center_travel_h",
+                             "center_travel_r"]  # fmt: skip
+    assert summary["samples"] == 11 and summary["duration"] == pytest.approx(0.1)
+    assert summary["q_h_end"] == traj.q_h[-1].tolist()
+    step = np.linalg.norm(np.diff(traj.center_r, axis=0), axis=1).sum()
+    assert summary["center_travel_r"] == pytest.approx(step) and step > 0
+
+
+@pytest.mark.parametrize("route", ["object", "synergies"])
+def test_summary_of_a_retargeting_run_leaves_out_what_it_does_not_hold(route):
+    """The object route records no human joints; held frames have no objects (NaN)."""
+    import json
+
+    from synergy_kin.human import synthetic_recording
+
+    keypoints, _ = synthetic_recording("pinch", seconds=0.4, dropped=0.0)
+    frames = keypoints.frames.copy()
+    frames[[3, 4]] = np.nan  # the tracker lost the hand: held frames
+    traj = sk.Retargeter("modular", route=route).run(frames, fps=30)
+    summary = traj.summary()
+    assert ("q_h_end" in summary) == (route == "synergies")
+    assert summary["frames_held"] == 2 and summary["samples"] == len(frames)
+    assert np.isfinite(summary["center_travel_h"]) and summary["center_travel_h"] > 0
+    assert summary["q_r_end"] == traj.q_r[-1].tolist()
+    json.loads(json.dumps(summary), parse_constant=lambda c: pytest.fail(f"{c} in the summary"))
