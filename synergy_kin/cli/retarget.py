@@ -155,7 +155,11 @@ def register(sub: Any) -> None:
         metavar="FILE",
         help="the paradigmatic hand's 20 joint angles per frame [rad]",
     )
-    p.add_argument("--fps", type=positive_float, help="frame rate [1/s] when the file has no t")
+    p.add_argument(
+        "--fps",
+        type=positive_float,
+        help="frame rate [1/s]; a file's t column sets the times instead (both: they must agree)",
+    )
     p.add_argument(
         "--route", choices=ROUTES, default=None, help="(default: object; synergies for angles)"
     )

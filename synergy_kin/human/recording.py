@@ -6,8 +6,10 @@ Keypoints: an array (T, 21, 3) in metres, landmark order and frame of
 column, an optional header row). Joint angles: (T, 20) in the paradigmatic hand's joint order
 [rad], from ``.npy``, ``.npz`` (key ``angles``, optional ``t``) or ``.csv`` (a header of joint
 names, in any order, is read by name; an optional ``t`` column). Pickled files are never read.
-Time comes from a ``t`` column or key, else from ``fps``. A frame with NaN values (tracking
-loss) is kept as it is: the Retargeter holds its last target through it.
+Time comes from a ``t`` column or key, else from ``fps``; given both, they must agree (the
+median frame interval of ``t`` within 1 % of ``1/fps``), or the reading fails naming which to
+drop. A frame with NaN values (tracking loss) is kept as it is: the Retargeter holds its last
+target through it.
 """
 
 from __future__ import annotations
@@ -55,19 +57,38 @@ class Recording:
         Times [s], strictly increasing.
     source
         Where it came from, for messages.
+    time_source
+        Where the times came from: ``"fps"`` (a frame rate) or the file's ``t`` column or array
+        (``"the t column of FILE"``).
     """
 
     kind: str
     frames: np.ndarray
     t: np.ndarray
     source: str = "recording"
+    time_source: str = "fps"
 
     def __len__(self) -> int:
         return int(self.frames.shape[0])
 
+    @property
+    def frame_rate(self) -> float:
+        """The frame rate the times give [1/s]: one over the median frame interval (NaN for a
+        single frame)."""
+        if len(self.t) < 2:
+            return float("nan")
+        return float(np.round(1.0 / np.median(np.diff(self.t)), 9))
+
+
+#: How far a ``t`` column's frame rate may be from a given fps and still agree (relative).
+FPS_TOLERANCE = 0.01
+
 
 def frame_times(n: int, fps: float | None, t: np.ndarray | None, source: str) -> np.ndarray:
-    """Times of ``n`` frames from a ``t`` column (checked) or a frame rate."""
+    """Times of ``n`` frames from a ``t`` column (checked) or a frame rate; given both, the
+    column's rate (one over its median interval) must be within :data:`FPS_TOLERANCE` of fps."""
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise ConfigurationError(f"fps must be a positive number of frames per second, got {fps!r}")
     if t is not None:
         t = np.asarray(t, dtype=float).reshape(-1)
         if t.shape != (n,) or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
@@ -75,12 +96,22 @@ def frame_times(n: int, fps: float | None, t: np.ndarray | None, source: str) ->
                 f"{source}: the times t must be {n} finite, strictly increasing values [s]; fix "
                 "the t column"
             )
+        if fps is not None and n > 1:
+            rate = 1.0 / float(np.median(np.diff(t)))
+            if abs(rate - fps) > FPS_TOLERANCE * fps:
+                raise ConfigurationError(
+                    f"{source}: its t column gives {rate:.4g} frames/s but fps {fps:g} is given "
+                    "too; drop fps (--fps) to use the file's times, or drop its t column"
+                )
         return t
     if fps is None:
         raise ConfigurationError(f"{source} has no times: give the frame rate (fps) or a t column")
-    if not (math.isfinite(fps) and fps > 0):
-        raise ConfigurationError(f"fps must be a positive number of frames per second, got {fps!r}")
     return np.arange(n) / float(fps)
+
+
+def _times_from(t: np.ndarray | None, path: Path) -> str:
+    what = "array" if path.suffix.lower() == ".npz" else "column"
+    return "fps" if t is None else f"the t {what} of {path.name}"
 
 
 def check_keypoints(frames: np.ndarray, source: str = "keypoints") -> np.ndarray:
@@ -228,7 +259,8 @@ def read_keypoints(path: str | Path, fps: float | None = None) -> Recording:
             )
         t, frames = (values[:, 0], values[:, 1:]) if has_t else (None, values)
     arr = check_keypoints(frames, path.name)
-    return Recording("keypoints", arr, frame_times(len(arr), fps, t, path.name), path.name)
+    times = frame_times(len(arr), fps, t, path.name)
+    return Recording("keypoints", arr, times, path.name, _times_from(t, path))
 
 
 def read_joint_angles(
@@ -262,4 +294,5 @@ def read_joint_angles(
             has_t = values.shape[1] == n + 1
             t, frames = (values[:, 0], values[:, 1:]) if has_t else (None, values)
     arr = check_angles(frames, n, path.name)
-    return Recording("angles", arr, frame_times(len(arr), fps, t, path.name), path.name)
+    times = frame_times(len(arr), fps, t, path.name)
+    return Recording("angles", arr, times, path.name, _times_from(t, path))

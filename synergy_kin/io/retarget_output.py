@@ -5,7 +5,8 @@
     input frames (``keypoints`` or ``angles``), the objects; for the synergies route also ``q_h``
     and ``z``.
 ``DIR/retarget.json``
-    settings, versions, frames, frames held, median and p90 time per frame [µs], the fidelity
+    settings, versions, the frame rate used and where it came from (``--fps`` or the file's ``t``
+    column), frames, frames held, median and p90 time per frame [µs], the fidelity
     measures (:mod:`synergy_kin.human.fidelity`), for the synergies route the synergy
     reconstruction error.
 ``DIR/trajectory.png``
@@ -98,6 +99,8 @@ def retarget_to_directory(
             "q0": retargeter.robot_q0.tolist(),
         },  # fmt: skip
         "input": {"kind": recording.kind, "source": recording.source},
+        # the rate the run used (a file's t column wins over an fps that agrees with it)
+        "frame_rate": {"fps": recording.frame_rate, "from": recording.time_source},
         "frames": len(traj),
         "frames_held": int(traj.held.sum()),
         "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},

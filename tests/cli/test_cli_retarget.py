@@ -258,6 +258,24 @@ def test_csv_inputs_read_by_column_and_time_column(capsys, tmp_path, data):
     assert record(tmp_path / "k")["frames_held"] == len(LOST)
 
 
+def test_fps_and_a_t_column_must_agree(capsys, tmp_path, data):
+    """A t column and an --fps that disagree are refused (one of them is wrong); agreeing, the
+    file's times are used; retarget.json records the rate used and where it came from."""
+    out = tmp_path / "run"
+    code, stdout, err = run(capsys, "retarget", "--robot", "modular", "--keypoints",
+                            data["kp_t.csv"], "--fps", "25", "--out", out)  # fmt: skip
+    assert code == 2 and stdout == "" and len(err.splitlines()) == 1, err
+    assert "30 frames/s" in err and "fps 25" in err and "drop fps (--fps)" in err
+    assert not out.exists()
+    retarget(capsys, "--robot", "modular", "--keypoints", data["kp_t.csv"], "--fps", "30",
+             "--out", out)  # fmt: skip
+    assert record(out)["frame_rate"] == {"fps": 30.0, "from": "the t column of kp_t.csv"}
+    np.testing.assert_allclose(arrays(out)["t"], data.t + 0.25)
+    retarget(capsys, "--robot", "modular", "--keypoints", data["kp.npy"], "--fps", "30",
+             "--out", tmp_path / "b")  # fmt: skip
+    assert record(tmp_path / "b")["frame_rate"] == {"fps": 30.0, "from": "fps"}
+
+
 def test_nan_only_in_untracked_landmarks_is_held_by_the_synergies_route_only(
     capsys, tmp_path, data
 ):

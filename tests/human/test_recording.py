@@ -73,12 +73,17 @@ def test_keypoints_from_a_flat_npy(tmp_path, keypoints):
 def test_keypoints_from_npz_with_and_without_t(tmp_path, keypoints):
     t = np.array([0.0, 0.03, 0.07, 0.1, 0.2, 0.25])
     np.savez(tmp_path / "with_t.npz", keypoints=keypoints, t=t)
-    rec = read_keypoints(tmp_path / "with_t.npz", fps=1000.0)  # the file's times win
-    assert np.array_equal(rec.frames, keypoints)
-    assert np.array_equal(rec.t, t)
+    for fps in (None, 25.0, 25.2):  # none, or one that agrees with the times' median rate
+        rec = read_keypoints(tmp_path / "with_t.npz", fps=fps)
+        assert np.array_equal(rec.frames, keypoints)
+        assert np.array_equal(rec.t, t)
+        assert rec.time_source == "the t array of with_t.npz" and rec.frame_rate == 25.0
+    message = _raises("drop fps", read_keypoints, tmp_path / "with_t.npz", fps=30.0)
+    assert "25 frames/s" in message and "fps 30" in message
     np.savez(tmp_path / "no_t.npz", keypoints=keypoints)
     rec = read_keypoints(tmp_path / "no_t.npz", fps=25.0)
     assert np.allclose(rec.t, np.arange(T) / 25.0)
+    assert rec.time_source == "fps" and rec.frame_rate == 25.0
     _raises("fps", read_keypoints, tmp_path / "no_t.npz")
 
 
@@ -244,7 +249,7 @@ def test_angles_csv_header_in_any_order_is_read_by_name(tmp_path, rng, angles, j
     header.insert(5, header.pop(0))
     rows = np.column_stack([rows[:, 1:6], rows[:, 0], rows[:, 6:]])
     _write_csv(tmp_path / "q.csv", rows, header)
-    rec = read_joint_angles(tmp_path / "q.csv", joint_names, fps=1.0)
+    rec = read_joint_angles(tmp_path / "q.csv", joint_names, fps=10.0)  # agrees with t
     assert np.allclose(rec.frames, angles, atol=1e-15)
     assert np.allclose(rec.t, t)
 
