@@ -10,20 +10,24 @@ from collections.abc import Iterator
 from numba.core import event as numba_event
 from tqdm import tqdm
 
-from synergy_kin.errors import SynergyKinWarning
+from synergy_kin.errors import HandWarning, SynergyKinWarning
 
 __all__ = ["warnings_to_stderr", "Progress", "announce_compilation", "CompileNotice"]
 
 
 @contextlib.contextmanager
-def warnings_to_stderr() -> Iterator[None]:
-    """Print the library's warnings as one ``synergy-kin: warning:`` line each."""
+def warnings_to_stderr(quiet: bool = False) -> Iterator[None]:
+    """Print the library's warnings as one ``synergy-kin: warning:`` line each; ``quiet`` drops
+    the hand warnings (:class:`~synergy_kin.errors.HandWarning`: meshes not found, a mimic made
+    independent), which, like the notes, say what was done for a hand that still works."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SynergyKinWarning)
         try:
             yield
         finally:
             for w in caught:
+                if quiet and issubclass(w.category, HandWarning):
+                    continue
                 if issubclass(w.category, SynergyKinWarning):
                     print(f"synergy-kin: warning: {w.message}", file=sys.stderr)
                 else:

@@ -12,7 +12,18 @@ from synergy_kin.cli.values import names, xacro_args
 from synergy_kin.errors import UsageError
 from synergy_kin.hands import BUILTIN_HANDS, Hand, load_hand
 
-__all__ = ["register", "load", "add_hand_options", "robot_source_of"]
+__all__ = ["register", "load", "add_hand_options", "add_package_dir_option", "robot_source_of"]
+
+
+def add_package_dir_option(p: argparse.ArgumentParser) -> None:
+    """``--package-dir``: where a URDF's ``package://`` meshes are (every command that loads a
+    hand)."""
+    p.add_argument(
+        "--package-dir",
+        action="append",
+        metavar="DIR",
+        help="a directory where package://NAME/... meshes resolve as DIR/NAME/... (repeatable)",
+    )
 
 
 def add_hand_options(p: argparse.ArgumentParser) -> None:
@@ -21,8 +32,9 @@ def add_hand_options(p: argparse.ArgumentParser) -> None:
         "--xacro-arg",
         action="append",
         metavar="NAME=VALUE",
-        help="xacro argument for xacro sources (repeatable)",
+        help="xacro argument of the (robot) hand's .xacro source (repeatable)",
     )
+    add_package_dir_option(p)
 
 
 def robot_source_of(args: argparse.Namespace) -> str:
@@ -41,17 +53,22 @@ def load(
     points: list[str] | None,
     root_link: str | None,
     quiet: bool,
+    xacro: bool = True,
+    notes: bool = True,
 ) -> Hand:
-    """The hand ``source`` with the command line's reference points, root link and xacro
-    arguments; the choices made for a hand that is not built in are printed on stderr."""
-    with warnings_to_stderr():
+    """The hand ``source`` with the command line's reference points, root link, package
+    directories and (for the hand the xacro arguments are for, ``xacro``) xacro arguments; the
+    choices made for a hand that is not built in (with ``notes``) and its warnings are printed
+    on stderr unless ``quiet``."""
+    with warnings_to_stderr(quiet):
         hand = load_hand(
             source,
             reference_points=points,
             root_link=root_link,
-            xacro_args=xacro_args(args.xacro_arg),
+            xacro_args=xacro_args(args.xacro_arg) if xacro else None,
+            package_dirs=getattr(args, "package_dir", None),
         )
-    if not quiet and source not in BUILTIN_HANDS:
+    if notes and not quiet and source not in BUILTIN_HANDS:
         for note in hand.notes:
             print(f"synergy-kin: {hand.name}: {note}", file=sys.stderr)
     return hand
@@ -60,7 +77,7 @@ def load(
 def _cmd_hands(args: argparse.Namespace) -> int:
     for name in args.hands or list(BUILTIN_HANDS):
         with warnings_to_stderr():
-            hand = load_hand(name)
+            hand = load_hand(name, package_dirs=args.package_dir)
         pos = hand.positions(hand.start)
         mimic = f", {len(hand.mimic_joint_names)} mimic" if hand.mimic_joint_names else ""
         print(
@@ -78,7 +95,9 @@ def _cmd_inspect(args: argparse.Namespace) -> int:
 
     if args.write_config:
         prepare_output_file(args.write_config, HAND_CONFIG, force=args.force)
-    hand = load(args.source, args, names(args.points, "--points"), args.root_link, quiet=True)
+    # the notes are part of the description printed below; the warnings are printed here
+    points = names(args.points, "--points")
+    hand = load(args.source, args, points, args.root_link, quiet=False, notes=False)
     print(describe_hand(hand))
     if args.write_config:
         print(f"wrote {write_config(hand, args.write_config, force=args.force)}")
@@ -103,4 +122,5 @@ def register(sub: Any) -> None:
         nargs="*",
         help=f"built-in names or URDF/xacro/TOML paths (default: {', '.join(BUILTIN_HANDS)})",
     )
+    add_package_dir_option(p)
     p.set_defaults(func=_cmd_hands)

@@ -44,7 +44,7 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
     robot_q0 = floats(args.robot_q0, "--robot-q0") if args.robot_q0 is not None else None
     human_points = names(args.human_points, "--human-points")
     robot_points = names(args.robot_points, "--robot-points")
-    human = load(args.human, args, human_points, None, args.quiet)
+    human = load(args.human, args, human_points, None, args.quiet, xacro=False)
     robot = load(robot_source, args, robot_points, args.root_link, args.quiet)
     series = float_rows(args.zdot, "--zdot") if args.zdot is not None else None
     if series is not None:  # a time series, one row per step

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import positive_int
 from synergy_kin.hands import load_hand
@@ -27,7 +28,7 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
 
     prepare_output_file(args.out, basis_file_kind(args.out), force=args.force)
     with warnings_to_stderr():
-        hand = load_hand(args.hand)
+        hand = load_hand(args.hand, package_dirs=args.package_dir)
         basis = learn_synergies(args.postures, hand, args.components)
         basis.save(args.out, force=args.force)
     ratio = basis.explained_variance_ratio
@@ -48,7 +49,7 @@ def _cmd_synergies_show(args: argparse.Namespace) -> int:
         else:
             basis = SynergyBasis.load(args.file, mean=args.mean)
         if args.hand is not None:
-            basis = basis.for_hand(args.hand)
+            basis = basis.for_hand(load_hand(args.hand, package_dirs=args.package_dir))
     mean = "with" if basis.mean is not None else "without"
     print(f"{basis.source}: {basis.nq} joints x {basis.nz} synergies, {mean} a mean posture")
     ratio = basis.explained_variance_ratio
@@ -93,6 +94,7 @@ def register(sub: Any) -> None:
         help="synergies to keep (default: every component of non-zero variance)",
     )
     add_force_option(p)
+    add_package_dir_option(p)
     p.set_defaults(func=_cmd_synergies_learn)
     p = syn.add_parser(
         "show",
@@ -110,4 +112,5 @@ def register(sub: Any) -> None:
         metavar="N",
         help="synergies to print (default: 3)",
     )
+    add_package_dir_option(p)
     p.set_defaults(func=_cmd_synergies_show)

@@ -11,6 +11,8 @@ A config file names a hand's description and the choices made for it::
     mimic = true                         # optional; false loads mimic joints as independent joints
     hand_frame = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # optional: rows = common x, y, z in base
     root_link = "right_hand_palm_link"   # optional: cut the hand out of a bigger model here
+    package_dirs = ["../meshes_root"]    # optional, relative to this file: package://NAME/...
+                                         # meshes resolve as DIR/NAME/... (searched first)
     [joint_to_joint]                     # optional: robot joint <- human joint (or [joint, gain])
     f1_j1 = "index_j2"
     [point_pairs]                        # optional: robot point <- human point (fingertip baseline)
@@ -49,6 +51,7 @@ _KEYS = {
     "point_pairs",
     "hand_frame",
     "root_link",
+    "package_dirs",
 }
 
 
@@ -103,6 +106,13 @@ def read_config(path: str | Path) -> HandConfig:
     if "urdf" not in raw:
         raise HandError(f"{path.name} has no 'urdf' entry; name the hand's URDF or xacro file")
     urdf, package_dirs = resolve_source(str(raw["urdf"]), path.parent.resolve())
+    given = raw.get("package_dirs", [])
+    if not isinstance(given, list) or not all(isinstance(d, str) for d in given):
+        raise HandError(
+            f"{path.name}: package_dirs must be a list of directory paths (strings); fix the config"
+        )
+    base = path.parent.resolve()
+    package_dirs = [(base / Path(d).expanduser()).resolve() for d in given] + package_dirs
     refs = raw.get("reference_points")
     return HandConfig(
         name=str(raw.get("name", path.stem)),

@@ -15,6 +15,7 @@ import yourdfpy
 from synergy_kin.errors import HandError
 
 __all__ = [
+    "MESH_DIRS_HINT",
     "expand_xacro",
     "read_description",
     "load_structure",
@@ -23,6 +24,14 @@ __all__ = [
     "subtree_joints",
     "without_meshes",
 ]
+
+
+#: What a user gives to find a URDF's meshes: a directory DIR where ``package://NAME/...``
+#: resolves as ``DIR/NAME/...`` (each way of giving it, for messages).
+MESH_DIRS_HINT = (
+    "give the directory that holds the mesh package (package://NAME/... is DIR/NAME/...) with "
+    "--package-dir DIR, package_dirs in the hand's config, or load_hand(package_dirs=[DIR])"
+)
 
 
 def expand_xacro(path: str | Path, args: Mapping[str, str] | None = None) -> str:
@@ -62,8 +71,9 @@ def expand_xacro(path: str | Path, args: Mapping[str, str] | None = None) -> str
 def read_description(source: str | Path, xacro_args: Mapping[str, str] | None = None) -> str:
     """Read a URDF or xacro file and return checked URDF XML text.
 
-    Files whose name ends in ``.xacro`` are expanded with :func:`expand_xacro`. The text must be
-    well-formed XML whose root element is ``<robot>``.
+    Files whose name ends in ``.xacro`` are expanded with :func:`expand_xacro`; xacro arguments
+    given for any other file are an error (they would be ignored). The text must be well-formed
+    XML whose root element is ``<robot>``.
     """
     path = Path(source)
     if not path.exists():
@@ -74,6 +84,11 @@ def read_description(source: str | Path, xacro_args: Mapping[str, str] | None = 
         raise HandError(f"hand description {str(path)!r} is not a file; give a URDF or xacro file")
     if path.name.endswith(".xacro"):
         text = expand_xacro(path, xacro_args)
+    elif xacro_args:
+        raise HandError(
+            f"{path.name} is a URDF, not a .xacro file, so the xacro arguments "
+            f"{', '.join(sorted(xacro_args))} do not apply; drop them (--xacro-arg, xacro_args)"
+        )
     else:
         try:
             text = path.read_text()

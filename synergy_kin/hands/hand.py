@@ -24,6 +24,7 @@ from synergy_kin._kernels.kinematics import configuration, point_kinematics
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
 from synergy_kin.hands.description import (
+    MESH_DIRS_HINT,
     load_structure,
     missing_meshes,
     subtree_joints,
@@ -79,7 +80,10 @@ class Hand:
     mimic
         Honour ``<mimic>`` joints (default). With ``False`` they are independent joints.
     package_dirs
-        Directories that ``package://`` URIs resolve against (for meshes).
+        Directories that ``package://NAME/...`` URIs resolve against, as ``DIR/NAME/...``
+        (for meshes). A mesh found in none is warned about once, here (a
+        :class:`~synergy_kin.errors.HandWarning`); the views then draw the hand from its
+        kinematics.
     source
         Where the description came from (a path), kept for outputs.
     joint_to_joint
@@ -177,9 +181,9 @@ class Hand:
         self.missing_meshes = missing_meshes(structure, self.package_dirs, self.source)
         if self.missing_meshes:
             warnings.warn(
-                f"{name}: {len(self.missing_meshes)} meshes not found (first: "
-                f"{self.missing_meshes[0]}); kinematics work, a view needs them: give their "
-                "package directory in package_dirs",
+                f"{name}: meshes not found ({len(self.missing_meshes)}, first "
+                f"{self.missing_meshes[0]}); the kinematics work and a view draws the hand from "
+                f"its kinematics (links as sticks): to see the meshes, {MESH_DIRS_HINT}",
                 HandWarning,
                 stacklevel=2,
             )
@@ -519,8 +523,7 @@ class Hand:
         if meshes and self.missing_meshes:
             raise HandError(
                 f"{self.name}: mesh {self.missing_meshes[0]} not found "
-                f"({len(self.missing_meshes)} missing); install its package or give its "
-                "directory in package_dirs"
+                f"({len(self.missing_meshes)} missing); install its package or {MESH_DIRS_HINT}"
             )
         xml = self.urdf_xml if meshes else without_meshes(self.urdf_xml)
         try:
@@ -536,7 +539,7 @@ class Hand:
             msg = " ".join(str(exc).split())
             raise HandError(
                 f"cannot load the {kind} geometry of {self.name} ({msg}); check that its "
-                "package:// meshes are installed or give their directory in package_dirs"
+                f"package:// meshes are installed, or {MESH_DIRS_HINT}"
             ) from None
 
     def __repr__(self) -> str:

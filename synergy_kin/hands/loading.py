@@ -24,6 +24,7 @@ def load_hand(
     mimic: bool | None = None,
     name: str | None = None,
     root_link: str | None = None,
+    package_dirs: Sequence[str | Path] | None = None,
 ) -> Hand:
     """Load a hand from a built-in name, a URDF or xacro file, or a hand config file (``.toml``).
 
@@ -45,6 +46,10 @@ def load_hand(
     root_link
         Cut the hand out of a larger model at this link (see :class:`Hand`); default: the
         config's, else the whole model.
+    package_dirs
+        Directories where the URDF's ``package://NAME/...`` meshes resolve as ``DIR/NAME/...``,
+        searched before the config's ``package_dirs`` and the defaults (every directory above
+        the URDF, then example-robot-data's).
 
     Returns
     -------
@@ -74,7 +79,7 @@ def load_hand(
         tip_frames=cfg.tip_frames,
         start=start if start is not None else cfg.start,
         mimic=cfg.mimic if mimic is None else mimic,
-        package_dirs=cfg.package_dirs,
+        package_dirs=[*(Path(d) for d in package_dirs or ()), *cfg.package_dirs],
         source=cfg.urdf,
         joint_to_joint=cfg.joint_to_joint,
         point_pairs=cfg.point_pairs,

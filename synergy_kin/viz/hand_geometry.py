@@ -9,13 +9,13 @@ belong here too.
 from __future__ import annotations
 
 import os
-import warnings
 
 import numpy as np
 import pinocchio as pin
 
-from synergy_kin.errors import HandError, HandWarning
+from synergy_kin.errors import HandError
 from synergy_kin.hands import Hand
+from synergy_kin.hands.description import MESH_DIRS_HINT
 
 __all__ = ["_skeleton", "_visual_model"]
 
@@ -60,16 +60,10 @@ def _skeleton(hand: Hand) -> pin.GeometryModel:
 
 def _visual_model(hand: Hand) -> pin.GeometryModel:
     """The hand's visual geometry, checked for what meshcat can draw; drawn from its kinematics
-    (links as sticks, with the URDF's primitive shapes) when meshes are missing, with a
-    :class:`~synergy_kin.errors.HandWarning`."""
+    (links as sticks, with the URDF's primitive shapes) when meshes are missing. The hand warned
+    about those when it was loaded (:class:`~synergy_kin.hands.Hand`), saying so: once is
+    enough."""
     if hand.missing_meshes:
-        warnings.warn(
-            f"{hand.name}: {len(hand.missing_meshes)} meshes not found (first: "
-            f"{hand.missing_meshes[0]}); the view draws the hand from its kinematics (links as "
-            "sticks, with its primitive shapes): give the meshes' package directory to see them",
-            HandWarning,
-            stacklevel=2,
-        )
         gm = hand.geometry_model("visual", meshes=False)
         for obj in _skeleton(hand).geometryObjects:
             gm.addGeometryObject(obj)
@@ -84,6 +78,6 @@ def _visual_model(hand: Hand) -> pin.GeometryModel:
         if not os.path.isfile(path):
             raise HandError(
                 f"mesh {path!r} of {hand.name} ({obj.name}) is not a file; install the hand's "
-                "mesh package or give its directory in package_dirs"
+                f"mesh package or {MESH_DIRS_HINT}"
             )
     return gm

@@ -122,7 +122,9 @@ def test_unresolvable_mesh_warns_and_the_view_draws_the_kinematics(capsys, tmp_p
         capsys, "map", "--robot", urdf, "--out", tmp_path / "ok", "--duration", "0.05"
     )
     assert code == 0
-    assert "warning" in err and "meshes not found" in err
+    warned = [ln for ln in err.splitlines() if "warning:" in ln]
+    assert len(warned) == 1 and "meshes not found" in warned[0]
+    assert "--package-dir DIR" in warned[0]  # the option that exists
     code, _, err = run(
         capsys,
         "view",
@@ -136,8 +138,77 @@ def test_unresolvable_mesh_warns_and_the_view_draws_the_kinematics(capsys, tmp_p
         "0.05",
     )
     assert code == 0, err
-    assert "from its kinematics" in err and "no_such_pkg" in err and "Traceback" not in err
+    warned = [ln for ln in err.splitlines() if "warning:" in ln]
+    assert len(warned) == 1, err  # once: when the hand loads, not again for the view
+    assert "from its kinematics" in warned[0] and "no_such_pkg" in warned[0]
+    assert "Traceback" not in err
     assert (tmp_path / "v.html").is_file() and (tmp_path / "v" / "mapping.json").is_file()
+    code, _, err = run(capsys, "map", "--robot", urdf, "--out", tmp_path / "q",
+                       "--duration", "0.05", "--quiet")  # fmt: skip
+    assert code == 0 and err == ""
+
+
+def test_package_dir_finds_the_meshes(capsys, tmp_path):
+    """--package-dir DIR resolves package://NAME/... as DIR/NAME/... (no warning then), for every
+    command that loads a hand."""
+    text = GOOD_URDF.read_text().replace(
+        '<sphere radius="0.008"/>', '<mesh filename="package://my_pkg/meshes/f.stl"/>', 1
+    )
+    urdf = tmp_path / "urdf" / "meshy.urdf"
+    urdf.parent.mkdir()
+    urdf.write_text(text)
+    mesh = tmp_path / "ws" / "my_pkg" / "meshes" / "f.stl"
+    mesh.parent.mkdir(parents=True)
+    mesh.write_text(_TETRAHEDRON)
+    ws = tmp_path / "ws"
+    map_argv = ["map", "--robot", urdf, "--duration", "0.05", "--out"]
+    for without, given in (
+        ([*map_argv, tmp_path / "m1"], [*map_argv, tmp_path / "m2", "--package-dir", ws]),
+        (["inspect", urdf], ["inspect", urdf, "--package-dir", tmp_path, "--package-dir", ws]),
+        (["hands", urdf], ["hands", urdf, "--package-dir", ws]),
+    ):
+        code, _, err = run(capsys, *without)
+        assert code == 0 and "meshes not found" in err, err
+        code, _, err = run(capsys, *given)
+        assert code == 0 and "warning" not in err, err
+
+
+_TETRAHEDRON = """solid t
+facet normal 0 0 -1
+ outer loop
+  vertex 0 0 0
+  vertex 0.01 0 0
+  vertex 0 0.01 0
+ endloop
+endfacet
+facet normal 0 -1 0
+ outer loop
+  vertex 0 0 0
+  vertex 0 0 0.01
+  vertex 0.01 0 0
+ endloop
+endfacet
+endsolid t
+"""
+
+
+def test_xacro_args_go_to_the_robot_and_a_plain_urdf_refuses_them(capsys, tmp_path):
+    xacro = tmp_path / "hand.urdf.xacro"
+    xacro.write_text(
+        GOOD_URDF.read_text()
+        .replace('<robot name="modular"', '<robot xmlns:xacro="http://www.ros.org/wiki/xacro" '
+                 'name="$(arg side)_modular"', 1)  # fmt: skip
+    )
+    assert "$(arg side)" in xacro.read_text()
+    code, stdout, err = run(capsys, "map", "--robot", xacro, "--xacro-arg", "side=right",
+                            "--duration", "0.05", "--out", tmp_path / "m", "--quiet")  # fmt: skip
+    assert code == 0, err
+    for argv in (["map", "--robot", "modular", "--out", tmp_path / "n"], ["inspect", GOOD_URDF]):
+        code, _, err = run(capsys, *argv, "--xacro-arg", "side=right")
+        lines = error_lines(err)
+        assert code == 2 and len(lines) == 1, err
+        assert "not a .xacro file" in lines[0] and "side" in lines[0] and "--xacro-arg" in lines[0]
+    assert not (tmp_path / "n").exists()
 
 
 def test_a_negative_value_after_a_space_names_the_fix(capsys, tmp_path):

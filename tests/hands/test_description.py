@@ -80,3 +80,47 @@ def test_xacro_missing_argument_raises(tmp_path):
     )
     with pytest.raises(sk.HandError, match="side"):
         sk.load_hand(src)
+
+
+def test_xacro_arguments_for_a_plain_urdf_raise(tmp_path):
+    urdf = ROOT / "urdf" / "modular.urdf"
+    with pytest.raises(sk.HandError, match="not a .xacro file.*side.*drop them"):
+        sk.load_hand(urdf, xacro_args={"side": "right"})
+    cfg = tmp_path / "hand.toml"
+    cfg.write_text(f'urdf = "{urdf}"\nxacro_args = {{ side = "right" }}\n')
+    with pytest.raises(sk.HandError, match="not a .xacro file"):
+        sk.load_hand(cfg)
+
+
+MESHY = (ROOT / "urdf" / "modular.urdf").read_text().replace(
+    '<sphere radius="0.008"/>', '<mesh filename="package://my_pkg/meshes/f.stl"/>', 1
+)
+
+
+def test_package_dirs_of_load_hand_and_of_a_config(tmp_path):
+    """package://my_pkg/... resolves as DIR/my_pkg/... for a directory given to load_hand or in
+    a config (relative to the config file); else it is warned about once, naming the ways."""
+    import warnings
+
+    urdf = tmp_path / "robot" / "hand.urdf"
+    urdf.parent.mkdir()
+    urdf.write_text(MESHY)
+    mesh = tmp_path / "ws" / "my_pkg" / "meshes" / "f.stl"
+    mesh.parent.mkdir(parents=True)
+    mesh.write_text("solid f\nendsolid f\n")
+    with pytest.warns(sk.HandWarning, match="meshes not found") as caught:
+        hand = sk.load_hand(urdf)
+    assert len(caught) == 1 and hand.missing_meshes == ["package://my_pkg/meshes/f.stl"]
+    for text in ("--package-dir DIR", "package_dirs in the hand's config", "load_hand(package_dirs"):
+        assert text in str(caught[0].message)
+    cfg = tmp_path / "configs" / "hand.toml"
+    cfg.parent.mkdir()
+    cfg.write_text('urdf = "../robot/hand.urdf"\npackage_dirs = ["../ws"]\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", sk.HandWarning)
+        assert sk.load_hand(urdf, package_dirs=[tmp_path / "ws"]).missing_meshes == []
+        assert sk.load_hand(cfg).missing_meshes == []
+        assert sk.load_hand(cfg).package_dirs[0] == str(tmp_path / "ws")
+    cfg.write_text('urdf = "../robot/hand.urdf"\npackage_dirs = "../ws"\n')
+    with pytest.raises(sk.HandError, match="package_dirs must be a list"):
+        sk.load_hand(cfg)

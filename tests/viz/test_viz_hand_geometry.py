@@ -4,6 +4,7 @@ visuals gets a skeleton."""
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -35,22 +36,26 @@ MISSING_MESH_URDF = """<robot name="meshless">
 
 
 def test_missing_meshes_are_drawn_from_the_kinematics_with_a_warning(hands, tmp_path):
+    """Warned about once, when the hand loads (saying what the view will do); the view draws
+    the links as sticks without saying it again."""
     human, _ = hands
-    robot = sk.Hand(MISSING_MESH_URDF, name="meshless")
+    with pytest.warns(sk.HandWarning) as caught:
+        robot = sk.Hand(MISSING_MESH_URDF, name="meshless")
+    assert len(caught) == 1
+    msg = str(caught[0].message)
+    assert "\n" not in msg
+    assert "no_such_package" in msg and "from its kinematics" in msg and "--package-dir" in msg
     S = np.linalg.qr(np.random.default_rng(2).normal(size=(human.nq, 2)))[0]
     traj = sk.Mapper(human, robot, synergies=S).run([0.3, 0.2], duration=0.05, dt=0.01)
     vis, _ = recording_visualizer()
-    with pytest.warns(sk.HandWarning) as caught:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", sk.HandWarning)
         info = viz.build_scene(vis, traj, human, robot)
-    msg = str(caught[0].message)
-    assert "\n" not in msg
-    assert "no_such_package" in msg and "from its kinematics" in msg
-    assert any("/robot/visuals/link_" in p for p in info.paths)  # the links, as sticks
-    with pytest.raises(HandError):  # the hand's own geometry still names the missing mesh
-        robot.geometry_model("visual")
-    out = tmp_path / "scene.html"
-    with pytest.warns(sk.HandWarning):
+        out = tmp_path / "scene.html"
         viz.export_html(traj, human, robot, out)
+    assert any("/robot/visuals/link_" in p for p in info.paths)  # the links, as sticks
+    with pytest.raises(HandError, match="--package-dir"):  # the hand's own geometry says it
+        robot.geometry_model("visual")
     assert out.is_file() and [p.name for p in tmp_path.iterdir()] == ["scene.html"]
 
 
