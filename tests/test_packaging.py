@@ -32,3 +32,18 @@ def test_the_installed_hand_sources_are_the_checkouts():
     for kind, pattern in (("urdf", "*.urdf"), ("xacro", "*.xacro")):
         names = {p.name for p in project_sources(kind).glob(pattern)}
         assert names == {p.name for p in (ROOT / kind).glob(pattern)} and names
+
+
+def test_the_license_is_an_spdx_expression():
+    """A TOML table as project.license is deprecated by setuptools (a warning on every build,
+    an error from 2027-02-18); the SPDX string needs setuptools 77."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert config["project"]["license"] == "BSD-3-Clause"
+    (setuptools,) = [r for r in config["build-system"]["requires"] if r.startswith("setuptools")]
+    assert setuptools == "setuptools>=77"
+    assert not any("License ::" in c for c in config["project"].get("classifiers", []))
+
+
+def test_the_readme_builds_the_projects_wheel_alone():
+    text = (ROOT / "README.md").read_text()
+    assert "pip wheel --no-deps ." in text and "`pip wheel .`" not in text
