@@ -111,8 +111,8 @@ def test_package_dirs_of_load_hand_and_of_a_config(tmp_path):
     with pytest.warns(sk.HandWarning, match="meshes not found") as caught:
         hand = sk.load_hand(urdf)
     assert len(caught) == 1 and hand.missing_meshes == ["package://my_pkg/meshes/f.stl"]
-    for text in ("--package-dir DIR", "package_dirs in the hand's config", "load_hand(package_dirs"):
-        assert text in str(caught[0].message)
+    ways = ("--package-dir DIR", "package_dirs in the hand's config", "load_hand(package_dirs")
+    assert all(way in str(caught[0].message) for way in ways)
     cfg = tmp_path / "configs" / "hand.toml"
     cfg.parent.mkdir()
     cfg.write_text('urdf = "../robot/hand.urdf"\npackage_dirs = ["../ws"]\n')
