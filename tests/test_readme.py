@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 from conftest import ROOT
 
 
@@ -86,6 +87,18 @@ def test_readme_own_hand_commands_run_on_a_third_party_urdf(tmp_path):
     assert (tmp_path / "my_hand.toml").is_file()
     assert (tmp_path / "my_hand_run" / "trajectory.npz").is_file()
     assert (tmp_path / "my_hand.html").is_file()
+
+
+def test_readme_synthetic_recording_has_the_dropped_frames_it_claims(tmp_path, monkeypatch):
+    """The retarget example says its pinch has dropped frames, and prints the frames held."""
+    monkeypatch.chdir(tmp_path)
+    block = next(b for b in python_blocks() if "synthetic_recording(" in b)
+    assert "dropped frames" in block and 'synthetic_recording("pinch", seconds=2.0)' in block
+    scope: dict = {}
+    exec(compile(block, "README.md", "exec"), scope)
+    lost = np.isnan(scope["keypoints"].frames).all(axis=(1, 2))
+    assert lost.sum() >= 1 and not lost[0]
+    assert scope["traj"].held.sum() == lost.sum()  # each lost frame held its last target
 
 
 def test_readme_retarget_commands_run(tmp_path, monkeypatch):

@@ -96,7 +96,9 @@ def synthetic_recording(
     noise
         Standard deviation of the Gaussian noise on every keypoint coordinate [m].
     dropped
-        Fraction of frames lost (NaN), at random.
+        Fraction of frames lost (NaN), each frame at random with this probability; when it is
+        above zero, at least one frame (never the first) is lost, so that a short recording
+        shows a loss too.
     scale
         The person's hand size against the paradigmatic hand's.
     seed
@@ -117,6 +119,9 @@ def synthetic_recording(
     keypoints += rng.normal(scale=noise, size=keypoints.shape)
     lost = rng.random(len(t)) < dropped
     lost[0] = False  # the first frame calibrates
+    if dropped > 0 and len(t) > 1 and not lost.any():
+        # drawn after the others: a recording that already lost frames is the same as before
+        lost[rng.integers(1, len(t))] = True
     keypoints[lost] = np.nan
     angles = angles.copy()
     angles[lost] = np.nan

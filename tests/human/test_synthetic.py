@@ -65,6 +65,30 @@ def test_dropped_frames_are_nan_in_both_recordings_but_never_the_first():
     assert 0.12 < lost.mean() < 0.28  # 300 frames, 20 % lost
 
 
+def test_a_short_recording_with_drops_loses_at_least_one_frame():
+    """The README's 2-s pinch at 2 % (1.2 frames expected) had none with seed 0."""
+    for seed in range(5):
+        kp, angles = synthetic_recording("pinch", seconds=2.0, seed=seed)
+        lost = np.isnan(kp.frames).all(axis=(1, 2))
+        assert lost.sum() >= 1 and not lost[0]
+        assert np.array_equal(lost, np.isnan(angles.frames).all(axis=1))
+    kp, _ = synthetic_recording("pinch", seconds=2.0, dropped=0.0)
+    assert np.isfinite(kp.frames).all()
+
+
+def test_recordings_that_lost_frames_at_random_are_unchanged():
+    """The benchmark's 4-s recordings (seeds 3-6) lost frames by chance; the at-least-one rule
+    adds none to them: the same frames as the Bernoulli draw alone."""
+    for seed in (3, 4, 5, 6):
+        kp, _ = synthetic_recording("synergies", seconds=4.0, seed=seed)
+        rng = np.random.default_rng(seed)
+        rng.normal(size=kp.frames.shape)
+        expected = rng.random(len(kp)) < 0.02
+        expected[0] = False
+        assert expected.any()
+        assert np.array_equal(np.isnan(kp.frames).all(axis=(1, 2)), expected)
+
+
 def test_no_drops_no_nan_and_the_seed_repeats():
     a, _ = synthetic_recording("synergies", seconds=1.0, dropped=0.0, seed=7)
     b, _ = synthetic_recording("synergies", seconds=1.0, dropped=0.0, seed=7)
