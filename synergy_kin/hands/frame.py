@@ -15,15 +15,25 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
+from synergy_kin.hands.tips import TipChoice
+
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
 
-__all__ = ["open_configuration", "estimate_hand_frame"]
+__all__ = [
+    "open_configuration",
+    "estimate_hand_frame",
+    "FingerGeometry",
+    "finger_geometry",
+    "is_thumb_name",
+    "own_chain",
+]
 
 _THUMB = re.compile(r"thumb|(^|[_\W])th(\d|[_\W]|$|j\d|distal|middle|proximal|tip|base|hub)", re.I)
 
@@ -34,32 +44,66 @@ def open_configuration(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return np.clip(np.zeros_like(lower), lower, upper)
 
 
-def _is_thumb(names: Sequence[str]) -> bool:
+def is_thumb_name(names: Sequence[str]) -> bool:
+    """Whether any of ``names`` (a finger's joints and tip) names a thumb (``thumb``, ``th_``,
+    ``thj1``, ``th_distal`` ...)."""
     return any(_THUMB.search(n) for n in names)
+
+
+@dataclass(frozen=True)
+class FingerGeometry:
+    """One finger at the open posture, in the model's world coordinates [m].
+
+    Attributes
+    ----------
+    tip
+        Its tip choice (:class:`~synergy_kin.hands.tips.TipChoice`).
+    chain
+        Its own movable joints, root to tip (:func:`own_chain`).
+    base
+        The origin of its first own joint.
+    tip_position
+        Its tip point.
+    flexion
+        The tip's motion when its last joint flexes [m/rad].
+    """
+
+    tip: TipChoice
+    chain: tuple[str, ...]
+    base: np.ndarray
+    tip_position: np.ndarray
+    flexion: np.ndarray
+
+
+def finger_geometry(hand: Hand) -> list[FingerGeometry]:
+    """Every finger of ``hand`` (one per tip choice, in their order) at the open posture."""
+    model, data = hand.model, hand.model.createData()
+    q_open = open_configuration(hand.lower, hand.upper)
+    pin.computeJointJacobians(model, data, hand.to_pinocchio(q_open))
+    pin.updateFramePlacements(model, data)
+    fingers = []
+    for choice in hand.tip_choices:
+        fid = model.getFrameId(choice.frame)
+        tip = data.oMf[fid].act(np.asarray(choice.offset, dtype=float))
+        chain = own_chain(hand, choice.joint)
+        base = data.oMi[model.getJointId(chain[0])].translation.copy()
+        flexion = _flexion(hand, data, choice, tip, q_open)
+        fingers.append(FingerGeometry(choice, tuple(chain), base, tip, flexion))
+    return fingers
 
 
 def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     """The rotation from the hand's base frame to the common frame (rows: common x, y, z in base
     coordinates), and how it was found. Raises ValueError when the kinematics do not tell (fewer
     than two fingers, or no flexion)."""
-    model, data = hand.model, hand.model.createData()
-    q_open = open_configuration(hand.lower, hand.upper)
-    qp = hand.to_pinocchio(q_open)
-    pin.computeJointJacobians(model, data, qp)
-    pin.updateFramePlacements(model, data)
-    fingers = []  # (names on the chain, base, tip, tip motion of the last joint)
-    for choice in hand.tip_choices:
-        fid = model.getFrameId(choice.frame)
-        tip = data.oMf[fid].act(np.asarray(choice.offset, dtype=float))
-        chain = _own_chain(hand, choice.joint)
-        base = data.oMi[model.getJointId(chain[0])].translation
-        flexion = _flexion(hand, data, choice, tip, q_open)
-        fingers.append(([*chain, choice.frame], base, tip, flexion))
+    fingers = [  # (names on the chain, base, tip, tip motion of the last joint)
+        ([*g.chain, g.tip.frame], g.base, g.tip_position, g.flexion) for g in finger_geometry(hand)
+    ]
     if len(fingers) < 2:
         raise ValueError(f"{hand.name} has {len(fingers)} finger: a frame needs two or more")
     names = [f[0] for f in fingers]
     dirs = np.array([_unit(f[2] - f[1]) for f in fingers])
-    thumbs = [i for i, n in enumerate(names) if _is_thumb(n)]
+    thumbs = [i for i, n in enumerate(names) if is_thumb_name(n)]
     if len(thumbs) == 1:
         thumb, how = thumbs[0], f"the thumb {fingers[thumbs[0]][0][-1]} (by name)"
     else:
@@ -82,7 +126,7 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     )
 
 
-def _own_chain(hand: Hand, last: str) -> list[str]:
+def own_chain(hand: Hand, last: str) -> list[str]:
     """The finger's own movable joints, root to ``last``: the joints supporting it that support
     no other finger's end."""
     model = hand.model

@@ -14,7 +14,7 @@ import numpy as np
 
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands import Hand
-from synergy_kin.hands.frame import _is_thumb
+from synergy_kin.hands.frame import is_thumb_name
 from synergy_kin.human.landmarks import INDEX_TIP, THUMB_TIP, TIPS
 
 __all__ = ["aperture", "spread", "jerk", "pearson", "thumb_and_index", "fidelity"]
@@ -59,7 +59,7 @@ def thumb_and_index(robot: Hand) -> tuple[int, int]:
     if robot.n_points < 2:
         raise ConfigurationError(f"{robot.name} has {robot.n_points} reference point; need two")
     common = robot.positions(robot.start) @ robot.hand_frame.T
-    named = [i for i, name in enumerate(robot.point_names) if _is_thumb([name])]
+    named = [i for i, name in enumerate(robot.point_names) if is_thumb_name([name])]
     thumb = named[0] if len(named) == 1 else int(np.argmin(common[:, 1]))
     others = [i for i in range(robot.n_points) if i != thumb]
     index = min(others, key=lambda i: common[i, 0])
