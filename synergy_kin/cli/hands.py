@@ -90,6 +90,7 @@ def _cmd_hands(args: argparse.Namespace) -> int:
 
 
 def _cmd_inspect(args: argparse.Namespace) -> int:
+    from synergy_kin.hands.fingers import name_fingers
     from synergy_kin.hands.inspect import HAND_CONFIG, describe_hand, write_config
     from synergy_kin.io import prepare_output_file
 
@@ -98,9 +99,10 @@ def _cmd_inspect(args: argparse.Namespace) -> int:
     # the notes are part of the description printed below; the warnings are printed here
     points = names(args.points, "--points")
     hand = load(args.source, args, points, args.root_link, quiet=False, notes=False)
-    print(describe_hand(hand))
+    fingers = name_fingers(hand)
+    print(describe_hand(hand, fingers))
     if args.write_config:
-        print(f"wrote {write_config(hand, args.write_config, force=args.force)}")
+        print(f"wrote {write_config(hand, args.write_config, force=args.force, fingers=fingers)}")
     return 0
 
 

@@ -1,50 +1,27 @@
-"""What a hand is: its kinematic tree, tips, DoF and enclosing sphere, and a config file for it.
+"""What a hand is: its kinematic tree with joint types, its named fingers, tips, DoF and
+enclosing sphere (:func:`describe_hand`), and a config file for it (:mod:`.config_writer`).
 
 Used by ``synergy-kin inspect``; the text is for people, :func:`write_config` for editing.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
-import re
-from pathlib import Path
-
 import numpy as np
 
+from synergy_kin.hands.config_writer import HAND_CONFIG, config_text, write_config
+from synergy_kin.hands.description import load_structure
+from synergy_kin.hands.fingers import HandFingers, name_fingers
 from synergy_kin.hands.hand import Hand
-from synergy_kin.io import FileKind, file_head, write_atomic
 from synergy_kin.objects import min_enclosing_sphere
 
-__all__ = ["HAND_CONFIG", "finger_chains", "describe_hand", "config_text", "write_config"]
-
-# The first line of a written config: the digest of the lines below it tells a config as written
-# (which a later run may overwrite) from one the user has edited (theirs from then on).
-_FIRST_LINE = "# Hand config written by synergy-kin inspect; sha256 of the lines below: {}"
-_FIRST_LINE_RE = re.compile(re.escape(_FIRST_LINE).replace(r"\{\}", "([0-9a-f]{16})") + "\n")
-
-
-def _digest(text: str) -> str:
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-def _is_unedited_config(path: Path) -> bool:
-    try:
-        text = file_head(path, 1 << 20).decode()
-    except UnicodeDecodeError:
-        return False
-    match = _FIRST_LINE_RE.match(text)
-    return match is not None and match.group(1) == _digest(text[match.end() :])
-
-
-#: The kind of file :func:`write_config` writes: an existing file is overwritten only when it is
-#: a config written so and not edited since (its first line's digest matches), or with ``force``.
-HAND_CONFIG = FileKind(
-    "hand config",
-    "a config is recognised by its first line '# Hand config written by synergy-kin inspect; "
-    "sha256 ...', whose digest an edit no longer matches",
-    _is_unedited_config,
-)
+__all__ = [
+    "HAND_CONFIG",
+    "finger_chains",
+    "describe_hand",
+    "arm_note",
+    "config_text",
+    "write_config",
+]
 
 
 def finger_chains(hand: Hand) -> dict[str, list[str]]:
@@ -59,8 +36,11 @@ def finger_chains(hand: Hand) -> dict[str, list[str]]:
     return chains
 
 
-def describe_hand(hand: Hand) -> str:
-    """A readable report: chains from the root with joint types and limits, tips, DoF, sphere."""
+def describe_hand(hand: Hand, fingers: HandFingers | None = None) -> str:
+    """A readable report: chains from the root with joint types, axes and limits, the named
+    fingers (``fingers``, default :func:`~synergy_kin.hands.fingers.name_fingers`), tips, DoF,
+    sphere, and a note when an arm seems to carry the hand (:func:`arm_note`)."""
+    fingers = fingers if fingers is not None else name_fingers(hand)
     mimic = hand.mimic_joints
     lines = [f"{hand.name}: {hand.nq} DoF" + (f" + {len(mimic)} mimic" if mimic else "")]
     if hand.source is not None:
@@ -69,18 +49,24 @@ def describe_hand(hand: Hand) -> str:
         lines.append(f"  root link: {hand.root_link}")
     lines.append("  kinematic chains (root to tip):")
     index = {n: i for i, n in enumerate(hand.joint_names)}
+    declared = load_structure(hand.urdf_xml, hand.name).joint_map
+    names = {f.tip: f.name for f in fingers.fingers}
     for tip, chain in finger_chains(hand).items():
-        lines.append(f"    {tip}:")
+        lines.append(f"    {tip} ({names[tip]}):" if tip in names else f"    {tip}:")
         for name in chain:
-            jtype = hand.model.joints[hand.model.getJointId(name)].shortname()
+            joint = declared[name]
+            axis = ", ".join(f"{v:g}" for v in np.asarray(joint.axis, dtype=float) + 0.0)
+            jtype = f"{joint.type} {'along' if joint.type == 'prismatic' else 'about'} ({axis})"
+            unit = "m" if joint.type == "prismatic" else "rad"
             if name in index:
                 k = index[name]
-                lims = f"[{hand.lower[k]: .3f}, {hand.upper[k]: .3f}] rad"
+                lims = f"[{hand.lower[k]: .3f}, {hand.upper[k]: .3f}] {unit}"
                 extra = f", start {hand.start[k]: .3f}"
             else:
                 master, mult, off = mimic[name]
                 lims, extra = f"mimic of {master} (x{mult:g} {off:+g})", ""
-            lines.append(f"      {name:<28s} {jtype:<22s} {lims}{extra}")
+            lines.append(f"      {name:<28s} {jtype:<30s} {lims}{extra}")
+    lines.append(f"  fingers: {fingers.how}")
     if hand.coupling.declared:
         lines.append("  joint coupling (follower = multiplier x leader + offset):")
         for name, m in hand.coupling.declared.items():
@@ -108,79 +94,24 @@ def describe_hand(hand: Hand) -> str:
     lines.append(f"  Jacobian generic rank: {hand.generic_rank} of {3 * hand.n_points} point rows")
     for note in hand.notes:
         lines.append(f"  note: {note}")
+    hint = arm_note(fingers)
+    if hint:
+        lines.append(f"  note: {hint}")
     return "\n".join(lines)
+
+
+def arm_note(fingers: HandFingers) -> str:
+    """A hint, when several movable joints move every finger (the hand hangs from an arm, or a
+    wrist), to cut the hand out at the link where the fingers branch; empty otherwise."""
+    shared = fingers.shared_joints
+    if len(shared) < 2:
+        return ""
+    return (
+        f"{len(shared)} movable joints before the fingers branch ({', '.join(shared)}) move "
+        f"every finger: if they are an arm's or a wrist's, cut the hand out at the link where "
+        f"the fingers branch with --root-link {fingers.branch_link} (root_link)"
+    )
 
 
 def _mm(offset: tuple[float, float, float]) -> str:
     return ", ".join(f"{1e3 * v:.1f}" for v in offset)
-
-
-def _toml_point(frame: str, offset: tuple[float, float, float], name: str) -> str:
-    values = ", ".join(repr(round(float(v), 9)) for v in offset)
-    label = f", name = {json.dumps(name)}" if name else ""
-    return f"{{ frame = {json.dumps(frame)}, offset = [{values}]{label} }}"
-
-
-def _toml_list(values: list) -> str:
-    return json.dumps(values)
-
-
-def config_text(hand: Hand) -> str:
-    """A hand config (TOML) reproducing ``hand``'s choices, with comments to edit them.
-
-    Its first line, ``# Hand config written by synergy-kin inspect; sha256 of the lines below:
-    HEX``, holds the first 16 hex digits of the SHA-256 of the rest: a config whose digest still
-    matches is one synergy-kin wrote and nobody edited (:data:`HAND_CONFIG`).
-    """
-    urdf = str(hand.source.resolve()) if hand.source is not None else "EDIT: path of the URDF"
-    out = [
-        f"# for {hand.name}: edit it and pass it with --config (or load_hand); once edited, it",
-        "# is not overwritten without --force. Vectors are in the hand's joint order, [rad].",
-        f"name = {json.dumps(hand.name)}",
-        f"urdf = {json.dumps(urdf)}",
-    ]
-    if hand.root_link:
-        out.append(f"root_link = {json.dumps(hand.root_link)}")
-    for tip in hand.tip_choices:
-        out.append(f"# tip {tip.frame}: {tip.reason}")
-    out.append(f"tip_frames = {_toml_list(list(hand.tip_frames))}")
-    points = [(r.frame, r.offset, r.name) for r in hand.reference_points]
-    if any(any(offset) for _, offset, _ in points) or [p[0] for p in points] != list(
-        hand.tip_frames
-    ):
-        out.append("reference_points = [")
-        out += [f"  {_toml_point(*p)}," for p in points]
-        out.append("]")
-    if not hand.mimic:
-        out.append("mimic = false")
-    out.append("# joint order: " + ", ".join(hand.joint_names))
-    out.append(f"start = {_toml_list([round(float(v), 6) for v in hand.start])}")
-    out.append(
-        "# rows: the common hand frame's x (thumb side to little finger), y (along the fingers)"
-    )
-    out.append("# and z (out of the back of the hand) in this hand's base frame")
-    out.append(f"# {hand.hand_frame_source}")
-    out.append(f"hand_frame = {_toml_list(np.round(hand.hand_frame, 12).tolist())}")
-    out.append("")
-    out.append("# joint-to-joint baseline: robot joint = human joint, or [human joint, gain]")
-    out.append("[joint_to_joint]")
-    for name in hand.joint_names:
-        out.append(f'# "{name}" = "index_j2"')
-    body = "\n".join(out) + "\n"
-    return _FIRST_LINE.format(_digest(body)) + "\n" + body
-
-
-def write_config(hand: Hand, path: str | Path, *, force: bool = False) -> Path:
-    """Write :func:`config_text` to ``path`` atomically; returns the path.
-
-    Parameters
-    ----------
-    hand
-        The hand whose choices the config reproduces.
-    path
-        The ``.toml`` file. An existing file is replaced only when it is a config written so and
-        unedited (:data:`HAND_CONFIG`), or with ``force``.
-    force
-        Overwrite an existing file that is not an unedited config.
-    """
-    return write_atomic(path, config_text(hand), HAND_CONFIG, force=force)

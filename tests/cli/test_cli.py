@@ -101,6 +101,58 @@ def test_inspect_and_write_config_round_trip(capsys, tmp_path):
     assert code == 0, err
 
 
+def test_inspect_prints_joint_types_axes_and_finger_names(capsys):
+    code, stdout, err = run(capsys, "inspect", "allegro_right")
+    assert code == 0, err
+    assert "JointModel" not in stdout
+    assert "joint_0.0" in stdout and "revolute about (0, 0, 1)" in stdout
+    assert "link_15.0_tip (thumb):" in stdout and "link_3.0_tip (index):" in stdout
+    assert "fingers: thumb link_15.0_tip, index link_3.0_tip" in stdout
+
+
+def test_write_config_templates_pair_by_finger_and_drive_the_baselines(capsys, tmp_path):
+    """A URDF without tables: the config's [joint_to_joint] and [point_pairs] are TOML entries
+    paired by finger (the modular URDF alone: its frame estimated, f3 taken as its thumb)."""
+    from synergy_kin.hands import read_config
+
+    cfg = tmp_path / "hand.toml"
+    code, stdout, err = run(capsys, "inspect", GOOD_URDF, "--write-config", cfg)
+    assert code == 0, err
+    text = cfg.read_text()
+    assert '= "index_j2"' in text and '# "' not in text.split("[joint_to_joint]")[1]
+    config = read_config(cfg)
+    assert set(config.joint_to_joint) == {f"f{i}_j{k}" for i in (1, 2, 3) for k in (1, 2, 3)}
+    assert sorted(config.joint_to_joint.values()) == sorted(
+        f"{f}_j{k}" for f in ("thumb", "index", "middle") for k in (2, 3, 4)
+    )
+    tips = {config.point_pairs[t] for t in ("f1_tip", "f2_tip", "f3_tip")}
+    assert tips == {"thumb_tip", "index_tip", "middle_tip"}
+    by_joint = {v.split("_")[0] for k, v in config.joint_to_joint.items() if k.startswith("f3")}
+    assert by_joint == {config.point_pairs["f3_tip"].removesuffix("_tip")}  # the same finger
+    for method in ("joint_to_joint", "fingertip"):
+        out = tmp_path / method
+        code, _, err = run(capsys, "map", "--config", cfg, "--method", method,
+                           "--duration", "0.05", "--out", out)  # fmt: skip
+        assert code == 0, err
+    record = json.loads((tmp_path / "fingertip" / "mapping.json").read_text())
+    assert record["method_choices"]["point_pairs"] == config.point_pairs
+    assert set(record["method_choices"]["point_pairs_from"].values()) == {"[point_pairs]"}
+
+
+def test_the_fingertip_pairs_are_printed_and_recorded(capsys, tmp_path):
+    argv = ["map", "--robot", "allegro_right", "--method", "fingertip", "--duration", "0.05",
+            "--robot-points", "link_3.0_tip,link_7.0_tip,link_11.0_tip,link_15.0_tip"]  # fmt: skip
+    code, _, err = run(capsys, *argv, "--out", tmp_path / "a")
+    assert code == 0, err
+    (note,) = [ln for ln in err.splitlines() if "fingertip pairs" in ln]
+    assert "link_3.0_tip <- index_tip (same finger: index)" in note
+    assert "link_15.0_tip <- thumb_tip (same finger: thumb)" in note
+    record = json.loads((tmp_path / "a" / "mapping.json").read_text())
+    assert record["method_choices"]["point_pairs"]["link_3.0_tip"] == "index_tip"
+    code, _, err = run(capsys, *argv, "--out", tmp_path / "b", "--quiet")
+    assert code == 0 and "fingertip pairs" not in err
+
+
 def test_quality_command_writes_the_report(capsys, tmp_path):
     code, stdout, err = run(capsys, "quality", "--out", tmp_path / "q", "--no-fig4")
     assert code == 0, err
