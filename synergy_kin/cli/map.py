@@ -4,6 +4,7 @@ write the run's directory, show it in the browser."""
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 import numpy as np
@@ -71,6 +72,9 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
         align_frames=not args.no_align_frames,
         **options,
     )  # fmt: skip
+    if not args.quiet:
+        for note in mapper.method.notes():  # e.g. which points the fingertip baseline paired
+            print(f"synergy-kin: {note}", file=sys.stderr)
     inputs = {
         "human": args.human, "robot": robot_source, "root_link": args.root_link,
         "method": args.method, "solver": args.solver, "solver_options": options,

@@ -2,6 +2,7 @@
 
 ``DIR/mapping.json``
     inputs (hands, method, solver, synergies, start configurations, dt, duration, ż), versions,
+    what the method chose (``method_choices``: the fingertip baseline's point pairs),
     k_sc, both virtual objects at the start, ``S_r`` at the start as a list of rows (robot joint
     order), and a summary of the run.
 ``DIR/trajectory.npz``
@@ -116,6 +117,7 @@ def map_to_directory(
                 "q0": start.q_r.tolist(),
             },
             "method": mapper.method.name,
+            "method_choices": mapper.method.choices(),  # e.g. the fingertip baseline's pairs
             "solver": mapper.solver.name,
             "k_sc": start.k_sc,
             "virtual_object_human": _object_json(start.object_h),

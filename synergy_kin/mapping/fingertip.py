@@ -1,12 +1,17 @@
 """The fingertip baseline: each robot reference point moves as ``k_sc`` times its human point.
 
 Cartesian point-to-point: ``ṗ_r,i = k_sc R ṗ_h,pair(i)``, solved for joints by the Mapper's solver.
+Each robot point's human point is the robot config's ``[point_pairs]`` entry; else a point on the
+human finger of the same name (thumb with thumb, index with index ...:
+:func:`synergy_kin.hands.fingers.name_fingers` on both hands); else the human point of the same
+name; else the one at the same position in the list. The pairs and how each was found are the
+method's :meth:`~Fingertip.choices` (recorded in ``mapping.json``) and :meth:`~Fingertip.notes`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -28,7 +33,8 @@ class Fingertip(MappingMethod):
     ----------
     point_pairs
         The human point index for each robot point; default: the robot config's
-        ``[point_pairs]`` (by name), else the human point of the same name, else human point i.
+        ``[point_pairs]`` (by name), else a human point on the same finger, else the human point
+        of the same name, else human point i (see the module docstring).
     """
 
     name = "fingertip"
@@ -48,12 +54,9 @@ class Fingertip(MappingMethod):
     def _pairs(self, pairs: Sequence[int] | None) -> np.ndarray:
         n_h, n_r = self.human.n_points, self.robot.n_points
         if pairs is None:
-            names = self.human.point_names
-            by_config = self.robot.point_pairs
-            pairs = []
-            for i, n in enumerate(self.robot.point_names):
-                h = by_config.get(n, n)
-                pairs.append(names.index(h) if h in names else i)
+            pairs, self.pairs_from = self._default_pairs()
+        else:
+            self.pairs_from = ("given",) * len(pairs)
         out = np.asarray(pairs, dtype=int)
         if out.shape != (n_r,) or out.min() < 0 or out.max() >= n_h:
             raise MappingError(
@@ -61,6 +64,54 @@ class Fingertip(MappingMethod):
                 f"the robot's {n_r} points; give point_pairs of length {n_r}"
             )
         return out
+
+    def _default_pairs(self) -> tuple[list[int], tuple[str, ...]]:
+        """The config's pairs, else by finger, by name, by position (the module docstring)."""
+        from synergy_kin.hands.fingers import name_fingers, point_fingers
+
+        human, robot = self.human, self.robot
+        names = human.point_names
+        config = robot.point_pairs
+        for r, h in config.items():
+            if r in robot.point_names and h not in names:
+                raise MappingError(
+                    f"[point_pairs] of {robot.name} pairs {r} with {h!r}, which is not a "
+                    f"reference point of {human.name} ({', '.join(names)}); name one of them"
+                )
+        robot_fingers = point_fingers(robot, name_fingers(robot))
+        human_fingers = point_fingers(human, name_fingers(human))
+        pairs, how = [], []
+        for i, (n, finger) in enumerate(zip(robot.point_names, robot_fingers, strict=True)):
+            if n in config:
+                pairs.append(names.index(config[n]))
+                how.append("[point_pairs]")
+            elif finger is not None and finger in human_fingers:
+                pairs.append(human_fingers.index(finger))
+                how.append(f"same finger: {finger}")
+            elif n in names:
+                pairs.append(names.index(n))
+                how.append("by name")
+            else:
+                pairs.append(i)
+                how.append("by position")
+        return pairs, tuple(how)
+
+    def choices(self) -> dict[str, Any]:
+        """``point_pairs`` (robot point -> human point) and ``point_pairs_from`` (robot point ->
+        how: ``[point_pairs]``, ``same finger: index`` ..., ``by name``, ``by position``,
+        ``given``)."""
+        r_names, h_names = self.robot.point_names, self.human.point_names
+        return {
+            "point_pairs": {r: h_names[h] for r, h in zip(r_names, self.point_pairs, strict=True)},
+            "point_pairs_from": dict(zip(r_names, self.pairs_from, strict=True)),
+        }
+
+    def notes(self) -> list[str]:
+        pairs = self.choices()
+        listed = ", ".join(
+            f"{r} <- {h} ({pairs['point_pairs_from'][r]})" for r, h in pairs["point_pairs"].items()
+        )
+        return [f"fingertip pairs (robot <- human): {listed}"]
 
     def velocity_map(self, state: MappingState) -> np.ndarray:
         """``k_sc R J_h`` on the paired points (3 n_r, nq_h)."""

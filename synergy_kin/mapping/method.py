@@ -79,6 +79,15 @@ class MappingMethod(ABC):
         (see :attr:`target`). Overridden where a vector path is cheaper than the matrix."""
         return self.velocity_map(state) @ qdot_h
 
+    def choices(self) -> dict[str, Any]:
+        """What the method chose for the user (JSON-ready; ``mapping.json`` records it as
+        ``method_choices``): empty unless a method chooses something."""
+        return {}
+
+    def notes(self) -> list[str]:
+        """The same choices, a line each for people (the command line prints them on stderr)."""
+        return []
+
     def object_velocity_map(self, state: MappingState) -> np.ndarray:
         """The robot object's commanded parameter rates per unit human joint velocity, for the
         methods that impose an object motion."""
