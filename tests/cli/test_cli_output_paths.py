@@ -218,11 +218,42 @@ def test_a_read_only_directory_is_one_line(capsys, tmp_path, command):
         locked.chmod(0o755)
 
 
-def test_a_read_only_filesystem_is_one_line(capsys):
-    """What root cannot write either: sysfs takes no new directories."""
-    if not Path("/sys/kernel").is_dir():
-        pytest.skip("no sysfs here")
-    _refused(capsys, [*BROKEN["map"], "--out", "/sys/synergy_kin_run"], "/sys")
+# The commands that write a file: argv writing FILE (refused before their input is read).
+FILE_COMMANDS = {
+    "html": lambda f, tmp: [*BROKEN["map"], "--out", tmp / "run", "--html", f],
+    "inspect": lambda f, tmp: ["inspect", "no_such_hand.urdf", "--write-config", f],
+    "learn": lambda f, tmp: ["synergies", "learn", "missing.csv", "--out", f],
+}
+
+
+def _unwritable_dirs(tmp_path: Path) -> list[Path]:
+    """Directories this process cannot create files in: sysfs (root neither), and a read-only
+    directory (which root writes into anyway)."""
+    out = [Path("/sys")] if Path("/sys/kernel").is_dir() else []
+    if os.geteuid() != 0:
+        locked = tmp_path / "locked"
+        locked.mkdir()
+        locked.chmod(0o555)
+        out.append(locked)
+    if not out:
+        pytest.skip("no directory here that this process cannot write")
+    return out
+
+
+def test_a_read_only_filesystem_is_one_line(capsys, tmp_path):
+    for where in _unwritable_dirs(tmp_path):
+        _refused(capsys, [*BROKEN["map"], "--out", where / "synergy_kin_run"], "does not accept")
+
+
+@pytest.mark.parametrize("command", list(FILE_COMMANDS))
+def test_an_output_file_in_a_read_only_or_impossible_place_is_one_line(capsys, tmp_path, command):
+    argv = FILE_COMMANDS[command]
+    suffix = {"html": ".html", "inspect": ".toml", "learn": ".npz"}[command]
+    for where in _unwritable_dirs(tmp_path):
+        _refused(capsys, argv(where / f"out{suffix}", tmp_path), "does not accept new files")
+    for path in (f"/proc/x{suffix}", str(GOOD_URDF / f"x{suffix}")):
+        _refused(capsys, argv(path, tmp_path), repr(path))
+    assert not (tmp_path / "run").exists()
 
 
 def test_a_failed_map_leaves_the_earlier_output_as_it_was(capsys, tmp_path, monkeypatch):
