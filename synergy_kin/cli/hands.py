@@ -66,7 +66,7 @@ def load(
             reference_points=points,
             root_link=root_link,
             xacro_args=xacro_args(args.xacro_arg) if xacro else None,
-            package_dirs=getattr(args, "package_dir", None),
+            package_dirs=args.package_dir,
         )
     if notes and not quiet and source not in BUILTIN_HANDS:
         for note in hand.notes:

@@ -1,5 +1,6 @@
 """What a hand is: its description (URDF, xacro), its Pinocchio model with joint order, limits,
-coupling and start, its reference points and fingertips, its config file, the built-in hands."""
+coupling and start, its reference points and fingertips, its named fingers, its config file, the
+built-in hands."""
 
 from synergy_kin.hands.builtin import (
     BUILTIN_HANDS,
@@ -11,12 +12,16 @@ from synergy_kin.hands.builtin import (
 from synergy_kin.hands.config import HandConfig, read_config
 from synergy_kin.hands.coupling import JointCoupling, Mimic
 from synergy_kin.hands.description import expand_xacro, read_description
+from synergy_kin.hands.fingers import FINGER_NAMES, Finger, HandFingers, name_fingers
 from synergy_kin.hands.hand import Hand
 from synergy_kin.hands.loading import load_hand
 from synergy_kin.hands.reference import ReferencePoint, ReferencePointLike
 
 __all__ = [
     "BUILTIN_HANDS",
+    "FINGER_NAMES",
+    "Finger",
+    "HandFingers",
     "Hand",
     "HandConfig",
     "JointCoupling",
@@ -27,6 +32,7 @@ __all__ = [
     "example_robot_data_dir",
     "expand_xacro",
     "load_hand",
+    "name_fingers",
     "package_dirs_for",
     "read_config",
     "read_description",

@@ -131,7 +131,11 @@ def _shown(path: Path, target: Path) -> str:
 
 def _protected(target: Path, shown: str) -> None:
     """Refuse the places an output directory never replaces."""
-    cwd, home = Path.cwd().resolve(), Path.home().resolve()
+    try:
+        cwd = Path.cwd().resolve()
+    except OSError:  # the current directory was deleted: nothing of it to protect
+        cwd = Path(target.anchor)
+    home = Path.home().resolve()
     if target == Path(target.anchor):
         why = "the filesystem root"
     elif target == home:
