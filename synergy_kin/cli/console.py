@@ -10,7 +10,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from synergy_kin.errors import SynergyKinWarning
+from synergy_kin.errors import HandWarning, SynergyKinWarning
 
 __all__ = [
     "PREFIX",
@@ -38,8 +38,10 @@ def note(message: str) -> None:
 
 @contextlib.contextmanager
 def warnings_to_stderr(quiet: bool = False) -> Iterator[None]:
-    """Print the library's warnings as one ``synergy-kin: warning:`` line each (none when
-    ``quiet``), each distinct message once."""
+    """Print the library's warnings as one ``synergy-kin: warning:`` line each, each distinct
+    message once; ``quiet`` drops the hand warnings (:class:`~synergy_kin.errors.HandWarning`:
+    meshes not found, a mimic made independent), which, like the notes, say what was done for a
+    hand that still works."""
     caught: list[warnings.WarningMessage] = []
     try:
         with warnings.catch_warnings(record=True) as caught:
@@ -51,7 +53,7 @@ def warnings_to_stderr(quiet: bool = False) -> Iterator[None]:
         for w in caught:
             if not issubclass(w.category, SynergyKinWarning):
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-            elif not quiet and str(w.message) not in said:
+            elif not (quiet and issubclass(w.category, HandWarning)) and str(w.message) not in said:
                 said.add(str(w.message))
                 print(f"{PREFIX} warning: {w.message}", file=sys.stderr)
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from synergy_kin.cli.console import note, start_kernels, warnings_to_stderr
+from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.cli.values import nonnegative_float
 from synergy_kin.solvers.solver import solver_names
 
@@ -18,13 +19,14 @@ def _cmd_quality(args: argparse.Namespace) -> int:
     from synergy_kin.synergies import SynergyBasis
     from synergy_kin.warmup import MAPPING
 
+    check_run_outputs(args.out, None, "quality", args.force)
     with warnings_to_stderr():
         basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
     params = QualityParameters(solver=args.solver, ellipsoid_pad=args.ellipsoid_pad)
     start_kernels(MAPPING)
     out = write_quality_report(
         args.out, synergies=basis, synergy_name=args.synergies, params=params,
-        rigid_body=not args.no_fig4, progress=note,
+        rigid_body=not args.no_fig4, force=args.force, progress=note,
     )  # fmt: skip
     print(f"quality report: {Path(out) / 'quality_report.md'}")
     return 0
@@ -46,4 +48,5 @@ def register(sub: Any) -> None:
         help="the virtual ellipsoid's strains on semi-axes padded by this fraction of the "
         "largest (default 0: the paper's)",
     )
+    add_force_option(p)
     p.set_defaults(func=_cmd_quality)

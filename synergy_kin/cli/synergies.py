@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.cli.console import warnings_to_stderr
+from synergy_kin.cli.hands import add_package_dir_option
+from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import positive_int
 
 __all__ = ["register"]
@@ -20,12 +22,15 @@ def _ratios(values: np.ndarray, limit: int = 10) -> str:
 
 def _cmd_synergies_learn(args: argparse.Namespace) -> int:
     from synergy_kin.hands import load_hand
+    from synergy_kin.io import prepare_output_file
     from synergy_kin.synergies import learn_synergies
+    from synergy_kin.synergies.formats import basis_file_kind
 
+    prepare_output_file(args.out, basis_file_kind(args.out), force=args.force)
     with warnings_to_stderr():
-        hand = load_hand(args.hand)
+        hand = load_hand(args.hand, package_dirs=args.package_dir)
         basis = learn_synergies(args.postures, hand, args.components)
-        basis.save(args.out)
+        basis.save(args.out, force=args.force)
     ratio = basis.explained_variance_ratio
     assert ratio is not None  # a learnt basis has one
     print(f"{basis.source}: {basis.nz} synergies of {hand.name} ({basis.nq} joints)")
@@ -36,6 +41,7 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
 
 
 def _cmd_synergies_show(args: argparse.Namespace) -> int:
+    from synergy_kin.hands import load_hand
     from synergy_kin.synergies import SynergyBasis, default_synergies
 
     with warnings_to_stderr():
@@ -46,7 +52,7 @@ def _cmd_synergies_show(args: argparse.Namespace) -> int:
         else:
             basis = SynergyBasis.load(args.file, mean=args.mean)
         if args.hand is not None:
-            basis = basis.for_hand(args.hand)
+            basis = basis.for_hand(load_hand(args.hand, package_dirs=args.package_dir))
     mean = "with" if basis.mean is not None else "without"
     print(f"{basis.source}: {basis.nq} joints x {basis.nz} synergies, {mean} a mean posture")
     ratio = basis.explained_variance_ratio
@@ -90,6 +96,8 @@ def register(sub: Any) -> None:
         metavar="K",
         help="synergies to keep (default: every component of non-zero variance)",
     )
+    add_force_option(p)
+    add_package_dir_option(p)
     p.set_defaults(func=_cmd_synergies_learn)
     p = syn.add_parser(
         "show",
@@ -107,4 +115,5 @@ def register(sub: Any) -> None:
         metavar="N",
         help="synergies to print (default: 3)",
     )
+    add_package_dir_option(p)
     p.set_defaults(func=_cmd_synergies_show)

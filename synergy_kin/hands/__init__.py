@@ -1,5 +1,6 @@
 """What a hand is: its description (URDF, xacro), its Pinocchio model with joint order, limits,
-coupling and start, its reference points and fingertips, its config file, the built-in hands."""
+coupling and start, its reference points and fingertips, its named fingers, its config file, the
+built-in hands."""
 
 from typing import TYPE_CHECKING
 
@@ -24,6 +25,12 @@ if TYPE_CHECKING:
     from synergy_kin.hands.description import (
         expand_xacro,
         read_description,
+    )
+    from synergy_kin.hands.fingers import (
+        FINGER_NAMES,
+        Finger,
+        HandFingers,
+        name_fingers,
     )
     from synergy_kin.hands.hand import (
         Hand,
@@ -50,6 +57,10 @@ __getattr__, __dir__ = lazy_attributes(
         "Mimic": "synergy_kin.hands.coupling",
         "expand_xacro": "synergy_kin.hands.description",
         "read_description": "synergy_kin.hands.description",
+        "FINGER_NAMES": "synergy_kin.hands.fingers",
+        "Finger": "synergy_kin.hands.fingers",
+        "HandFingers": "synergy_kin.hands.fingers",
+        "name_fingers": "synergy_kin.hands.fingers",
         "Hand": "synergy_kin.hands.hand",
         "load_hand": "synergy_kin.hands.loading",
         "ReferencePoint": "synergy_kin.hands.reference",
@@ -59,6 +70,9 @@ __getattr__, __dir__ = lazy_attributes(
 
 __all__ = [
     "BUILTIN_HANDS",
+    "FINGER_NAMES",
+    "Finger",
+    "HandFingers",
     "Hand",
     "HandConfig",
     "JointCoupling",
@@ -69,6 +83,7 @@ __all__ = [
     "example_robot_data_dir",
     "expand_xacro",
     "load_hand",
+    "name_fingers",
     "package_dirs_for",
     "read_config",
     "read_description",

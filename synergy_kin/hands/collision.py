@@ -76,7 +76,7 @@ class CollisionModel:
 
     def __init__(self, hand: Hand) -> None:
         from synergy_kin.hands.capsules import add_fitted_capsules
-        from synergy_kin.hands.frame import finger_chain
+        from synergy_kin.hands.frame import own_chain
 
         self.hand = hand
         geometry, self.source = _collision_geometry(hand)
@@ -89,7 +89,7 @@ class CollisionModel:
         model = hand.model
         owner: dict[int, int] = {}
         for k, tip in enumerate(hand.tip_choices):
-            for joint in finger_chain(hand, tip.joint):
+            for joint in own_chain(hand, tip.joint):
                 owner[int(model.getJointId(joint))] = k
         self.finger = np.array(
             [owner.get(int(g.parentJoint), -1) for g in self.geometry.geometryObjects], dtype=int

@@ -1,4 +1,5 @@
-"""Outputs: atomic files and directories, the mapping run's directory, plots."""
+"""Outputs: atomic files and directories that replace only synergy_kin's own outputs, the
+mapping run's directory, plots."""
 
 from typing import TYPE_CHECKING
 
@@ -6,20 +7,37 @@ from synergy_kin._lazy import lazy_attributes
 
 if TYPE_CHECKING:
     from synergy_kin.io.atomic import (
+        MARKER,
+        FileKind,
         atomic_directory,
+        file_head,
         prepare_output_dir,
         prepare_output_file,
+        read_marker,
         write_atomic,
     )
 
 __getattr__, __dir__ = lazy_attributes(
     __name__,
     {
+        "MARKER": "synergy_kin.io.atomic",
+        "FileKind": "synergy_kin.io.atomic",
         "atomic_directory": "synergy_kin.io.atomic",
+        "file_head": "synergy_kin.io.atomic",
         "prepare_output_dir": "synergy_kin.io.atomic",
         "prepare_output_file": "synergy_kin.io.atomic",
+        "read_marker": "synergy_kin.io.atomic",
         "write_atomic": "synergy_kin.io.atomic",
     },
 )
 
-__all__ = ["atomic_directory", "prepare_output_dir", "prepare_output_file", "write_atomic"]
+__all__ = [
+    "MARKER",
+    "FileKind",
+    "atomic_directory",
+    "file_head",
+    "prepare_output_dir",
+    "prepare_output_file",
+    "read_marker",
+    "write_atomic",
+]
