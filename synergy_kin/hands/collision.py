@@ -22,12 +22,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from synergy_kin._kernels import collision as kernels
 from synergy_kin.errors import HandError
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
 
-__all__ = ["CollisionModel", "PairDistance"]
+__all__ = ["GJK_TOLERANCE", "CollisionModel", "PairDistance"]
+
+#: coal's GJK and EPA tolerance [m] for the distances and witness points (coal's default 1e-6
+#: moves a witness point by up to a micrometre, a visible error in a limit's Jacobian row).
+GJK_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -103,8 +108,8 @@ class CollisionModel:
         for a, b in self.pairs:
             self.geometry.addCollisionPair(pin.CollisionPair(a, b))
         self.radius = np.array([_bounding_radius(g) for g in self.geometry.geometryObjects])
-        self._a = np.array([a for a, _ in self.pairs], dtype=int)
-        self._b = np.array([b for _, b in self.pairs], dtype=int)
+        self._a = np.array([a for a, _ in self.pairs], dtype=np.int64)
+        self._b = np.array([b for _, b in self.pairs], dtype=np.int64)
         # the velocity coordinates that move each geometry (its joint's supports)
         self.supports = np.zeros((len(self.finger), model.nv), dtype=bool)
         for g, obj in enumerate(self.geometry.geometryObjects):
@@ -123,28 +128,30 @@ class CollisionModel:
         data = pin.GeometryData(self.geometry)
         for request in data.distanceRequests:
             request.enable_signed_distance = True
+            # witness points to 1e-9 m apart (the limit rows are their velocities); EPA, for the
+            # penetrations, keeps its own tolerance (tighter, it fails to converge)
+            request.gjk_tolerance = GJK_TOLERANCE
         return data
 
     def candidates(self, centres: np.ndarray, reach: float) -> np.ndarray:
         """The pairs whose bounding spheres (``centres`` (G, 3) [m], :attr:`radius`) are within
         ``reach`` [m] of touching."""
-        gap = np.linalg.norm(centres[self._b] - centres[self._a], axis=1)
-        return np.flatnonzero(gap - self.radius[self._a] - self.radius[self._b] < reach)
+        return kernels.near_pairs(centres, self.radius, self._a, self._b, float(reach))
 
     def distances(self, data: pin.GeometryData, reach: float) -> list[PairDistance]:
         """The signed distances of the pairs within ``reach`` [m] (bounding spheres), from the
         placements in ``data`` (``pinocchio.updateGeometryPlacements`` first)."""
         centres = np.array([m.translation for m in data.oMg])
         out = []
-        for k in self.candidates(centres, reach):
-            result = pin.computeDistance(self.geometry, data, int(k))
-            p_a = np.array(result.getNearestPoint1())
-            p_b = np.array(result.getNearestPoint2())
-            normal = np.array(result.normal)
-            norm = float(np.linalg.norm(normal))
-            if norm > 0.0:
-                normal = normal / norm
-            out.append(PairDistance(int(k), float(result.min_distance), p_a, p_b, normal))
+        for k in self.candidates(centres, reach).tolist():
+            result = pin.computeDistance(self.geometry, data, k)
+            normal = result.normal  # unit, from a to b (coal's convention)
+            out.append(
+                PairDistance(
+                    k, result.min_distance, result.getNearestPoint1(), result.getNearestPoint2(),
+                    normal,
+                )
+            )  # fmt: skip
         return out
 
 
