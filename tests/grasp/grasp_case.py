@@ -19,6 +19,7 @@ CASE_FILE = "grasp_paradigmatic_qm_4tips.json"
 TIPS = ["thumb_tip", "index_tip", "middle_tip", "ring_tip"]
 KS_SI, KQ_SI, KZ_SI = 1e3, 1e-3, 1e-3  # SynGrasp's 1 N/mm and 1 N mm/rad in SI
 SUBSETS = range(5)  # indices into the reference's results: {1}, {1,2}, {1,2,3}, {1..4}, {1..7}
+EPS = float(np.finfo(float).eps)
 
 
 def result(case, i: int) -> dict:
@@ -40,6 +41,33 @@ def ref_normals(case) -> np.ndarray:
 def rel_err(a, b) -> float:
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+def gamma(n: int) -> float:
+    """Higham's gamma_n = n u / (1 - n u), u = eps / 2: a computed product of inner dimension n
+    obeys |fl(A B) - A B| <= gamma_n |A| |B| elementwise, whatever the BLAS kernel's order of the
+    sums and its use of FMA."""
+    u = EPS / 2
+    return n * u / (1 - n * u)
+
+
+def range_basis_wrench_bound(G, P, E) -> float:
+    """The largest |G @ E| that rounding allows for E, the SVD basis of range(P), when G P ~ 0.
+
+    E = (P + dP) V_r / sigma_r exactly for the SVD's backward error dP, ||dP||_2 <= p eps ||P||_2
+    (LAPACK; p = max(m, n) here), up to a departure from orthonormality of the same order, so
+    ||G E||_2 <= (||G P||_2 + p eps ||G||_2 ||P||_2) / sigma_r(P) + p eps ||G||_2. ||G P||_2 is
+    taken from the computed product plus its rounding (gamma), and the test's own product G @ E
+    adds gamma |G| |E|. A basis that leaves range(P) (a wrong column, a lost direction) gives
+    |G E| of order ||G||, decades above; a P that leaves null(G) is caught by |G P| itself.
+    """
+    sv = np.linalg.svd(P, compute_uv=False)
+    r = E.shape[1]
+    p = max(P.shape)
+    g2 = np.linalg.norm(G, 2)
+    gp = np.linalg.norm(G @ P, 2) + gamma(G.shape[1]) * np.linalg.norm(np.abs(G) @ np.abs(P), 2)
+    ge = (gp + p * EPS * g2 * sv[0]) / sv[r - 1] + p * EPS * g2
+    return float(ge + (gamma(G.shape[1]) * (np.abs(G) @ np.abs(E))).max())
 
 
 def analyse(hand_grasp, santello, cols, **kw):

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from grasp_case import SUBSETS, analyse, ref_matrix, result, subset_columns
+from grasp_case import (
+    SUBSETS,
+    analyse,
+    range_basis_wrench_bound,
+    ref_matrix,
+    result,
+    subset_columns,
+)
 
 from synergy_kin import grasp as gr
 
@@ -26,7 +33,9 @@ def test_internal_force_space_matches_syngrasp(case, hand_grasp, santello, i):
 @pytest.mark.parametrize("i", SUBSETS)
 def test_internal_forces_exert_no_wrench(hand_grasp, santello, case, i):
     a = analyse(hand_grasp, santello, subset_columns(result(case, i)))
-    assert np.abs(a.G @ a.E).max() < 1e-12
+    # E is computed from P, so it exerts no wrench only to ||G P|| / sigma_r(P) plus the SVD's and
+    # the products' rounding (~1e-12 here, decades below the ~1 of a basis outside null(G))
+    assert np.abs(a.G @ a.E).max() <= range_basis_wrench_bound(a.G, a.maps.P, a.E)
     assert np.abs(a.E.T @ a.E - np.eye(a.E.shape[1])).max() < 1e-12
     assert np.abs(a.G @ a.maps.P).max() < 1e-12 * np.abs(a.maps.P).max() * 1e3
 
