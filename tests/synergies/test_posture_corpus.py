@@ -21,6 +21,9 @@ from synergy_kin.synergies import (
 )
 
 TOL = 1e-5  # [m] contact and penetration tolerance of the checks (the simulation's is 1e-7)
+# [m] how well the corpus search places an object: a bisection of its height halving a 1 mm bracket
+# 30 times, on clearances that coal's GJK/EPA computes to 1e-9 m (posture_corpus._place, _Scene)
+PLACEMENT_TOL = 1e-3 * 2.0**-30 + 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -54,6 +57,13 @@ def stored_object(stored, i: int) -> pc.GraspObject:
         tuple(float(v) for v in stored["object_rpy"][i]),
         label=str(stored["object_label"][i]),
     )
+
+
+def frame_positions(hand, q) -> np.ndarray:
+    """The position of every frame of the hand model at ``q`` (hand joint order) [m], one a row."""
+    data = hand.model.createData()
+    pin.framesForwardKinematics(hand.model, data, hand.to_pinocchio(q))
+    return np.array([frame.translation for frame in data.oMf])
 
 
 def finger_distances(hand, q, obj: pc.GraspObject) -> np.ndarray:
@@ -129,7 +139,8 @@ def test_stored_basis_is_the_pca_of_the_stored_postures(hand, stored):
 
 def test_corpus_regenerates_identically(hand, stored, build_script):
     """A reduced corpus (every 12th stored grasp and the dropped objects) regenerates the stored
-    postures; the script's archive bytes are deterministic."""
+    grasps to the search's contact resolution on any CPU; on one machine the script's archive bytes
+    are deterministic."""
     by_label = {o.label: o for o in pc.corpus_objects()}
     rows = list(range(0, len(stored["postures"]), 12))
     dropped = [str(s).split(": ")[0] for s in stored["dropped"]]
@@ -137,9 +148,24 @@ def test_corpus_regenerates_identically(hand, stored, build_script):
         by_label[d] for d in dropped
     ]
     arrays = build_script.build(objects)
-    np.testing.assert_allclose(arrays["postures"], stored["postures"][rows], atol=1e-7)
+    # The search is reproducible to its contact resolution, not to its bisection step: the thumb
+    # closes along the line through a least-squares goal that SciPy stops at its default tolerances
+    # (up to 8e-5 rad from the optimum on this corpus, so 1e-7 to 3e-5 rad apart between BLAS
+    # kernels), and a finger resting on the thumb follows it. What the search fixes is where the
+    # hand is: every frame of a regenerated grasp lies within CONTACT_TOL, the distance at which the
+    # search itself calls a finger touching, of the stored grasp's (the thumb's 5 cm reach times
+    # 8e-5 rad is 4e-6 m; the kernels measure up to 4e-7 m). Another grasp (a changed constant, a
+    # posture of another row or joint order) moves some frame by millimetres.
+    for i, (got, want) in enumerate(zip(arrays["postures"], stored["postures"][rows], strict=True)):
+        moved = np.linalg.norm(frame_positions(hand, got) - frame_positions(hand, want), axis=1)
+        assert moved.max() < pc.CONTACT_TOL, f"grasp {rows[i]}: a frame moved {moved.max():.3g} m"
+    # which fingers touch is decided with CONTACT_TOL: touching fingers are within 1e-7 m of the
+    # object and the others beyond 5e-4 m, decades from the threshold either way
     np.testing.assert_array_equal(arrays["contacts"], stored["contacts"][rows])
-    np.testing.assert_allclose(arrays["object_center"], stored["object_center"][rows], atol=1e-9)
+    # the object's height is bisected 30 times in a 1 mm bracket on distances from GJK/EPA at 1e-9 m
+    np.testing.assert_allclose(
+        arrays["object_center"], stored["object_center"][rows], rtol=0, atol=PLACEMENT_TOL
+    )
     assert len(arrays["dropped"]) == len(dropped)
     assert npz_bytes(arrays) == npz_bytes(build_script.build(objects))
 
