@@ -9,6 +9,7 @@ from grasp_case import (
     KS_SI,
     KZ_SI,
     SUBSETS,
+    gamma,
     random_grasp,
     random_spd,
     ref_matrix,
@@ -53,8 +54,12 @@ def test_quasistatic_equilibria_with_general_stiffness(rng):
     s = rng.standard_normal((9, 3))
     ks, kq, kz = random_spd(rng, 12, 1e3), random_spd(rng, 9, 1e-2), random_spd(rng, 3, 1e-2)
     m = gr.quasistatic_maps(g, jac, s, ks, kq, kz)
-    # contact forces from contact deformation: dlambda = Ks (J dq - G^T du)
-    assert np.allclose(m.P, ks @ (jac @ m.Q - g.T @ m.V), rtol=0, atol=1e-12 * np.abs(m.P).max())
+    # contact forces from contact deformation: dlambda = Ks (J dq - G^T du). The right side cancels
+    # terms of |Ks| (|J| |Q| + |G^T| |V|) ~ 500 down to |P| ~ 0.1, so both sides agree to the
+    # rounding of those products (inner dimensions 9, 6 and 12: gamma_27), not to a fraction of |P|;
+    # a misplaced or missing Ks is off by |P| itself
+    terms = np.abs(ks) @ (np.abs(jac) @ np.abs(m.Q) + np.abs(g.T) @ np.abs(m.V))
+    assert np.all(np.abs(m.P - ks @ (jac @ m.Q - g.T @ m.V)) <= gamma(27) * terms)
     assert np.allclose(g @ m.P, 0, atol=1e-12 * np.abs(m.P).max() * 10)  # object in equilibrium
     assert np.allclose(m.T, jac.T @ m.P)  # torques balance the contact forces
     assert np.allclose(m.T, kq @ (s @ m.Y - m.Q))  # joint compliance: tau = Kq (S z - q)
