@@ -74,4 +74,11 @@ def entry() -> int:
         from synergy_kin._kernels import jit
 
         jit.defer()
-    return main()
+    code = main()
+    if code == INTERRUPTED:
+        # said and cleaned up already: leave now, before a finaliser that a second signal (or
+        # a C extension that saw the first) could turn into a death by SIGINT
+        sys.stderr.flush()
+        sys.stdout.flush()
+        os._exit(code)
+    return code

@@ -10,6 +10,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 from conftest import ROOT
 
 from synergy_kin.cli import INTERRUPTED, _interrupted
@@ -62,7 +63,7 @@ def test_a_first_run_says_once_that_it_compiles_in_the_background_and_a_later_ru
         np.testing.assert_allclose(a["q_r"], b["q_r"], rtol=0, atol=1e-6)
 
 
-def _interrupt(argv: list[str], cwd, seconds: float = 6.0) -> subprocess.CompletedProcess[str]:
+def _interrupt(argv: list[str], cwd, seconds: float) -> subprocess.CompletedProcess[str]:
     """Start the command, let it run ``seconds``, then press Ctrl-C (SIGINT)."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "synergy_kin.cli", *argv], cwd=cwd, stdout=subprocess.PIPE,
@@ -74,28 +75,43 @@ def _interrupt(argv: list[str], cwd, seconds: float = 6.0) -> subprocess.Complet
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
-def test_ctrl_c_during_a_map_stops_with_one_line_and_writes_nothing(tmp_path):
-    argv = ["map", "--robot", "allegro_right", "--zdot", "1,0.5", "--duration", "400",
+# while it loads the hands and while it runs (its kernels compiled or not); an interrupt before
+# Python has imported synergy_kin.cli is the interpreter's own
+MOMENTS = (3.0, 6.0)
+
+
+@pytest.mark.parametrize("seconds", MOMENTS)
+def test_ctrl_c_during_a_map_stops_with_one_line_and_writes_nothing(tmp_path, seconds):
+    argv = ["map", "--robot", "allegro_right", "--zdot", "1,0.5", "--duration", "2000",
             "--quiet", "--out", "run"]  # fmt: skip
-    done = _interrupt(argv, tmp_path)
+    done = _interrupt(argv, tmp_path, seconds)
     assert done.returncode == INTERRUPTED, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("synergy-kin: error: interrupted"), lines
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # no output, no temporary left
 
 
-def test_ctrl_c_during_a_retarget_stops_with_one_line_and_writes_nothing(tmp_path):
+@pytest.fixture(scope="module")
+def long_recording(tmp_path_factory):
     from synergy_kin.human import synthetic_recording
 
-    keypoints, _ = synthetic_recording("synergies", seconds=240.0)
-    np.save(tmp_path / "kp.npy", keypoints.frames)
-    argv = ["retarget", "--robot", "allegro_right", "--keypoints", "kp.npy", "--fps", "30",
-            "--quiet", "--out", "run"]  # fmt: skip
-    done = _interrupt(argv, tmp_path)
+    keypoints, _ = synthetic_recording("synergies", seconds=20.0)
+    path = tmp_path_factory.mktemp("long") / "kp.npy"
+    np.save(path, np.tile(keypoints.frames, (100, 1, 1)))  # 33 min at 30 fps
+    return path
+
+
+@pytest.mark.parametrize("seconds", MOMENTS)
+def test_ctrl_c_during_a_retarget_stops_with_one_line_and_writes_nothing(
+    tmp_path, long_recording, seconds
+):
+    argv = ["retarget", "--robot", "allegro_right", "--keypoints", str(long_recording),
+            "--fps", "30", "--quiet", "--out", "run"]  # fmt: skip
+    done = _interrupt(argv, tmp_path, seconds)
     assert done.returncode == INTERRUPTED, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("synergy-kin: error: interrupted"), lines
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["kp.npy"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
 def test_an_interrupt_inside_compiled_code_is_recognised():

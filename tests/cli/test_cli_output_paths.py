@@ -285,8 +285,8 @@ def test_a_failed_retarget_leaves_the_earlier_output_as_it_was(
         raise KeyboardInterrupt
 
     monkeypatch.setattr("synergy_kin.io.retarget_output.plot_retarget", interrupted)
-    with pytest.raises(KeyboardInterrupt):
-        run(capsys, *argv, "--out", out)
+    code, _, err = run(capsys, *argv, "--out", out)
+    assert code == 130 and err.startswith("synergy-kin: error: interrupted"), err
     assert _contents(out) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
 
