@@ -26,12 +26,16 @@ from synergy_kin.solvers.dls import (
     rank_arg,
 )
 from synergy_kin.solvers.limits import JointLimits
+from synergy_kin.solvers.problem import Constraint
 from synergy_kin.solvers.solver import register_solver
 
 __all__ = ["QP_BACKENDS", "qp_backends", "QpSolver"]
 
 #: The QP backends the project tests; the first is the default (fastest, exact on boxes).
 QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
+
+# a row's lower bound that binds nothing (daqp takes no infinities)
+_NO_BOUND = 1e30
 
 # Backend options: proxqp stops at its tolerance; tighten it so that the projection onto the
 # bounds moves the solution by no more than rounding.
@@ -71,6 +75,17 @@ class _Daqp:
         x, _, exitflag, _ = self._solve(P, c, self._no_rows, ub, lb, self._sense)
         return np.asarray(x) if exitflag > 0 else None
 
+    def rows(
+        self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, rows: Constraint
+    ) -> np.ndarray | None:
+        """The box and the rows ``G x <= h`` (daqp: simple bounds first, then the rows)."""
+        k = rows.h.shape[0]
+        upper = np.concatenate([ub, rows.h])
+        lower = np.concatenate([lb, np.full(k, -_NO_BOUND)])
+        sense = np.zeros(lb.shape[0] + k, dtype=c_int)
+        x, _, exitflag, _ = self._solve(P, c, np.ascontiguousarray(rows.G), upper, lower, sense)
+        return np.asarray(x) if exitflag > 0 else None
+
 
 @register_solver
 class QpSolver(DlsSolver):
@@ -105,6 +120,8 @@ class QpSolver(DlsSolver):
         self.backend = backend
         self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
         self._daqp = _Daqp() if backend == "daqp" else None
+        #: Steps whose constraint rows could not be kept with the box (solved without them).
+        self.infeasible = 0
 
     def _solve_box(
         self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
@@ -139,4 +156,40 @@ class QpSolver(DlsSolver):
             raise SolverError(
                 f"QP backend {self.backend} found no solution; try another backend or dls"
             )
+        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+
+    def solve_with_rows(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        rows: Constraint,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        """:meth:`solve` under the rows ``G q̇ <= h`` too. Where the rows and the box have no
+        common point (a step cannot undo a penetration within the joint limits), the box-only
+        solution is returned and :attr:`infeasible` counts it."""
+        if q is None or limits is None or dt is None:
+            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        J, target = check_system(J, target, columns=False)
+        r = rank_arg(rank)
+        P, c, status = kernels.qp_objective(
+            J, target, r, self.damping, self.singular_threshold, -1.0
+        )
+        if status == kernels.DLS_NEEDS_SIGMA:
+            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
+        lb, ub = limits.step_bounds(q, dt)
+        if self._daqp is not None:
+            x = self._daqp.rows(P, c, lb, ub, rows)
+        else:
+            import qpsolvers
+
+            x = qpsolvers.solve_qp(
+                P, c, G=rows.G, h=rows.h, lb=lb, ub=ub, solver=self.backend, **self._options
+            )
+        if x is None or not np.isfinite(x).all():
+            self.infeasible += 1
+            return self.solve(J, target, q, limits, dt, rank)
         return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)

@@ -12,12 +12,19 @@ from __future__ import annotations
 
 import importlib
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
 from synergy_kin.errors import SolverError
 from synergy_kin.solvers.limits import JointLimits
+from synergy_kin.solvers.problem import (
+    Constraint,
+    Objective,
+    stack_constraints,
+    stack_objectives,
+)
 
 __all__ = [
     "BUILTIN_SOLVERS",
@@ -74,6 +81,50 @@ class Solver(ABC):
             value).
         """
         return self.matrix(J, rank) @ target
+
+    def solve_problem(
+        self,
+        objectives: Sequence[Objective],
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+        constraints: Sequence[Constraint | None] = (),
+        rank: int | None = None,
+    ) -> np.ndarray:
+        """Joint velocity [rad/s] for several weighted tasks at once (the sum of their costs),
+        under the joint box and the ``constraints`` rows when the solver enforces limits (a
+        solver that does not ignores both).
+
+        Parameters
+        ----------
+        objectives
+            The tasks' objectives (:class:`synergy_kin.solvers.problem.Objective`).
+        q, limits, dt
+            As :meth:`solve`.
+        constraints
+            Rows ``G q̇ <= h`` of the limits (None entries: nothing binds).
+        rank
+            As :meth:`solve`, for the stacked system.
+        """
+        J, e = stack_objectives(objectives)
+        rows = stack_constraints(constraints, J.shape[1]) if self.enforces_limits else None
+        if rows is None:
+            return self.solve(J, e, q, limits, dt, rank)
+        return self.solve_with_rows(J, e, rows, q, limits, dt, rank)
+
+    def solve_with_rows(
+        self,
+        J: np.ndarray,
+        target: np.ndarray,
+        rows: Constraint,
+        q: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        dt: float | None = None,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        """:meth:`solve` under the extra rows ``G q̇ <= h``; a solver that enforces limits
+        implements it."""
+        raise SolverError(f"the {self.name} solver keeps no constraint rows; use qp")
 
 
 _REGISTRY: dict[str, type[Solver]] = {}

@@ -1,0 +1,24 @@
+"""The limit interface: rows ``G q̇ <= h`` a solve must keep, from a hand's state."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from synergy_kin.hands.state import HandState
+    from synergy_kin.solvers.problem import Constraint
+
+__all__ = ["Limit"]
+
+
+class Limit(ABC):
+    """A limit on the joint velocity of one step: linear rows at the hand's state."""
+
+    #: Whether the hand's state must keep its collision placements up to date for this limit.
+    needs_collisions: bool = False
+
+    @abstractmethod
+    def constraint(self, state: HandState, dt: float) -> Constraint | None:
+        """``G q̇ <= h`` (q̇ [rad/s] in the hand's joint order) for the step ``dt`` [s] from
+        ``state``, or None when nothing binds."""

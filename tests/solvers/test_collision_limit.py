@@ -1,0 +1,105 @@
+"""The self-collision limit: rows the QP keeps, so that fingers driven into each other stop at the
+margin (coal's distance after every step), where the same drive without it goes through."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import synergy_kin as sk
+from synergy_kin.errors import SolverError
+from synergy_kin.hands.state import HandState
+from synergy_kin.solvers import JointLimits, make_solver
+from synergy_kin.solvers.limits import SelfCollisionLimit
+from synergy_kin.solvers.problem import Objective
+
+DT = 1.0 / 30.0
+
+
+def _drive(hand, q, use_limit, steps=45):
+    """Every reference point pulled to their common centroid from ``q``; the smallest distance
+    between fingers over the motion [m] (every pair, from coal)."""
+    solver = make_solver("qp", damping=0.3, singular_threshold=0.0)
+    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    limit = SelfCollisionLimit()
+    state = HandState(hand, q, collisions=True)
+    target = np.tile(state.points.mean(axis=0), (hand.n_points, 1))
+    low = np.inf
+    for _ in range(steps):
+        e = (target - state.points).reshape(-1) / DT
+        rows = [limit.constraint(state, DT)] if use_limit else []
+        qdot = solver.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, rows)
+        state.update(np.clip(state.q + DT * qdot, hand.lower, hand.upper))
+        low = min(low, min(pd.distance for pd in state.distances(1.0)))
+    return low, solver.infeasible
+
+
+@pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
+def test_fingers_driven_into_each_other_stop_at_the_margin(name):
+    hand = sk.load_hand(name)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        while True:  # a random posture with the fingers apart
+            q = rng.uniform(hand.lower, hand.upper)
+            if min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) > 2e-3:
+                break
+        with_limit, infeasible = _drive(hand, q, True)
+        without, _ = _drive(hand, q, False)
+        # the margin (0.5 mm) less what the linearised step misses: a fraction of a
+        # micrometre per step here (coal's distance to 1e-9 m)
+        assert with_limit >= SelfCollisionLimit().margin - 5e-5, with_limit
+        assert infeasible == 0
+        assert without < -1e-3  # the same drive without the limit goes through
+
+
+def test_the_rows_are_the_velocity_damper():
+    """Each row is ``-d(distance)/dq`` and its bound ``gain (d - margin) / dt``."""
+    hand = sk.load_hand("allegro_right")
+    q = hand.start.copy()
+    state = HandState(hand, q, collisions=True)
+    limit = SelfCollisionLimit(reach=1.0, margin=1e-3, gain=0.25)
+    rows = limit.constraint(state, DT)
+    near = state.distances(1.0)
+    assert rows is not None and rows.G.shape == (len(near), hand.nq)
+    for i, pd in enumerate(near):
+        # coal starts each query from the last one's GJK guess: witness points agree to its
+        # tolerance (1e-9 m), rows to that times the joints' lever arms
+        np.testing.assert_allclose(rows.G[i], -state.distance_jacobian(pd), rtol=0, atol=1e-8)
+        assert rows.h[i] == pytest.approx(0.25 * (pd.distance - 1e-3) / DT, abs=1e-7)
+    close = SelfCollisionLimit(reach=0.0).constraint(state, DT)  # bounding spheres overlapping
+    assert close is None or close.G.shape[0] < rows.G.shape[0]
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"reach": -1.0}, {"margin": float("nan")}, {"gain": 0.0}, {"gain": 1.5}]
+)
+def test_bad_parameters_are_refused(kwargs):
+    with pytest.raises(SolverError):
+        SelfCollisionLimit(**kwargs)
+
+
+def test_solvers_that_ignore_limits_ignore_the_rows_and_the_qp_keeps_them():
+    hand = sk.load_hand("allegro_right")
+    state = HandState(hand, hand.start, collisions=True)
+    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    e = np.ones(state.jacobian.shape[0])
+    rows = SelfCollisionLimit(reach=1.0).constraint(state, DT)
+    assert rows is not None
+    dls = make_solver("dls")
+    np.testing.assert_array_equal(
+        dls.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, [rows]),
+        dls.solve(state.jacobian, e),
+    )
+    qp = make_solver("qp")
+    qdot = qp.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, [rows])
+    assert np.all(rows.G @ qdot <= rows.h + 1e-9)
+    # two weighted objectives are the stacked one
+    both = qp.solve_problem(
+        [Objective(state.jacobian, e, 4.0), Objective(np.eye(hand.nq), np.zeros(hand.nq), 1.0)],
+        state.q, limits, DT,
+    )  # fmt: skip
+    J = np.vstack([2.0 * state.jacobian, np.eye(hand.nq)])
+    np.testing.assert_allclose(
+        both, qp.solve(J, np.concatenate([2.0 * e, np.zeros(hand.nq)]), state.q, limits, DT),
+        rtol=0, atol=1e-12,
+    )  # fmt: skip
