@@ -15,7 +15,9 @@ def lazy_attributes(
     package: str, exports: Mapping[str, str]
 ) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """``__getattr__`` and ``__dir__`` for ``package`` whose name ``n`` comes from module
-    ``exports[n]``; a name whose module is ``package.n`` is that module (a subpackage)."""
+    ``exports[n]``; a name whose module is ``package.n`` and holds no ``n`` is that module (a
+    subpackage), as ``synergy_kin.viz``, while ``grasp_matrix`` of
+    ``synergy_kin.grasp.grasp_matrix`` is the function."""
     namespace = importlib.import_module(package).__dict__
 
     def __getattr__(name: str) -> Any:
@@ -23,7 +25,8 @@ def lazy_attributes(
         if module is None:
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
         imported = importlib.import_module(module)
-        value = imported if module == f"{package}.{name}" else getattr(imported, name)
+        subpackage = module == f"{package}.{name}" and not hasattr(imported, name)
+        value = imported if subpackage else getattr(imported, name)
         namespace[name] = value  # imported once: later look-ups are plain attributes
         return value
 

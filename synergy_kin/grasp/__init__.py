@@ -33,6 +33,10 @@ from typing import TYPE_CHECKING
 from synergy_kin._lazy import lazy_attributes
 from synergy_kin._math import skew
 
+# imported now, not lazily: the function shares its module's name, and a later import of the
+# module would otherwise bind the package's attribute to the module (numpy only)
+from synergy_kin.grasp.grasp_matrix import grasp_matrix, grasp_pinv
+
 if TYPE_CHECKING:
     from synergy_kin.grasp.analysis import (
         GraspAnalysis,
@@ -48,10 +52,6 @@ if TYPE_CHECKING:
         contact_forces,
         force_closure_cost,
         penalty,
-    )
-    from synergy_kin.grasp.grasp_matrix import (
-        grasp_matrix,
-        grasp_pinv,
     )
     from synergy_kin.grasp.internal_forces import (
         ForceClosureResult,
@@ -83,8 +83,6 @@ __getattr__, __dir__ = lazy_attributes(
         "contact_forces": "synergy_kin.grasp.force_closure",
         "force_closure_cost": "synergy_kin.grasp.force_closure",
         "penalty": "synergy_kin.grasp.force_closure",
-        "grasp_matrix": "synergy_kin.grasp.grasp_matrix",
-        "grasp_pinv": "synergy_kin.grasp.grasp_matrix",
         "ForceClosureResult": "synergy_kin.grasp.internal_forces",
         "optimise_internal_forces": "synergy_kin.grasp.internal_forces",
         "QuasistaticMaps": "synergy_kin.grasp.quasistatic",
