@@ -24,6 +24,12 @@ import numpy as np
 
 from synergy_kin._files import is_number, read_npy
 from synergy_kin.errors import ConfigurationError
+from synergy_kin.human.frames import (
+    HAND_SIZE_RANGE,
+    check_hand_size,
+    hand_size,
+    keypoint_frames,
+)
 from synergy_kin.human.landmarks import N_LANDMARKS
 
 __all__ = [
@@ -36,8 +42,6 @@ __all__ = [
     "frame_times",
 ]
 
-#: Plausible wrist-to-middle-MCP distances [m]: a hand outside is in other units.
-HAND_SIZE_RANGE = (0.02, 0.4)
 _SUFFIXES = (".npy", ".npz", ".csv", ".txt")
 
 
@@ -84,39 +88,20 @@ def frame_times(n: int, fps: float | None, t: np.ndarray | None, source: str) ->
 
 
 def check_keypoints(frames: np.ndarray, source: str = "keypoints") -> np.ndarray:
-    """Keypoint frames as a float array (T, 21, 3) [m], checked for shape and units."""
-    try:
-        arr = np.asarray(frames, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigurationError(f"{source} are not numbers; give (T, 21, 3) positions") from None
-    if arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS:
-        arr = arr.reshape(-1, N_LANDMARKS, 3)
-    if arr.ndim == 2 and arr.shape == (N_LANDMARKS, 3):
-        arr = arr[None]
-    if arr.ndim != 3 or arr.shape[1:] != (N_LANDMARKS, 3) or arr.shape[0] < 1:
-        raise ConfigurationError(
-            f"{source} have shape {arr.shape}; give (T, 21, 3): 21 landmarks (MediaPipe order) "
-            "per frame, x y z [m]"
-        )
-    if np.any(np.isinf(arr)):
-        raise ConfigurationError(f"{source} contain inf; give finite values (NaN for a lost hand)")
+    """Keypoint frames as a float array (T, 21, 3) [m], checked for shape and units (the rules
+    of one frame, :mod:`synergy_kin.human.frames`, on the recording's median hand)."""
+    arr = keypoint_frames(frames, source)
     if np.isnan(arr).all(axis=(1, 2)).all():
         raise ConfigurationError(f"{source}: every frame is NaN (no hand tracked); nothing to map")
     # the units from the wrist-to-middle-MCP distance, on the frames that have both points
-    sized = np.isfinite(arr[:, [0, 9]]).all(axis=(1, 2))
+    sizes = hand_size(arr)
+    sized = np.isfinite(sizes)
     if not sized.any():
         raise ConfigurationError(
             f"{source}: no frame has the wrist (0) and the middle finger's MCP (9), which set "
             "the keypoint frame; give them"
         )
-    size = float(np.median(np.linalg.norm(arr[sized, 9] - arr[sized, 0], axis=1)))
-    lo, hi = HAND_SIZE_RANGE
-    if not lo <= size <= hi:
-        hint = "millimetres: divide by 1000" if size > hi else "other units: give metres"
-        raise ConfigurationError(
-            f"{source}: the hand is {size:.3g} m from wrist to middle knuckle, expected "
-            f"{lo}-{hi} m; the keypoints look like {hint}"
-        )
+    check_hand_size(float(np.median(sizes[sized])), source)
     return arr
 
 
