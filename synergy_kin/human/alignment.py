@@ -13,9 +13,10 @@ is mirrored into a right one (x -> -x), as the rest of the library expects.
 The side of a hand is read from its keypoints (:func:`hand_side`): in the keypoint frame the
 thumb's base (CMC and MCP, landmarks 1 and 2) lies on the palm's side, +x for a right hand and -x
 for a left one (x = y × z flips with the hand). On the shared video (a right hand, 621 frames) it
-is at +0.087 to +0.36 hand sizes, never below; a hand given as the wrong side shows as the other.
-The thumb of a flat hand lies near the palm plane (the paradigmatic hand's open posture: -0.06 to
-+0.2), so a frame within :data:`SIDE_MARGIN` of it decides nothing.
+is +0.087 to +0.29 hand sizes (median 0.22), never below; a hand given as the wrong side shows as
+the other. The thumb of a flat hand lies near the palm plane (the synthetic recordings of the
+paradigmatic hand, 2 mm noise: -0.09 to +0.24), so a frame within :data:`SIDE_MARGIN` of it
+decides nothing and a recording's side is that of two thirds of the frames that decide.
 """
 
 from __future__ import annotations

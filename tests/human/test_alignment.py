@@ -101,3 +101,12 @@ def test_the_side_of_a_hand_from_its_thumb(local, rng):
     # invariant under the hand's pose: the side is read in its own keypoint frame
     F = Rotation.random(random_state=rng).as_matrix()
     assert hand_side(to_wrist_frame(rng.normal(size=3) + local @ F)) == "right"
+
+
+def test_the_synthetic_recordings_are_right_hands_and_their_mirrors_left():
+    from synergy_kin.human.synthetic import MOTIONS, synthetic_recording
+
+    for motion in MOTIONS:
+        frames = synthetic_recording(motion, seconds=3.0)[0].frames
+        assert hand_side(frames) == "right", motion
+        assert hand_side(mirror_left(frames)) == "left", motion
