@@ -6,7 +6,7 @@ import argparse
 from typing import NoReturn
 
 from synergy_kin import __version__
-from synergy_kin.cli import hands, map, quality, retarget, synergies
+from synergy_kin.cli import hands, map, quality, retarget, synergies, track
 from synergy_kin.cli.console import PREFIX
 
 __all__ = ["build_parser"]
@@ -36,4 +36,5 @@ def build_parser() -> argparse.ArgumentParser:
     hands.register(sub)
     retarget.register(sub)
     synergies.register(sub)
+    track.register(sub)
     return parser
