@@ -1,11 +1,21 @@
-"""Inputs from a real human hand: tracked keypoints and glove joint angles, the paradigmatic
-hand fitted to keypoints, position-level object tracking, and the Retargeter."""
+"""Inputs from a real human hand: tracked keypoints and glove joint angles, a video or camera
+tracked by MediaPipe (the ``video`` extra), the paradigmatic hand fitted to keypoints,
+position-level object tracking, and the Retargeter."""
 
 from typing import TYPE_CHECKING
 
 from synergy_kin._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from synergy_kin.human.alignment import (
+        hand_side,
+    )
+    from synergy_kin.human.detection import (
+        HandDetector,
+    )
+    from synergy_kin.human.frames import (
+        Frame,
+    )
     from synergy_kin.human.landmarks import (
         KEYPOINT_FRAME,
         LANDMARKS,
@@ -23,6 +33,12 @@ if TYPE_CHECKING:
     from synergy_kin.human.routes import (
         ROUTES,
     )
+    from synergy_kin.human.smoothing import (
+        Smoothing,
+    )
+    from synergy_kin.human.sources.tracked import (
+        TrackedRecording,
+    )
     from synergy_kin.human.synthetic import (
         MOTIONS,
         synthetic_recording,
@@ -34,6 +50,9 @@ if TYPE_CHECKING:
 __getattr__, __dir__ = lazy_attributes(
     __name__,
     {
+        "hand_side": "synergy_kin.human.alignment",
+        "HandDetector": "synergy_kin.human.detection",
+        "Frame": "synergy_kin.human.frames",
         "KEYPOINT_FRAME": "synergy_kin.human.landmarks",
         "LANDMARKS": "synergy_kin.human.landmarks",
         "TIPS": "synergy_kin.human.landmarks",
@@ -42,6 +61,8 @@ __getattr__, __dir__ = lazy_attributes(
         "read_joint_angles": "synergy_kin.human.recording",
         "read_keypoints": "synergy_kin.human.recording",
         "ROUTES": "synergy_kin.human.routes",
+        "Smoothing": "synergy_kin.human.smoothing",
+        "TrackedRecording": "synergy_kin.human.sources.tracked",
         "Retargeter": "synergy_kin.human.retargeter",
         "MOTIONS": "synergy_kin.human.synthetic",
         "synthetic_recording": "synergy_kin.human.synthetic",
@@ -50,6 +71,8 @@ __getattr__, __dir__ = lazy_attributes(
 )
 
 __all__ = [
+    "Frame",
+    "HandDetector",
     "KEYPOINT_FRAME",
     "LANDMARKS",
     "MOTIONS",
@@ -58,6 +81,9 @@ __all__ = [
     "ObjectTracker",
     "Recording",
     "Retargeter",
+    "Smoothing",
+    "TrackedRecording",
+    "hand_side",
     "keypoint_frame",
     "read_joint_angles",
     "read_keypoints",

@@ -5,23 +5,34 @@ mode (synchronous, tracking the hand from one image to the next) on each image, 
 follow, and builds a :class:`~synergy_kin.human.frames.Frame` from MediaPipe's *world* landmarks
 (metres, about the hand's centre) aligned to the wrist's keypoint frame
 (:mod:`synergy_kin.human.alignment`), then smoothed (:mod:`synergy_kin.human.smoothing`, on by
-default). A live camera uses the same VIDEO mode: :class:`~synergy_kin.human.sources.camera.Camera`
-hands it the newest image each time, dropping the ones it had no time for (``scripts/
-bench_video.py`` compares it with MediaPipe's LIVE_STREAM mode).
+default).
 
-Choices, measured on the shared video (a right hand, 1280 x 720, 621 frames; ``mediapipe`` 1.5):
+Choices, measured on the shared video (a right hand, 1280 x 720, 621 frames; ``mediapipe`` 1.5,
+2 cores, ``scripts/bench_video.py``):
 
+- Running mode VIDEO for files and cameras alike. A camera
+  (:class:`~synergy_kin.human.sources.camera.Camera`) hands the detector its newest image each
+  time, dropping the ones it had no time for. Replayed at 30 fps, VIDEO mode behind the camera
+  detected 30.0 frames/s with none dropped, latency from grab to frame 14 ms (median; p90 16 ms);
+  MediaPipe's LIVE_STREAM mode on the same replay gave the same (29.3 results/s, 14 / 16 ms),
+  with results on another thread and MediaPipe's own dropping. VIDEO is synchronous, so a frame
+  is ready when ``detect`` returns and a test can feed a file through the camera's code.
 - ``max_hands`` 1: MediaPipe runs its palm detector on every image while it tracks fewer hands
-  than it may; with one hand in view, 2 costs 2.3 times the CPU (42 against 18 ms an image).
+  than it may; with one hand in view, 2 doubles the time (13.4 against 26.4 ms of CPU an image).
   Give 2 when both hands are in view, and ``hand`` picks the one to follow.
-- ``min_score`` 0.5 (MediaPipe's default) is the palm detector's and the hand-presence model's
-  threshold: below it an image has no hand. Every frame of the video has its hand at 0.5 (and at
-  0.8); the handedness confidence there is 0.70-0.99 (median 0.97), recorded as ``score``.
+- ``min_score`` 0.5, MediaPipe's default, is the palm detector's and the hand-presence model's
+  threshold: below it an image has no hand. The video cannot tune it: every frame has its hand at
+  any threshold from 0.3 to 0.95. The handedness confidence there is 0.70-1.00 (median 0.97),
+  recorded as ``score``.
 - Handedness: the Tasks API names a non-mirrored right hand ``Right`` (the older
   ``solutions.hands`` assumed a mirrored selfie image); ``selfie=True`` swaps the names for a
   mirrored camera image. The keypoints of a hand MediaPipe names ``Left`` in the image are
   mirrored into a right hand, whatever ``selfie`` says: the image of a right hand in a mirror is
-  a left hand.
+  a left hand. On the video flipped left to right (its first 60 frames), the hand is named
+  ``Left`` and its mirrored keypoints are the unflipped ones within 6 mm (median; p95 11 mm,
+  largest 20 mm): MediaPipe's own error.
+- MediaPipe's start-up and shut-down lines on stderr are silenced (``SYNERGY_KIN_NATIVE_LOGS=1``
+  shows them).
 """
 
 from __future__ import annotations

@@ -252,3 +252,17 @@ def test_without_the_video_extra_the_error_names_it(monkeypatch, package):
         from synergy_kin.human.detection import HandDetector
 
         assert "synergy-kin[video]" in _one_line("not installed", lambda: HandDetector(MODEL))
+
+
+def test_the_video_modules_import_neither_mediapipe_nor_opencv():
+    import subprocess
+
+    code = (
+        "import sys, synergy_kin, synergy_kin.human as h\n"
+        "import synergy_kin.human.detection, synergy_kin.human.sources.camera\n"
+        "import synergy_kin.human.sources.video, synergy_kin.io.overlay, synergy_kin.cli.parser\n"
+        "h.HandDetector, h.TrackedRecording, h.Frame\n"
+        "print(sorted(m for m in ('cv2', 'mediapipe') if m in sys.modules))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and proc.stdout.strip() == "[]", proc.stderr
