@@ -5,6 +5,7 @@ mirrored images; the smoothing; the model's look-up and its errors; a missing vi
 from __future__ import annotations
 
 import sys
+import warnings
 import zipfile
 
 import numpy as np
@@ -155,6 +156,25 @@ def test_a_detector_on_a_second_video_starts_afresh():
         second = np.stack([f.keypoints for f in det.frames(images)])
         assert det.stats.frames == 15
     np.testing.assert_array_equal(first, second)
+
+
+def test_the_end_of_a_source_names_the_likely_cause():
+    need_video()
+    from synergy_kin.human.detection import DetectionStats, HandDetector
+
+    with HandDetector(MODEL) as det:
+        det.stats = DetectionStats(frames=8, degenerate=8)
+        message = _one_line("no right hand in its 8 frames", lambda: det.check("v"))
+        assert "showed no palm" in message
+        det.stats = DetectionStats(frames=8)
+        assert "--min-score" in _one_line("no right hand", lambda: det.check("v"))
+        det.stats = DetectionStats(frames=20, detected=20, side_mismatch=1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            det.check("v")  # one frame in twenty of the other shape: not worth a warning
+        with pytest.warns(sk.SynergyKinWarning, match="4 of 10 frames the keypoints look like"):
+            det.stats = DetectionStats(frames=10, detected=10, side_mismatch=4)
+            det.check("v")
 
 
 def test_bad_images_and_options_are_one_line():

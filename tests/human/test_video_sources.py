@@ -54,13 +54,17 @@ def test_the_shared_video_has_its_frames_and_times():
     np.testing.assert_allclose(t, np.arange(90) / FPS, atol=1e-9)  # the decoder's timestamps
 
 
-def test_an_avi_and_a_gif_take_their_times_from_the_file(tmp_path, avi):
+def test_an_avi_a_mov_and_a_gif_take_their_times_from_the_file(tmp_path, avi):
     from PIL import Image
 
     items = list(VideoFile(avi))
     assert [i.index for i in items] == list(range(40)) and items[0].size == (96, 64)
     np.testing.assert_allclose([i.t for i in items], np.arange(40) / 20.0, atol=1e-9)
     assert items[0].image.dtype == np.uint8 and items[0].image.shape == (64, 96, 3)
+    mov = write_video(tmp_path / "clip.mov", _images(25), fps=25.0, fourcc="mp4v")
+    items = list(VideoFile(mov))
+    assert len(items) == 25 and VideoFile(mov).fps == pytest.approx(25.0)
+    np.testing.assert_allclose([i.t for i in items], np.arange(25) / 25.0, atol=1e-6)
     gif = tmp_path / "clip.gif"
     frames = [Image.fromarray(im[..., ::-1]) for im in _images(12)]
     frames[0].save(gif, save_all=True, append_images=frames[1:], duration=100, loop=0)
