@@ -121,6 +121,8 @@ def _cmd_track(args: argparse.Namespace) -> int:
                     overlay.discard()
                 raise
     stats = detector.stats
+    if isinstance(source, Camera) and source.interrupted and not args.quiet:
+        note(f"stopped by Ctrl-C after {len(frames)} frames")
     extra = f", {dropped} dropped" if isinstance(source, Camera) else ""
     print(
         f"{source.name}: {len(recording)} frames{extra}, {recording.n_detected} with the "

@@ -264,8 +264,10 @@ class HandDetector:
         """The followed hand of a HandLandmarkerResult, as a frame."""
         best, best_score, seen = -1, -1.0, False
         for k, classes in enumerate(result.handedness):
+            label = classes[0].category_name.lower() if classes else ""
+            if label not in HANDS:  # an unnamed hand cannot be told from the other one
+                continue
             seen = True
-            label = classes[0].category_name.lower()
             person = {"right": "left", "left": "right"}[label] if self.selfie else label
             if person == self.hand and classes[0].score > best_score:
                 best, best_score = k, float(classes[0].score)
