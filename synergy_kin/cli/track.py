@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from synergy_kin.cli.console import Progress, note, warnings_to_stderr
+from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import floats
 from synergy_kin.errors import UsageError
 from synergy_kin.human.detection import DEFAULT_MAX_HANDS, DEFAULT_MIN_SCORE, HANDS
@@ -60,15 +61,17 @@ def _smoothing(args: argparse.Namespace) -> Smoothing | None:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
+    from synergy_kin.human.sources.tracked import TRACKED_RECORDING
     from synergy_kin.io.atomic import prepare_output_file
+    from synergy_kin.io.overlay import OVERLAY_VIDEO
 
     if Path(args.out).suffix.lower() != ".npz":
         raise UsageError(f"--out {args.out!r}: a tracked recording is written as .npz; name it so")
-    prepare_output_file(args.out, "tracked recording")
+    prepare_output_file(args.out, TRACKED_RECORDING, force=args.force)
     if args.overlay is not None:
         if Path(args.overlay).suffix.lower() != ".mp4":
             raise UsageError(f"--overlay {args.overlay!r}: the overlay is an .mp4; name it so")
-        prepare_output_file(args.overlay, "overlay video")
+        prepare_output_file(args.overlay, OVERLAY_VIDEO, force=args.force)
 
 
 def _cmd_track(args: argparse.Namespace) -> int:
@@ -97,7 +100,11 @@ def _cmd_track(args: argparse.Namespace) -> int:
             smoothing=smoothing,
             max_hands=args.max_hands,
         ) as detector:
-            overlay = OverlayWriter(args.overlay, fps) if args.overlay is not None else None
+            overlay = (
+                OverlayWriter(args.overlay, fps, force=args.force)
+                if args.overlay is not None
+                else None
+            )
             frames, size = [], (0, 0)
             if isinstance(source, Camera) and not args.quiet:
                 note(f"tracking {source.name}: press Ctrl-C to stop")
@@ -113,7 +120,7 @@ def _cmd_track(args: argparse.Namespace) -> int:
                 wall = time.perf_counter() - start
                 dropped = source.dropped if isinstance(source, Camera) else 0
                 recording = collect(frames, source.name, size, dropped)
-                written = [str(recording.save(args.out))]
+                written = [str(recording.save(args.out, force=args.force))]
                 if overlay is not None:
                     written.append(str(overlay.close()))
             except BaseException:
@@ -188,4 +195,5 @@ def register(sub: Any) -> None:
         "view, slower)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar, notes or warnings")
+    add_force_option(p)
     p.set_defaults(func=_cmd_track)

@@ -47,6 +47,7 @@ __all__ = [
     "FileKind",
     "read_marker",
     "file_head",
+    "npz_has_array",
     "prepare_output_dir",
     "prepare_output_file",
     "atomic_directory",
@@ -87,6 +88,18 @@ def file_head(path: Path, size: int = 4096) -> bytes:
             return fh.read(size)
     except OSError:
         return b""
+
+
+def npz_has_array(path: Path, name: str) -> bool:
+    """Whether the ``.npz`` at ``path`` holds an array ``name`` (a writer's mark); False for a
+    file that is no zip archive."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as zf:
+            return f"{name}.npy" in zf.namelist()
+    except (OSError, zipfile.BadZipFile):
+        return False
 
 
 def read_marker(directory: str | Path) -> dict[str, Any] | None:

@@ -20,9 +20,15 @@ from synergy_kin import _optional
 from synergy_kin.errors import OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import BONES
-from synergy_kin.io.atomic import prepare_output_file, write_atomic
+from synergy_kin.io.atomic import FileKind, prepare_output_file, write_atomic
 
-__all__ = ["OVERLAY_CODEC", "draw_frame", "OverlayWriter"]
+__all__ = ["OVERLAY_CODEC", "OVERLAY_VIDEO", "draw_frame", "OverlayWriter"]
+
+#: An overlay video: an .mp4 carries no mark of ours, so an existing one is replaced only with
+#: ``force`` (``--force``).
+OVERLAY_VIDEO = FileKind(
+    "overlay video", "an .mp4 holds no mark to recognise", lambda _path: False
+)
 
 #: The mp4 codec of overlays.
 OVERLAY_CODEC = "mp4v"
@@ -71,13 +77,14 @@ class OverlayWriter:
         Its frame rate [1/s] (the source's: a camera's dropped images are not in it).
     """
 
-    def __init__(self, path: str | Path, fps: float) -> None:
+    def __init__(self, path: str | Path, fps: float, *, force: bool = False) -> None:
         path = Path(path)
         if path.suffix.lower() != ".mp4":
             raise OutputError(f"an overlay is written as .mp4, not {str(path)!r}; name it .mp4")
         if not (np.isfinite(fps) and fps > 0):
             raise OutputError(f"overlay frame rate {fps!r}; give a positive number [1/s]")
-        self.path = prepare_output_file(path, "overlay video")
+        self.path = prepare_output_file(path, OVERLAY_VIDEO, force=force)
+        self.force = force
         self.fps = float(fps)
         self._tmp = tempfile.TemporaryDirectory(prefix="synergy_kin_overlay_")
         self._file = Path(self._tmp.name) / "overlay.mp4"
@@ -113,7 +120,9 @@ class OverlayWriter:
                 raise OutputError(f"overlay {self.path.name}: no frame was drawn; nothing to write")
             self._writer.release()
             self._writer = None
-            return write_atomic(self.path, self._file.read_bytes(), "overlay video")
+            return write_atomic(
+                self.path, self._file.read_bytes(), OVERLAY_VIDEO, force=self.force
+            )
         finally:
             self.discard()
 

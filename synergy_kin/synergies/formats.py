@@ -55,7 +55,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from synergy_kin.errors import SynergyError
-from synergy_kin.io import FileKind, file_head, write_atomic
+from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
 
 if TYPE_CHECKING:
@@ -313,11 +313,7 @@ def _is_our_csv(path: Path) -> bool:
 
 
 def _is_our_npz(path: Path) -> bool:
-    try:
-        with zipfile.ZipFile(path) as zf:
-            return f"{_MARK}.npy" in zf.namelist()
-    except (OSError, zipfile.BadZipFile):
-        return False
+    return npz_has_array(path, _MARK)
 
 
 def _is_our_mat(path: Path) -> bool:

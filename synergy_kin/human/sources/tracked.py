@@ -23,8 +23,18 @@ import numpy as np
 from synergy_kin.errors import ConfigurationError, OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import N_LANDMARKS
+from synergy_kin.io.atomic import FileKind, npz_has_array, write_atomic
 
-__all__ = ["RECORDING_KEYS", "TrackedRecording", "collect"]
+__all__ = ["RECORDING_KEYS", "TRACKED_RECORDING", "TrackedRecording", "collect"]
+
+# the array a saved recording carries, so that a later save may replace it
+_MARK = "synergy_kin_recording"
+#: A tracked recording file (``track --out``, a video retarget's ``keypoints.npz``).
+TRACKED_RECORDING = FileKind(
+    "tracked recording",
+    f"a recording is recognised by its array {_MARK!r}",
+    lambda path: npz_has_array(path, _MARK),
+)
 
 #: The per-frame arrays of a tracked recording file.
 RECORDING_KEYS = (
@@ -103,10 +113,8 @@ class TrackedRecording:
                 index=int(self.index[i]),
             )
 
-    def save(self, path: str | Path) -> Path:
+    def save(self, path: str | Path, *, force: bool = False) -> Path:
         """Write the recording to ``path`` (``.npz``), atomically; returns the path."""
-        from synergy_kin.io.atomic import write_atomic
-
         path = Path(path)
         if path.suffix.lower() != ".npz":
             raise OutputError(f"a tracked recording is written as .npz, not {str(path)!r}")
@@ -124,8 +132,9 @@ class TrackedRecording:
             source=np.array(self.source),
             image_size=np.array(self.image_size, dtype=int),
             dropped=np.array(self.dropped, dtype=int),
+            synergy_kin_recording=np.array(True),  # _MARK: what a later save recognises
         )
-        return write_atomic(path, buffer.getvalue(), "tracked recording")
+        return write_atomic(path, buffer.getvalue(), TRACKED_RECORDING, force=force)
 
     @classmethod
     def load(cls, path: str | Path) -> TrackedRecording:
