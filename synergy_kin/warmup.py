@@ -102,17 +102,34 @@ def _tracking() -> None:
     targets = tracking.carried_points(
         points, shape.center, shape.axes, shape.semi_axes, 0.01, cal.human_points,
         cal.human_center, cal.human_inverse_shape, cal.robot_points, cal.robot_center, cal.k,
-        np.eye(3),
+        np.eye(3), np.arange(n, dtype=np.int64), 1.0,
     )  # fmt: skip
     J = np.ascontiguousarray(rng.normal(size=(3 * n, 9)))
     tracking.tracking_task(targets, points, J, 0.3, 1.0)
 
 
+def _collisions() -> None:
+    """The self-collision limit's and the pinch's kernels: which pairs may be near, their
+    distance rows."""
+    from synergy_kin.hands import load_hand
+    from synergy_kin.hands.state import HandState
+
+    hand = load_hand("paradigmatic")
+    state = HandState(hand, hand.start, collisions=True)
+    near = state.distances(1.0)
+    state.distance_jacobians(near[:2])
+
+
 #: The groups of kernels compiled together, by name.
-GROUPS: dict[str, Callable[[], None]] = {"fits": _fits, "step": _step, "tracking": _tracking}
+GROUPS: dict[str, Callable[[], None]] = {
+    "fits": _fits,
+    "step": _step,
+    "tracking": _tracking,
+    "collisions": _collisions,
+}
 #: The groups a mapping run needs, and a retargeting run.
 MAPPING: tuple[str, ...] = ("fits", "step")
-RETARGETING: tuple[str, ...] = ("step", "tracking", "fits")
+RETARGETING: tuple[str, ...] = ("step", "tracking", "fits", "collisions")
 #: About how long one core takes to compile every group [s] (``scripts/bench_first_run.py``),
 #: for the notice of a first run.
 COMPILE_SECONDS = 40
@@ -120,13 +137,23 @@ COMPILE_SECONDS = 40
 
 def _entry_points(groups: Sequence[str]) -> list[Callable[..., Any]]:
     """The kernels each group calls from Python (their callees compile inside them)."""
-    from synergy_kin._kernels import kinematics, mvee, objects, solve, sphere, step, tracking
+    from synergy_kin._kernels import (
+        collision,
+        kinematics,
+        mvee,
+        objects,
+        solve,
+        sphere,
+        step,
+        tracking,
+    )
 
     points: dict[str, list[Callable[..., Any]]] = {
         "fits": [mvee.fit_direct, objects.ellipsoid_matrix, sphere.meb_few],
         "step": [kinematics.point_kinematics, kinematics.configuration, step.object_target,
                  step.euler, solve.dls],
         "tracking": [tracking.carried_points, tracking.tracking_task, mvee.fit_direct],
+        "collisions": [collision.unsure_pairs, collision.distance_rows],
     }  # fmt: skip
     return [entry for group in groups for entry in points[group]]
 

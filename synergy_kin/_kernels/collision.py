@@ -1,28 +1,55 @@
-"""Compiled broad phase of the self-collision pairs: which pairs' bounding spheres come near."""
+"""Compiled self-collision pieces: which pairs may have come near, and the distances' rows."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from synergy_kin._kernels.jit import kernel
 
-__all__ = ["near_pairs"]
+__all__ = ["distance_rows", "unsure_pairs"]
 
 
 @kernel
-def near_pairs(centres, radius, first, second, reach):
-    """Indices of the pairs ``(first[k], second[k])`` whose bounding spheres (``centres`` (G, 3)
-    [m], ``radius`` (G,)) are less than ``reach`` [m] from touching."""
+def distance_rows(J6, supports_a, supports_b, points_a, points_b, normals):
+    """Rows (k, nv) of ``d(distance)/dv`` for k pairs: ``n^T (J_b(p_b) - J_a(p_a))``, a point's
+    velocity ``v + ω × p`` from Pinocchio's world Jacobian J6 (6, nv) on the velocity
+    coordinates that move its geometry (``supports_*`` (k, nv)), witness points and normals
+    (k, 3) [world frame]."""
+    k, nv = normals.shape[0], J6.shape[1]
+    rows = np.zeros((k, nv))
+    for i in range(k):
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        for side in range(2):
+            if side == 0:
+                px, py, pz, sign = points_b[i, 0], points_b[i, 1], points_b[i, 2], 1.0
+            else:
+                px, py, pz, sign = points_a[i, 0], points_a[i, 1], points_a[i, 2], -1.0
+            # (p × n) · ω + n · v
+            cx, cy, cz = py * nz - pz * ny, pz * nx - px * nz, px * ny - py * nx
+            for c in range(nv):
+                moves = supports_b[i, c] if side == 0 else supports_a[i, c]
+                if moves:
+                    rows[i, c] += sign * (
+                        nx * J6[0, c] + ny * J6[1, c] + nz * J6[2, c]
+                        + cx * J6[3, c] + cy * J6[4, c] + cz * J6[5, c]
+                    )
+    return rows
+
+
+@kernel
+def unsure_pairs(q, ref_q, last, first, second, weights, reach):
+    """Indices of the pairs that may be within ``reach`` [m] now: those whose distance when last
+    computed (``last``, at ``ref_q`` (P, nq)) less the most their geometries can have moved
+    since (``weights`` (G, nq) [m/rad]: a joint's motion times the farthest any point of the
+    geometry lies from it, summed over the joints) is below ``reach``."""
     out = np.empty(first.shape[0], dtype=np.int64)
     n = 0
     for k in range(first.shape[0]):
         a, b = first[k], second[k]
-        dx = centres[b, 0] - centres[a, 0]
-        dy = centres[b, 1] - centres[a, 1]
-        dz = centres[b, 2] - centres[a, 2]
-        if math.sqrt(dx * dx + dy * dy + dz * dz) - radius[a] - radius[b] < reach:
+        moved = 0.0
+        for j in range(q.shape[0]):
+            moved += (weights[a, j] + weights[b, j]) * abs(q[j] - ref_q[k, j])
+        if last[k] - moved < reach:
             out[n] = k
             n += 1
     return out[:n]

@@ -103,9 +103,14 @@ def carried_points(
     robot_center: np.ndarray,
     scale: float,
     frame: np.ndarray,
+    pairs: np.ndarray,
+    tip_weight: float,
 ) -> np.ndarray:
     """The robot's reference points (n_r, 3) [m, its base frame] carried by the human object's
-    motion since the calibration: ``C0 + scale (c - c0) + M R M0^-1 (Q0_i - C0)``.
+    motion since the calibration, ``C0 + scale (c - c0) + M R M0^-1 (Q0_i - C0)``, plus
+    ``tip_weight`` times its paired human point's own motion beyond the object's, at the robot's
+    scale: ``scale (P_j - c - M R M0^-1 (P0_j - c0))`` for ``j = pairs[i]`` (none where
+    ``pairs[i] < 0``).
 
     ``points``, ``center``, ``axes``, ``semi``: the human points and object now; ``calib_*``: at
     the calibration (``calib_inverse_shape`` = M0^-1, padded alike); ``robot_points`` (Q0) and
@@ -120,10 +125,16 @@ def carried_points(
     out = np.empty((n, 3))
     common = np.empty(3)
     for i in range(n):
+        j = pairs[i]
         for a in range(3):
             acc = robot_center[a] + scale * (center[a] - calib_center[a])
             for b in range(3):
                 acc += f[a, b] * (robot_points[i, b] - robot_center[b])
+            if j >= 0 and tip_weight != 0.0:
+                own = points[j, a] - center[a]
+                for b in range(3):
+                    own -= f[a, b] * (calib_points[j, b] - calib_center[b])
+                acc += tip_weight * scale * own
             common[a] = acc
         for b in range(3):  # to the base frame: frame^T common
             out[i, b] = frame[0, b] * common[0] + frame[1, b] * common[1] + frame[2, b] * common[2]

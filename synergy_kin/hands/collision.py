@@ -9,20 +9,20 @@ checked against each other (adjacent ones touch by construction), nor against th
 that a URDF gives no collision geometry gets a capsule fitted to its visual geometry
 (:func:`synergy_kin.hands.capsules.fitted_capsule`).
 
-Distances are computed for the pairs whose bounding spheres come within ``reach`` [m] of each
-other (the rest are far: the limits they feed do not bind), by coal's GJK/EPA: negative when the
-geometries overlap (their penetration depth).
+Distances are coal's (GJK/EPA, negative when the geometries overlap: their penetration depth),
+through Pinocchio; a loop's :class:`~synergy_kin.hands.state.HandState` computes them only for the
+pairs that may have come within reach since it last did (:attr:`CollisionModel.motion_bound`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from synergy_kin._kernels import collision as kernels
 from synergy_kin.errors import HandError
 
 if TYPE_CHECKING:
@@ -107,9 +107,8 @@ class CollisionModel:
         )
         for a, b in self.pairs:
             self.geometry.addCollisionPair(pin.CollisionPair(a, b))
+        #: the radius [m] of a sphere about each geometry's placement that holds it
         self.radius = np.array([_bounding_radius(g) for g in self.geometry.geometryObjects])
-        self._a = np.array([a for a, _ in self.pairs], dtype=np.int64)
-        self._b = np.array([b for _, b in self.pairs], dtype=np.int64)
         # the velocity coordinates that move each geometry (its joint's supports)
         self.supports = np.zeros((len(self.finger), model.nv), dtype=bool)
         for g, obj in enumerate(self.geometry.geometryObjects):
@@ -117,6 +116,26 @@ class CollisionModel:
                 joint = model.joints[j]
                 if j > 0 and joint.nv > 0:
                     self.supports[g, joint.idx_v : joint.idx_v + joint.nv] = True
+        self.motion_bound = self._motion_bound()
+
+    def _motion_bound(self) -> np.ndarray:
+        """W (G, nq) [m/rad]: no point of geometry g moves more than ``sum_j W[g, j] |Δq_j|``
+        for a change Δq of the hand's joints: for each joint that moves it, the farthest the
+        geometry can be from that joint (the lengths of the chain between them, which no
+        posture changes, plus the geometry's own extent; 1 for a prismatic joint)."""
+        model = self.hand.model
+        W = np.zeros((len(self.finger), model.nv))
+        for g, obj in enumerate(self.geometry.geometryObjects):
+            chain = [j for j in model.supports[obj.parentJoint] if j > 0]
+            reach = self.radius[g] + float(np.linalg.norm(obj.placement.translation))
+            for i in range(len(chain) - 1, -1, -1):  # from the geometry's joint to the root
+                joint = model.joints[chain[i]]
+                if joint.nv > 0:
+                    prismatic = "Prismatic" in joint.shortname()
+                    W[g, joint.idx_v : joint.idx_v + joint.nv] = 1.0 if prismatic else reach
+                if i > 0:  # the next joint up the chain sits this far from this one
+                    reach += float(np.linalg.norm(model.jointPlacements[chain[i]].translation))
+        return np.ascontiguousarray(W @ np.abs(self.hand.velocity_coupling))
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -133,25 +152,30 @@ class CollisionModel:
             request.gjk_tolerance = GJK_TOLERANCE
         return data
 
-    def candidates(self, centres: np.ndarray, reach: float) -> np.ndarray:
-        """The pairs whose bounding spheres (``centres`` (G, 3) [m], :attr:`radius`) are within
-        ``reach`` [m] of touching."""
-        return kernels.near_pairs(centres, self.radius, self._a, self._b, float(reach))
+    def point_geometries(self, frame: str) -> list[int]:
+        """The geometries on the link a frame (e.g. a fingertip) is fixed to: those moved by
+        its joint alone."""
+        model = self.hand.model
+        joint = int(model.frames[model.getFrameId(frame)].parentJoint)
+        objects = self.geometry.geometryObjects
+        return [g for g, obj in enumerate(objects) if obj.parentJoint == joint]
 
-    def distances(self, data: pin.GeometryData, reach: float) -> list[PairDistance]:
-        """The signed distances of the pairs within ``reach`` [m] (bounding spheres), from the
-        placements in ``data`` (``pinocchio.updateGeometryPlacements`` first)."""
-        centres = np.array([m.translation for m in data.oMg])
+    def pairs_between(self, first: Sequence[int], second: Sequence[int]) -> list[int]:
+        """The indices of the pairs joining a geometry of ``first`` with one of ``second``."""
+        a, b = set(first), set(second)
+        return [
+            k for k, (x, y) in enumerate(self.pairs) if (x in a and y in b) or (x in b and y in a)
+        ]
+
+    def pair_distances(self, data: pin.GeometryData, pairs: Sequence[int]) -> list[PairDistance]:
+        """The signed distances of the pairs ``pairs`` (indices into :attr:`pairs`)."""
+        compute, geometry = pin.computeDistance, self.geometry
         out = []
-        for k in self.candidates(centres, reach).tolist():
-            result = pin.computeDistance(self.geometry, data, k)
-            normal = result.normal  # unit, from a to b (coal's convention)
-            out.append(
-                PairDistance(
-                    k, result.min_distance, result.getNearestPoint1(), result.getNearestPoint2(),
-                    normal,
-                )
-            )  # fmt: skip
+        for k in pairs:
+            r = compute(geometry, data, k)
+            # the normal is unit, from a to b (coal's convention)
+            out.append(PairDistance(k, r.min_distance, r.getNearestPoint1(), r.getNearestPoint2(),
+                                    r.normal))  # fmt: skip
         return out
 
 

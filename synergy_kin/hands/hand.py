@@ -405,6 +405,14 @@ class Hand:
             self._velocity_coupling = C
         return self._velocity_coupling
 
+    def has_geometry(self) -> bool:
+        """Whether the hand has collision or visual geometry to check its fingers with."""
+        try:
+            self.collision_model()
+        except HandError:
+            return False
+        return True
+
     def collision_model(self) -> CollisionModel:
         """The hand's self-collision geometry and pairs (:mod:`synergy_kin.hands.collision`),
         built on first use."""

@@ -9,10 +9,13 @@ tasks and limits.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
+
+from synergy_kin._kernels import collision as kernels
 
 if TYPE_CHECKING:
     from synergy_kin.hands.collision import CollisionModel, PairDistance
@@ -39,8 +42,20 @@ class HandState:
         self.hand = hand
         self.data = hand.model.createData()
         self.collision: CollisionModel | None = hand.collision_model() if collisions else None
-        self.geometry_data = self.collision.data() if self.collision is not None else None
+        self.reset()
         self.update(hand.as_configuration(q))
+
+    def reset(self) -> None:
+        """Forget what the collision queries remember (coal's starting guesses, the distances
+        last computed), so that a loop run again computes exactly what it did."""
+        self.geometry_data = self.collision.data() if self.collision is not None else None
+        if self.collision is not None:
+            # each pair's distance when last computed, and the joints then (the broad phase)
+            n_pairs = len(self.collision.pairs)
+            self._last = np.full(n_pairs, -np.inf)
+            self._ref_q = np.zeros((n_pairs, self.hand.nq))
+            self._first = np.array([a for a, _ in self.collision.pairs], dtype=np.int64)
+            self._second = np.array([b for _, b in self.collision.pairs], dtype=np.int64)
 
     def update(self, q: np.ndarray) -> None:
         """Move to ``q`` (a float array (nq,) [rad], not checked: the loop's own): forward
@@ -55,21 +70,42 @@ class HandState:
             )
 
     def distances(self, reach: float) -> list[PairDistance]:
-        """The self-collision pairs within ``reach`` [m] and their signed distances now."""
+        """The self-collision pairs that may be within ``reach`` [m], with their signed distances
+        now: every pair whose distance, when last computed, less the most its links can have
+        moved since (:attr:`CollisionModel.motion_bound`), is under ``reach`` (no pair closer
+        than ``reach`` is left out)."""
         if self.collision is None or self.geometry_data is None:
             return []
-        return self.collision.distances(self.geometry_data, reach)
+        unsure = kernels.unsure_pairs(
+            self.q, self._ref_q, self._last, self._first, self._second,
+            self.collision.motion_bound, float(reach),
+        )  # fmt: skip
+        near = self.collision.pair_distances(self.geometry_data, unsure.tolist())
+        for pd in near:
+            self._last[pd.pair] = pd.distance
+            self._ref_q[pd.pair] = self.q
+        return near
+
+    def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:
+        """The signed distances now of the collision pairs ``pairs`` (their indices)."""
+        if self.collision is None or self.geometry_data is None:
+            return []
+        return self.collision.pair_distances(self.geometry_data, pairs)
 
     def distance_jacobian(self, pd: PairDistance) -> np.ndarray:
         """d(distance)/dq (nq,) of a pair at its witness points: ``n^T (J_b(p_b) - J_a(p_a))``
         in the hand's joint order (each witness point fixed on its geometry)."""
+        return self.distance_jacobians([pd])[0]
+
+    def distance_jacobians(self, pairs: Sequence[PairDistance]) -> np.ndarray:
+        """:meth:`distance_jacobian` of several pairs at once, rows (k, nq)."""
         assert self.collision is not None
-        a, b = self.collision.pairs[pd.pair]
-        J6 = self.data.J.reshape(6, -1)
-        n = pd.normal
-        row = np.zeros(J6.shape[1])
-        for geometry, point, sign in ((b, pd.point_b, 1.0), (a, pd.point_a, -1.0)):
-            mask = self.collision.supports[geometry]
-            # v_p = v + ω × p: n·v_p = n·v + (p × n)·ω
-            row[mask] += sign * (n @ J6[:3, mask] + np.cross(point, n) @ J6[3:, mask])
-        return row @ self.hand.velocity_coupling
+        model = self.collision
+        first = np.array([model.pairs[pd.pair][0] for pd in pairs], dtype=np.int64)
+        second = np.array([model.pairs[pd.pair][1] for pd in pairs], dtype=np.int64)
+        rows = kernels.distance_rows(
+            self.data.J.reshape(6, -1), model.supports[first], model.supports[second],
+            np.array([pd.point_a for pd in pairs]), np.array([pd.point_b for pd in pairs]),
+            np.array([pd.normal for pd in pairs]),
+        )  # fmt: skip
+        return rows @ self.hand.velocity_coupling

@@ -21,36 +21,81 @@ coincide, holds the last target, and is counted.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
+from dataclasses import fields
+from pathlib import Path
 from time import perf_counter_ns
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from synergy_kin.errors import ConfigurationError, MappingError
+from synergy_kin.errors import ConfigurationError, HandError, MappingError, SynergyKinWarning
 from synergy_kin.hands import Hand, load_hand
 from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.pairing import point_pairs
+from synergy_kin.human.calibration import (
+    fit_posture,
+    hand_scale,
+    human_finger_lengths,
+    robot_finger_lengths,
+)
+from synergy_kin.human.config import TRACKING_DAMPING, RetargetConfig
+from synergy_kin.human.fidelity import thumb_and_index
+from synergy_kin.human.frames import check_hand_size, hand_size
 from synergy_kin.human.hand_fit import HandFit
-from synergy_kin.human.landmarks import N_LANDMARKS, PARADIGMATIC_FRAMES, TIPS, mirror_left
-from synergy_kin.human.recording import check_angles, check_keypoints, frame_times
+from synergy_kin.human.landmarks import (
+    INDEX_TIP,
+    LANDMARKS,
+    N_LANDMARKS,
+    PARADIGMATIC_FRAMES,
+    THUMB_TIP,
+    TIPS,
+    mirror_left,
+)
+from synergy_kin.human.pinch import PinchTask
+from synergy_kin.human.recording import Recording, check_angles, check_keypoints, frame_times
 from synergy_kin.human.routes import CALIBRATIONS, ROUTES
+from synergy_kin.human.sources.tracked import TrackedRecording
 from synergy_kin.human.tracking import ObjectTracker
 from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import fit_virtual_object
 from synergy_kin.solvers import DlsSolver, Solver, make_solver
+from synergy_kin.solvers.limits import Limit, SelfCollisionLimit
 
-__all__ = ["ROUTES", "CALIBRATIONS", "Retargeter"]
+__all__ = ["ROUTES", "CALIBRATIONS", "TRACKING_DAMPING", "StepResult", "Retargeter"]
 
-#: The damping [m] of a solver given by name: the tracking follows the keypoints' noise less
-#: (chosen on ``scripts/bench_retarget.py``: the jerk falls 4.5 times from 1e-3, the aperture and
-#: spread r stay).
-TRACKING_DAMPING = 0.3
+#: The finger of each fingertip landmark.
+_TIP_FINGER = {4: "thumb", 8: "index", 12: "middle", 16: "ring", 20: "little"}
 #: Points closer together than this [m] are one point: no object, the frame is held.
 COINCIDENT = 1e-6
 
 
+class StepResult(NamedTuple):
+    """What one frame of a retargeting gave.
+
+    Attributes
+    ----------
+    q_r
+        The robot configuration [rad] (a copy).
+    held
+        Whether the frame was lost (its last target held).
+    human_points
+        The human points tracked (n, 3) [m, the common frame], None for a lost frame.
+    """
+
+    q_r: np.ndarray
+    held: bool
+    human_points: np.ndarray | None
+
+
 class Retargeter:
     """Drive ``robot`` from a human hand's keypoints (21, 3) or joint angles (20,).
+
+    The settings are a :class:`~synergy_kin.human.config.RetargetConfig` (``config``), each of
+    which may also be given by name (``Retargeter(robot, "object", tip_weight=0.5)``); what a
+    config cannot hold (a solver or synergy basis object, a calibration frame, a posture array) is
+    given by name too.
 
     Parameters
     ----------
@@ -61,98 +106,133 @@ class Retargeter:
         ``"object"`` or ``"synergies"`` (joint angles take the synergies route).
     solver
         A solver name or instance (default ``"qp"``: the joint limits hold).
-    method
-        The virtual object: ``"ellipsoid"`` or ``"sphere"``.
-    human_keypoints
-        Landmarks whose object is tracked (default the five tips).
+    config
+        The settings (default :class:`~synergy_kin.human.config.RetargetConfig`'s); named options
+        override them.
     calibration
-        ``"reference"``, ``"first"``, ``"open"`` or a frame (see the module docstring).
-    synergies, synergies_k
-        The basis (default :func:`synergy_kin.default_synergies`) and how many synergies the
-        posture is projected on (synergies route).
-    feed_forward
-        Synergies route: move the robot by the paper's rate map ``S_r`` (eq. 19) for the change
-        of z before each correction. Off by default: on the benchmark it left the aperture and
-        spread r as they were or lowered them, doubled the jerk and tripled the time per frame
-        (the position-level target already holds the synergy change).
-    fps
-        Frame rate of :meth:`step` [1/s] (:meth:`run` takes times from its input).
-    gain, center_weight, pad
-        Of the tracking (:class:`synergy_kin.human.tracking.ObjectTracker`).
-    rotation
-        A 3 x 3 rotation from the input's frame to the keypoint frame
-        (:data:`synergy_kin.human.landmarks.KEYPOINT_FRAME`); default: already in it.
-    left
-        The keypoints are of a left hand: mirrored into a right hand's (x -> -x).
+        ``"reference"``, ``"first"``, ``"open"``, a frame number of :meth:`run`'s recording, or
+        a frame (keypoints (21, 3) or angles (20,)); see the module docstring.
+    synergies
+        A basis object or file (default :func:`synergy_kin.default_synergies`).
     robot_q0
-        The robot's configuration at the calibration [rad]; default its start (its open
-        configuration for ``calibration="open"``).
-    **solver_options
-        For :func:`synergy_kin.solvers.make_solver` (e.g. ``damping``; default for a damped
-        solver given by name: :data:`TRACKING_DAMPING`, without singularity damping).
+        The robot's configuration at the calibration [rad]; default: the posture fitted to the
+        human's calibration points at the hands' scale (:mod:`synergy_kin.human.calibration`),
+        the robot's open configuration for ``calibration="open"``.
+    **options
+        Other settings of the config (``tip_weight``, ``scale``, ``collisions``, ``pinch``,
+        ``velocity_scale``, ``center_weight``, ``pad``, ``gain``, ``human_keypoints``,
+        ``rotation``, ``left``, ``synergies_k``, ``feed_forward``, ``fps``, ``method``,
+        ``damping``, ``backend``), and options of :func:`synergy_kin.solvers.make_solver` (e.g.
+        ``singular_threshold``).
     """
 
     def __init__(
         self,
         robot: Hand | str,
-        route: str = "object",
-        solver: str | Solver = "qp",
+        route: str | None = None,
+        solver: str | Solver | None = None,
         *,
-        method: str = "ellipsoid",
-        human_keypoints: Sequence[int] = TIPS,
-        calibration: str | Sequence[Any] | np.ndarray = "reference",
+        config: RetargetConfig | None = None,
+        calibration: str | int | Sequence[Any] | np.ndarray | None = None,
         synergies: Any = None,
-        synergies_k: int = 5,
-        feed_forward: bool = False,
-        fps: float = 30.0,
-        gain: float = 1.0,
-        center_weight: float = 0.3,
-        pad: float = 0.3,
-        rotation: Sequence[Sequence[float]] | np.ndarray | None = None,
-        left: bool = False,
         robot_q0: Sequence[float] | np.ndarray | None = None,
-        **solver_options: Any,
+        **options: Any,
     ) -> None:
-        if route not in ROUTES:
-            raise MappingError(f"unknown route {route!r}; choose one of {', '.join(ROUTES)}")
+        known = {f.name for f in fields(RetargetConfig)}
+        settings = {k: options.pop(k) for k in list(options) if k in known}
+        if route is not None:
+            settings["route"] = route
+        if isinstance(solver, str):
+            settings["solver"] = solver
+        self._calibration_frame: np.ndarray | None = None
+        if isinstance(calibration, str) or (
+            isinstance(calibration, int | np.integer) and not isinstance(calibration, bool)
+        ):
+            cal = calibration
+            settings["calibration"] = cal if isinstance(cal, str) else int(cal)
+        elif calibration is not None:
+            self._calibration_frame = np.asarray(calibration, dtype=float)
+        if isinstance(synergies, str | Path):
+            settings["synergies"] = str(synergies)
+            synergies = None
+        if robot_q0 is not None:
+            settings["robot_q0"] = np.asarray(robot_q0, dtype=float).reshape(-1).tolist()
+        self.config = (config or RetargetConfig()).replace(**settings)
+        cfg = self.config
         self.robot = robot if isinstance(robot, Hand) else load_hand(robot)
-        self.route, self.method, self.left = route, method, bool(left)
-        self.feed_forward = bool(feed_forward)
+        self.route, self.method, self.left = cfg.route, cfg.method, cfg.left
+        self.feed_forward = cfg.feed_forward
+        solver_options = dict(options)
+        if cfg.damping is not None:
+            solver_options["damping"] = cfg.damping
+        if cfg.backend is not None:
+            solver_options["backend"] = cfg.backend
+        chosen = solver if isinstance(solver, Solver) else cfg.solver
         # the rate map keeps the solver's own damping: the tracking's would damp it away
-        self._rate_solver = make_solver(solver, **solver_options)
+        self._rate_solver = make_solver(chosen, **solver_options)
         self.solver = self._rate_solver
         if (
-            isinstance(solver, str)
+            isinstance(chosen, str)
             and isinstance(self.solver, DlsSolver)
             and "damping" not in solver_options
         ):
             # the tracking damping dwarfs the singularity damping (<= max_damping² = 4e-4 m²)
             tracking = {"damping": TRACKING_DAMPING, "singular_threshold": 0.0, **solver_options}
-            self.solver = make_solver(solver, **tracking)
-        self.fps = 1.0 / float(frame_times(2, fps, None, "the Retargeter")[1])
-        self.human_keypoints = self._indices(human_keypoints)
-        self.rotation = self._rotation(rotation)
+            self.solver = make_solver(chosen, **tracking)
+        self.fps = 1.0 / float(frame_times(2, cfg.fps, None, "the Retargeter")[1])
+        self.rotation = self._rotation(cfg.rotation)
         self.fit = HandFit()
+        self._pairing(cfg.human_keypoints)
         # the paradigmatic hand carrying only the landmarks tracked (fewer points per frame)
         self._landmark_hand = load_hand(
             "paradigmatic", reference_points=[PARADIGMATIC_FRAMES[i] for i in self.human_keypoints]
         )
         #: keypoint frame -> the human's common frame (row vectors: ``common = kp @ G``)
         self._to_common = np.ascontiguousarray(self.fit.keypoint_to_common.T)
-        self.tracker = ObjectTracker(self.robot, self.solver, method, gain, center_weight, pad)
-        self.calibration = self._calibration(calibration)
+        self.notes: list[str] = []
+        rows, tasks = self._limits_and_tasks()
+        self.tracker = ObjectTracker(
+            self.robot, self.solver, cfg.method, cfg.gain, cfg.center_weight, cfg.pad,
+            pairs=self.pairs, tip_weight=cfg.tip_weight, velocity_scale=cfg.velocity_scale,
+            limits=rows, tasks=tasks,
+        )  # fmt: skip
+        self.calibration = self._calibration(
+            cfg.calibration if self._calibration_frame is None else self._calibration_frame
+        )
+        self._given_q0 = None if cfg.robot_q0 is None else self.robot.as_configuration(
+            cfg.robot_q0, check_limits=True, what="robot start"
+        )  # fmt: skip
         default_q0 = (
             open_configuration(self.robot.lower, self.robot.upper)
             if isinstance(self.calibration, str) and self.calibration == "open"
             else self.robot.start
         )
-        self.robot_q0 = self.robot.as_configuration(
-            default_q0 if robot_q0 is None else robot_q0, check_limits=True, what="robot start"
-        )
-        self._synergy_setup(synergies, synergies_k)
+        self.start_q = self._given_q0 if self._given_q0 is not None else default_q0
+        self._synergy_setup(synergies if synergies is not None else cfg.synergies, cfg.synergies_k)
         self.reset()
 
     # ---------------------------------------------------------------------------------- set-up
+    def _pairing(self, human_keypoints: Sequence[int] | None) -> None:
+        """The landmarks tracked and, for each robot point, the tracked point it follows with its
+        own motion (-1: none): by default the fingertips of the robot's fingers, finger by finger
+        (:func:`synergy_kin.hands.pairing.point_pairs`)."""
+        tips = load_hand("paradigmatic", reference_points=[PARADIGMATIC_FRAMES[i] for i in TIPS])
+        pairs, how = point_pairs(tips, self.robot)
+        paired = [TIPS[j] for j in pairs]
+        if human_keypoints is None:
+            paired_ok = len(set(paired)) == len(paired) and len(paired) >= 2
+            chosen = paired if paired_ok else list(TIPS)
+        else:
+            chosen = list(human_keypoints)
+        self.human_keypoints = self._indices(chosen)
+        tracked = self.human_keypoints.tolist()
+        self.pairs = np.array([tracked.index(k) if k in tracked else -1 for k in paired])
+        #: robot point -> (human landmark it follows, how the pair was found)
+        self.point_pairs = {
+            name: (LANDMARKS[k], why)
+            for name, k, why in zip(self.robot.point_names, paired, how, strict=True)
+        }
+
     @staticmethod
     def _indices(indices: Sequence[int]) -> np.ndarray:
         try:
@@ -167,11 +247,35 @@ class Retargeter:
             raise MappingError(f"human keypoints {arr.tolist()} repeat a landmark; list each once")
         return arr
 
+    def _limits_and_tasks(self) -> tuple[list[Limit], list[PinchTask]]:
+        """The self-collision limit and the pinch, where the settings ask for them and the
+        robot has the geometry (else a note says why not)."""
+        cfg, robot = self.config, self.robot
+        rows: list[Limit] = []
+        tasks: list[PinchTask] = []
+        if not (cfg.collisions or cfg.pinch):
+            return rows, tasks
+        try:
+            robot.collision_model()
+        except HandError as exc:
+            self.notes.append(f"no self-collision limit or pinch: {exc}")
+            return rows, tasks
+        if cfg.collisions and self.solver.enforces_limits:
+            rows.append(SelfCollisionLimit())
+        if cfg.pinch:
+            thumb, index = thumb_and_index(robot)
+            if thumb == index:
+                self.notes.append("no pinch: the robot has no thumb and index finger")
+            else:
+                tasks.append(PinchTask(robot, thumb, index))
+        return rows, tasks
+
     @staticmethod
-    def _rotation(rotation: Sequence[Sequence[float]] | np.ndarray | None) -> np.ndarray | None:
+    def _rotation(rotation: Sequence[Any] | np.ndarray | None) -> np.ndarray | None:
         if rotation is None:
             return None
-        R = np.asarray(rotation, dtype=float)
+        flat = np.asarray(rotation, dtype=float).reshape(-1)
+        R = flat.reshape(3, 3) if flat.size == 9 else flat
         if (
             R.shape != (3, 3)
             or not np.isfinite(R).all()
@@ -181,7 +285,11 @@ class Retargeter:
             raise MappingError("the keypoint rotation must be a 3 x 3 rotation matrix (det +1)")
         return R
 
-    def _calibration(self, calibration: str | Sequence[Any] | np.ndarray) -> str | np.ndarray:
+    def _calibration(
+        self, calibration: str | int | Sequence[Any] | np.ndarray
+    ) -> str | int | np.ndarray:
+        if isinstance(calibration, int) and not isinstance(calibration, bool):
+            return calibration  # a frame of run()'s recording
         if isinstance(calibration, str):
             if calibration not in CALIBRATIONS:
                 raise MappingError(
@@ -207,6 +315,10 @@ class Retargeter:
             from synergy_kin.synergies import default_synergies
 
             synergies = default_synergies()
+        elif isinstance(synergies, str):
+            from synergy_kin.synergies import SynergyBasis
+
+            synergies = SynergyBasis.load(synergies)
         basis = synergies.for_hand(model) if hasattr(synergies, "for_hand") else None
         S = np.asarray(basis.S if basis is not None else synergies, dtype=float)
         if S.ndim != 2 or S.shape[0] != model.nq:
@@ -222,11 +334,17 @@ class Retargeter:
             # the paper's rate map S_r (eq. 19) between the same hands' tips
             tips = load_hand("paradigmatic")
             self._mapper = Mapper(tips, self.robot, self.method, self._rate_solver, self.S_k,
-                                  human_q0=self.mean, robot_q0=self.robot_q0)  # fmt: skip
+                                  human_q0=self.mean, robot_q0=self.start_q)  # fmt: skip
 
     def reset(self) -> None:
-        """Back to the start: the robot at ``robot_q0``, no calibration, no target."""
+        """Back to the start: no calibration, no target, the robot at its start (the given
+        ``robot_q0``, else its own start; the calibration then sets :attr:`robot_q0`)."""
+        #: the robot's configuration at the calibration [rad] (its start until then)
+        self.robot_q0 = self.start_q.copy()
         self.q_r = self.robot_q0.copy()
+        #: the robot's size against the human's, from the calibration
+        self.scale: float | None = None
+        self._robot_lengths: np.ndarray | None = getattr(self, "_robot_lengths", None)
         self.tracker.reset()
         self.fit.reset()
         if self._mapper is not None:
@@ -313,17 +431,77 @@ class Retargeter:
             q = self._rebuilt(q)
         return self._model_points(q, scale)
 
+    def _calibrate(self, points: np.ndarray, frame: np.ndarray) -> None:
+        """Make the objects coincide now: the human's calibration points, the hands' scale, the
+        robot's corresponding posture (see :mod:`synergy_kin.human.calibration`)."""
+        if isinstance(self.calibration, int):
+            raise MappingError(
+                "a calibration by frame number needs the recording: give it to run(), or give "
+                "the frame itself as the calibration"
+            )
+        human = self._calibration_points(points)
+        scale = self.config.scale if self.config.scale is not None else self._hand_scale(frame)
+        q0 = self.start_q
+        fitted = (
+            self._given_q0 is None
+            and not (isinstance(self.calibration, str) and self.calibration == "open")
+            and scale is not None
+            and (self.pairs >= 0).all()
+        )
+        if fitted:
+            targets = (scale * human[self.pairs]) @ self.robot.hand_frame
+            q0, _, _ = fit_posture(self.robot, targets, q_init=self.start_q)
+        self.robot_q0, self.q_r, self.scale = q0.copy(), q0.copy(), scale
+        self.tracker.calibrate(human, q0, scale)
+
+    def _hand_scale(self, frame: np.ndarray) -> float | None:
+        """The robot's size against the human's by their paired fingers' lengths (None when no
+        finger pairs: the enclosing spheres' ratio, the paper's k_sc, is taken)."""
+        if self._robot_lengths is None:
+            self._robot_lengths = robot_finger_lengths(self.robot)
+        fingers = [
+            _TIP_FINGER.get(int(self.human_keypoints[j])) if j >= 0 else None for j in self.pairs
+        ]
+        if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
+            landmarks = self._keypoints(frame)  # the person's bones
+        else:  # the model's, at its own size: the synergies route's points
+            landmarks = self.fit.hand.positions(self._q_k)
+        human = human_finger_lengths(landmarks, fingers)
+        try:
+            return hand_scale(self._robot_lengths, human)
+        except MappingError:
+            return None
+
+    def _set_pinch(self, frame: np.ndarray, points: np.ndarray) -> None:
+        """Tell the pinch how far apart the human's thumb and index tips are now."""
+        for task in self.tracker.tasks:
+            if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
+                aperture = float(np.linalg.norm(frame[THUMB_TIP] - frame[INDEX_TIP]))
+            else:
+                tracked = self.human_keypoints.tolist()
+                if THUMB_TIP in tracked and INDEX_TIP in tracked:
+                    a, b = points[tracked.index(THUMB_TIP)], points[tracked.index(INDEX_TIP)]
+                    aperture = float(np.linalg.norm(a - b))
+                else:
+                    aperture = float("nan")
+            task.set_human_aperture(aperture)
+
     def step(self, frame: np.ndarray, dt: float | None = None) -> np.ndarray:
-        """The robot configuration [rad] for one frame.
+        """The robot configuration [rad] for one frame (:meth:`step_result`'s ``q_r``).
 
         Parameters
         ----------
         frame
-            Keypoints (21, 3) [m] or the paradigmatic hand's joint angles (20,) [rad]; NaN
-            anywhere in the points used (tracking loss) holds the last target.
+            Keypoints (21, 3) or (63,) [m] or the paradigmatic hand's joint angles (20,) [rad];
+            NaN anywhere in the points used (tracking loss) holds the last target.
         dt
             Time since the last frame [s] (default ``1 / fps``).
         """
+        return self.step_result(frame, dt).q_r
+
+    def step_result(self, frame: np.ndarray, dt: float | None = None) -> StepResult:
+        """One frame (as :meth:`step`): the robot configuration, whether the frame was held, the
+        human points tracked."""
         frame = self._check(frame)
         dt = 1.0 / self.fps if dt is None else float(dt)
         if not (np.isfinite(dt) and dt > 0.0):
@@ -334,21 +512,29 @@ class Retargeter:
             self.held += 1
         else:
             if self.tracker.calibration is None:
-                self.tracker.calibrate(self._calibration_points(points), self.q_r)
+                self._calibrate(points, frame)
+            self._set_pinch(frame, points)
             self._targets = self.tracker.targets(points)
             if self._mapper is not None:
                 self._move_along_synergies(dt)
         if self._targets is not None:
             self.q_r = self.tracker.step(self._targets, self.q_r, dt)
-        return self.q_r.copy()
+        return StepResult(self.q_r.copy(), points is None, points)
 
     def _check(self, frame: np.ndarray) -> np.ndarray:
+        """A frame's shape, and a keypoint frame's units (as :meth:`run` checks a recording)."""
         arr = np.asarray(frame, dtype=float)
+        if arr.shape == (3 * N_LANDMARKS,):
+            arr = arr.reshape(N_LANDMARKS, 3)
         if arr.shape not in ((N_LANDMARKS, 3), (self.fit.hand.nq,)):
             raise ConfigurationError(
                 f"a frame has shape {arr.shape}; give 21 keypoints (21, 3) [m] or "
                 f"{self.fit.hand.nq} joint angles [rad]"
             )
+        if arr.shape == (N_LANDMARKS, 3):
+            size = float(hand_size(arr))
+            if np.isfinite(size):
+                check_hand_size(size, "a keypoint frame")
         return arr
 
     def _move_along_synergies(self, dt: float) -> None:
@@ -365,7 +551,7 @@ class Retargeter:
     # ---------------------------------------------------------------------------------- a run
     def run(
         self,
-        frames: np.ndarray,
+        frames: np.ndarray | Recording | TrackedRecording,
         fps: float | None = None,
         t: np.ndarray | None = None,
         progress: Callable[[int, int], None] | None = None,
@@ -375,9 +561,12 @@ class Retargeter:
         Parameters
         ----------
         frames
-            Keypoints (T, 21, 3) [m] or joint angles (T, 20) [rad].
+            Keypoints (T, 21, 3) or (T, 63) [m], joint angles (T, 20) [rad], or a recording
+            (:class:`~synergy_kin.Recording` as read from a file, or a video's
+            :class:`~synergy_kin.human.sources.tracked.TrackedRecording`), whose times are taken.
         fps, t
-            A frame rate [1/s] or the frames' times [s] (default the Retargeter's ``fps``).
+            A frame rate [1/s] or the frames' times [s] (default the recording's, else the
+            Retargeter's ``fps``).
         progress
             Called with (frames done, frames) now and then.
 
@@ -391,13 +580,54 @@ class Retargeter:
             (``center_h`` ... in the keypoint frame, ``center_r`` ... in the robot's base frame)
             and for the synergies route ``q_h``, ``z`` and ``reconstruction_error`` [rad].
         """
+        if isinstance(frames, Recording | TrackedRecording):
+            if t is None and fps is None:
+                t = frames.t
+            frames = frames.frames if isinstance(frames, Recording) else frames.keypoints
         arr = np.asarray(frames, dtype=float)
-        keypoints = arr.ndim == 3
+        keypoints = arr.ndim == 3 or (arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS)
         arr = check_keypoints(arr) if keypoints else check_angles(arr, self.fit.hand.nq)
         times = frame_times(
             len(arr), fps if fps is not None or t is not None else self.fps, t, "frames"
         )
+        if keypoints and not self.left:
+            self._check_side(arr)
         self.reset()
+        if isinstance(self.calibration, int):  # a frame number of this recording
+            if not 0 <= self.calibration < len(arr) or not np.isfinite(arr[self.calibration]).all():
+                raise MappingError(
+                    f"calibration frame {self.calibration} is not a whole frame of the recording "
+                    f"(0..{len(arr) - 1}, no NaN); choose another"
+                )
+            given = self.calibration
+            self.calibration = arr[given]
+            try:
+                return self._run(arr, times, keypoints, progress)
+            finally:
+                self.calibration = given
+        return self._run(arr, times, keypoints, progress)
+
+    def _check_side(self, keypoints: np.ndarray) -> None:
+        """Warn when a recording given as a right hand looks like a left one (the thumb's side of
+        the palm), as a mirrored recording does."""
+        from synergy_kin.human.alignment import hand_side
+
+        rotated = keypoints if self.rotation is None else keypoints @ self.rotation.T
+        if hand_side(rotated) == "left":
+            warnings.warn(
+                "the keypoints look like a left hand (the thumb on the other side of the palm); "
+                "if they are, say so (left=True, --left), else check their frame",
+                SynergyKinWarning,
+                stacklevel=3,
+            )
+
+    def _run(
+        self,
+        arr: np.ndarray,
+        times: np.ndarray,
+        keypoints: bool,
+        progress: Callable[[int, int], None] | None,
+    ) -> Trajectory:
         n, robot = len(arr), self.robot
         q_r = np.zeros((n, robot.nq))
         held, ns = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
@@ -407,16 +637,14 @@ class Retargeter:
         error = np.full(n, np.nan)
         human = np.full((n, self.human_keypoints.size, 3), np.nan)
         for i in range(n):
-            before = self.held
             start = perf_counter_ns()
-            q_r[i] = self.step(arr[i], times[i] - times[i - 1] if i else 1.0 / self.fps)
+            result = self.step_result(arr[i], times[i] - times[i - 1] if i else 1.0 / self.fps)
             ns[i] = perf_counter_ns() - start
-            held[i] = self.held > before
+            q_r[i], held[i] = result.q_r, result.held
             if progress is not None and (i % 64 == 63 or i == n - 1):
                 progress(i + 1, n)
-            if not held[i]:
-                assert self.human_points is not None
-                human[i] = self.human_points
+            if result.human_points is not None:
+                human[i] = result.human_points
                 if self.route == "synergies":
                     assert self.q_h is not None and self.z is not None
                     q_h[i], z[i], error[i] = self.q_h, self.z, self.reconstruction_error
@@ -433,11 +661,15 @@ class Retargeter:
             robot_points=robot.point_names,
             meta={"route": self.route, "method": self.method, "solver": self.solver.name,
                   "robot": robot.name, "calibration": self._calibration_name(),
-                  "hand_frame_r": robot.hand_frame.tolist()},
+                  "hand_frame_r": robot.hand_frame.tolist(), "robot_q0": self.robot_q0.tolist(),
+                  "scale": self.scale},
         )  # fmt: skip
 
     def _calibration_name(self) -> str:
-        return self.calibration if isinstance(self.calibration, str) else "given frame"
+        cal = self.calibration
+        if isinstance(cal, str):
+            return cal
+        return f"frame {cal}" if isinstance(cal, int) else "given frame"
 
     def _views(
         self, keypoints: np.ndarray | None, human: np.ndarray, q_k: np.ndarray, q_r: np.ndarray

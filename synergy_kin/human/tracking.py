@@ -10,10 +10,18 @@ object's motion, its translation scaled by k and its rotation and strain as they
     Q_i* = C0 + k (c - c0) + M R M0^-1 (Q0_i - C0)
 
 the position-level form of the paper's ``A_r K_c A_h^#`` (the robot object moved and strained as
-the human's, carrying the robot's points). The robot's points are pulled toward Q* by the solver,
-the error about their mean first and the mean's error with ``center_weight`` (a hand of other
-proportions often cannot follow both; its object's shape is what the grasp is). The target
-depends only on the human's current state and the calibration, so nothing drifts.
+the human's, carrying the robot's points). A tip's own motion, which no motion of the object holds
+(a pinch moves two tips of five), is added with ``tip_weight`` for each robot point paired with a
+human one: ``w k (P_j - c - M R M0^-1 (P0_j - c0))``, what the human tip did beyond where the
+object carries it, at the robot's scale (0: the paper's object alone). The scale k is the
+calibration's: the ratio of the enclosing spheres (the paper's k_sc) unless one is given (the
+hands' finger lengths, :mod:`synergy_kin.human.calibration`).
+
+The robot's points are pulled toward Q* by the solver, the error about their mean first and the
+mean's error with ``center_weight`` (a hand of other proportions often cannot follow both; its
+object's shape is what the grasp is), with any other tasks (a pinch) and under the joint box and
+any other limits (the fingers kept apart). The target depends only on the human's current state
+and the calibration, so nothing drifts.
 
 The MVEE on measured points: its shape matrix does not change when the fit's axes swap order or
 sign; a support switch moves it continuously; nearly coplanar tips give a semi-axis near zero,
@@ -25,13 +33,19 @@ benchmark of ``scripts/bench_retarget.py`` (see the README).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from synergy_kin._kernels import tracking as kernels
 from synergy_kin.errors import MappingError
 from synergy_kin.hands import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.objects import ObjectShape, VirtualObject, fit_shape, fit_virtual_object
 from synergy_kin.solvers import JointLimits, Solver
+from synergy_kin.solvers.limits import Limit
+from synergy_kin.solvers.problem import Objective
 
 __all__ = ["Calibration", "ObjectTracker"]
 
@@ -49,16 +63,19 @@ class Calibration:
         The robot's ``hand_frame`` (rows: the common axes in its base coordinates).
     pad
         Added to every semi-axis, times the object's largest.
+    scale
+        The robot's size against the human's (default: the enclosing spheres' ratio).
     """
 
     def __init__(self, human: VirtualObject, human_points: np.ndarray, robot: VirtualObject,
-                 robot_points: np.ndarray, frame: np.ndarray, pad: float) -> None:  # fmt: skip
+                 robot_points: np.ndarray, frame: np.ndarray, pad: float,
+                 scale: float | None = None) -> None:  # fmt: skip
         if not human.radius > 0.0:
             raise MappingError(
                 "the human reference points coincide at the calibration; calibrate on a frame "
                 "where the hand's points are apart"
             )
-        self.k = robot.radius / human.radius
+        self.k = robot.radius / human.radius if scale is None else float(scale)
         self.human_center = human.center.copy()
         self.human_points = np.ascontiguousarray(human_points, dtype=float)
         self.human_inverse_shape = kernels.shape_matrix(
@@ -91,10 +108,26 @@ class ObjectTracker:
         Weight (> 0) of the reference points' mean error against their shape's.
     pad
         Added to every semi-axis, times the enclosing radius (see the module docstring).
+    pairs
+        The human point each robot point follows with its own motion (-1: none).
+    tip_weight
+        How much of that motion it follows (see the module docstring).
+    velocity_scale
+        The robot's joint velocity limits times this (0: none).
+    limits
+        Rows the solve keeps besides the joint box (e.g.
+        :class:`synergy_kin.solvers.limits.SelfCollisionLimit`), for a solver that enforces
+        limits.
+    tasks
+        Tasks solved with the tracking's (each ``objective(state, dt)`` -> an
+        :class:`~synergy_kin.solvers.problem.Objective` or None).
     """
 
     def __init__(self, robot: Hand, solver: Solver, kind: str = "ellipsoid", gain: float = 1.0,
-                 center_weight: float = 0.3, pad: float = 0.3) -> None:  # fmt: skip
+                 center_weight: float = 0.3, pad: float = 0.3,
+                 pairs: Sequence[int] | np.ndarray | None = None, tip_weight: float = 0.0,
+                 velocity_scale: float = 1.0, limits: Sequence[Limit] = (),
+                 tasks: Sequence[Any] = ()) -> None:  # fmt: skip
         if not 0.0 < gain <= 1.0:
             raise MappingError(f"gain must be in (0, 1], got {gain!r}")
         if not (np.isfinite(center_weight) and center_weight > 0.0):
@@ -103,17 +136,31 @@ class ObjectTracker:
             raise MappingError(f"pad must be a finite number >= 0, got {pad!r}")
         if kind not in ("ellipsoid", "sphere"):
             raise MappingError(f"unknown virtual object {kind!r}; choose ellipsoid or sphere")
+        if not (velocity_scale >= 0.0):
+            raise MappingError(f"velocity_scale must be >= 0, got {velocity_scale!r}")
         self.robot, self.solver, self.kind = robot, solver, kind
         self.gain, self.center_weight, self.pad = float(gain), float(center_weight), float(pad)
-        self.limits = JointLimits(robot.lower, robot.upper, robot.velocity_limit)
+        self.tip_weight = float(tip_weight)
+        self.pairs = np.full(robot.n_points, -1, dtype=np.int64)
+        if pairs is not None:
+            self.pairs[:] = np.asarray(pairs, dtype=np.int64)
+        velocity = robot.velocity_limit * velocity_scale if velocity_scale > 0 else np.full(
+            robot.nq, np.inf
+        )  # fmt: skip
+        self.limits = JointLimits(robot.lower, robot.upper, velocity)
+        self.rows = tuple(limits) if solver.enforces_limits else ()
+        self.tasks = tuple(tasks)
+        needs = any(getattr(x, "needs_collisions", False) for x in (*self.rows, *self.tasks))
+        self.state = HandState(robot, robot.start, collisions=needs)
         self._frame = np.ascontiguousarray(robot.hand_frame, dtype=float)
         self.calibration: Calibration | None = None
         self._warm: object = None
 
     def reset(self) -> None:
-        """Forget the calibration and the human object's warm start."""
+        """Forget the calibration, the human object's warm start and the collision queries'."""
         self.calibration = None
         self._warm = None
+        self.state.reset()
 
     def human_object(self, points: np.ndarray) -> ObjectShape:
         """The human object's shape of ``points`` (finite, contiguous (n, 3) [m], common frame),
@@ -122,17 +169,23 @@ class ObjectTracker:
         self._warm = shape.warm
         return shape
 
-    def calibrate(self, human_points: np.ndarray, q_r: np.ndarray) -> Calibration:
-        """Make the objects coincide: the human's of ``human_points``, the robot's at ``q_r``."""
+    def calibrate(
+        self, human_points: np.ndarray, q_r: np.ndarray, scale: float | None = None
+    ) -> Calibration:
+        """Make the objects coincide: the human's of ``human_points``, the robot's at ``q_r``,
+        the robot ``scale`` times the human's size (default: the enclosing spheres' ratio)."""
         human = fit_virtual_object(self.kind, human_points, None)
         points = self.robot.positions(q_r)
         robot = fit_virtual_object(self.kind, points, None, check=False)
-        self.calibration = Calibration(human, human_points, robot, points, self._frame, self.pad)
+        self.calibration = Calibration(
+            human, human_points, robot, points, self._frame, self.pad, scale
+        )
         return self.calibration
 
     def targets(self, human_points: np.ndarray) -> np.ndarray:
         """The robot's reference points (n_r, 3) [m, its base frame] carried by the motion of
-        the human object of ``human_points`` (n, 3) [m, common frame] since the calibration."""
+        the human object of ``human_points`` (n, 3) [m, common frame] since the calibration,
+        with each paired tip's own motion (see the module docstring)."""
         cal = self.calibration
         if cal is None:
             raise MappingError("the tracker is not calibrated; call calibrate() first")
@@ -146,13 +199,25 @@ class ObjectTracker:
             human_points, human.center, human.axes, human.semi_axes,
             self.pad * float(human.semi_axes.max()),
             cal.human_points, cal.human_center, cal.human_inverse_shape, cal.robot_points,
-            cal.robot_center, cal.k, self._frame,
+            cal.robot_center, cal.k, self._frame, self.pairs, self.tip_weight,
         )  # fmt: skip
 
     def step(self, targets: np.ndarray, q_r: np.ndarray, dt: float) -> np.ndarray:
-        """The robot configuration [rad] after one correction from ``q_r`` toward ``targets``."""
-        points, J = self.robot.kinematics(q_r, check=False)
-        task, err = kernels.tracking_task(targets, points, J, self.center_weight, self.gain)
-        qdot = self.solver.solve(task, err / dt, q_r, self.limits, dt, self.robot.generic_rank)
+        """The robot configuration [rad] after one correction from ``q_r`` toward ``targets``
+        (with the tasks and under the limits)."""
+        state = self.state
+        state.update(q_r)
+        task, err = kernels.tracking_task(
+            targets, state.points, state.jacobian, self.center_weight, self.gain
+        )
+        objectives = [Objective(task, err / dt)]
+        for extra in self.tasks:
+            objective = extra.objective(state, dt)
+            if objective is not None:
+                objectives.append(objective)
+        rows = [limit.constraint(state, dt) for limit in self.rows]
+        qdot = self.solver.solve_problem(
+            objectives, q_r, self.limits, dt, rows, self.robot.generic_rank
+        )
         q = q_r + dt * qdot
         return self.limits.clip(q) if self.solver.enforces_limits else q

@@ -5,10 +5,15 @@
     input frames (``keypoints`` or ``angles``), the objects; for the synergies route also ``q_h``
     and ``z``.
 ``DIR/retarget.json``
-    settings, versions, the frame rate used and where it came from (``--fps`` or the file's ``t``
-    column), frames, frames held, median and p90 time per frame [µs], the fidelity
-    measures (:mod:`synergy_kin.human.fidelity`), for the synergies route the synergy
+    settings (the :class:`~synergy_kin.human.config.RetargetConfig`), versions, the frame rate
+    used and where it came from (``--fps`` or the file's ``t`` column), frames, frames held,
+    median and p90 time per frame [µs], the calibration (the robot's start and calibration
+    posture, the hands' scale, the point pairs), the fidelity measures (aperture and spread r,
+    jerk, the pinch, the deepest penetration: :mod:`synergy_kin.human.fidelity`), how often each
+    joint was at a position or velocity limit, for the synergies route the synergy
     reconstruction error.
+``DIR/keypoints.npz``
+    for a video or camera input, the tracked recording (``synergy-kin track``'s format).
 ``DIR/trajectory.png``
     aperture and spread of both hands and the robot's joints against time.
 
@@ -20,20 +25,26 @@ run leaves no half-written output; an existing DIR is replaced only when it is e
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from synergy_kin.human import Recording, Retargeter
-from synergy_kin.human.fidelity import fidelity, thumb_and_index
+from synergy_kin.human.fidelity import (
+    fidelity,
+    limit_binding,
+    penetration,
+    pinch_closure,
+    thumb_and_index,
+)
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
 from synergy_kin.io.mapping_json import versions
 from synergy_kin.io.plots import plot_retarget
 from synergy_kin.mapping import Trajectory
 
-__all__ = ["retarget_to_directory"]
+__all__ = ["retarget_record", "write_retarget_directory", "retarget_to_directory"]
 
 
 def _json_ready(value: Any) -> Any:
@@ -47,6 +58,91 @@ def _json_ready(value: Any) -> Any:
     return value
 
 
+def retarget_record(
+    retargeter: Retargeter,
+    recording: Recording,
+    traj: Trajectory,
+    inputs: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """What ``retarget.json`` holds for the run ``traj`` of ``retargeter`` on ``recording``: the
+    settings, the calibration, the times, the fidelity measures and the limits that bound."""
+    robot = retargeter.robot
+    thumb, index = thumb_and_index(robot)
+    solved = ~traj.held
+    us = traj.ns[solved] / 1e3 if solved.any() else np.zeros(1)
+    record: dict[str, Any] = {
+        "inputs": inputs or {},
+        "settings": retargeter.config.as_dict(),
+        "versions": versions(),
+        "route": retargeter.route,
+        "method": retargeter.method,
+        "solver": retargeter.solver.name,
+        "calibration": traj.meta["calibration"],
+        "robot": {
+            "name": robot.name,
+            "joints": list(robot.joint_names),
+            "points": list(robot.point_names),
+            "start": retargeter.start_q.tolist(),
+            "q0": retargeter.robot_q0.tolist(),
+            "scale": retargeter.scale,
+            "point_pairs": {r: list(p) for r, p in retargeter.point_pairs.items()},
+        },  # fmt: skip
+        "input": {"kind": recording.kind, "source": recording.source},
+        # the rate the run used (a file's t column wins over an fps that agrees with it)
+        "frame_rate": {"fps": recording.frame_rate, "from": recording.time_source},
+        "frames": len(traj),
+        "frames_held": int(traj.held.sum()),
+        "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},
+        "fidelity": {
+            **fidelity(traj.landmarks, traj.p_r, traj.q_r, thumb, index),
+            "robot_thumb": robot.point_names[thumb],
+            "robot_index": robot.point_names[index],
+        },
+        "within_limits": bool(
+            np.all((traj.q_r >= robot.lower - 1e-9) & (traj.q_r <= robot.upper + 1e-9))
+        ),
+        "limits": limit_binding(robot, traj.q_r, traj.t, retargeter.tracker.limits.velocity),
+        "notes": list(retargeter.notes),
+    }
+    if robot.has_geometry():
+        record["fidelity"]["pinch"] = pinch_closure(robot, traj.q_r, traj.landmarks, thumb, index)
+        record["fidelity"]["penetration_m"] = penetration(robot, traj.q_r)
+    if retargeter.route == "synergies":
+        error = traj.reconstruction_error[solved]
+        record["synergies_k"] = int(retargeter.S_k.shape[1])
+        record["reconstruction_error_rad"] = {
+            "median": float(np.median(error)) if error.size else float("nan"),
+            "max": float(np.max(error)) if error.size else float("nan"),
+        }
+    return record
+
+
+def write_retarget_directory(
+    out: str | Path,
+    traj: Trajectory,
+    record: dict[str, Any],
+    *,
+    extra: Mapping[str, bytes] | None = None,
+    force: bool = False,
+) -> Path:
+    """Write a retargeting run's directory (see the module docstring), ``extra`` files (name ->
+    contents) too, atomically; returns the directory."""
+    robot_points = traj.robot_points
+    thumb = robot_points.index(record["fidelity"]["robot_thumb"])
+    index = robot_points.index(record["fidelity"]["robot_index"])
+    with atomic_directory(out, "retarget", force=force) as tmp:
+        (tmp / "retarget.json").write_text(json.dumps(_json_ready(record), indent=2))
+        traj.save_npz(tmp / "trajectory.npz")
+        for name, data in (extra or {}).items():
+            (tmp / name).write_bytes(data)
+        title = (
+            f"{record['input']['source']} -> {record['robot']['name']} ({record['route']}, "
+            f"{record['solver']})"
+        )
+        plot_retarget(traj, thumb, index, tmp / "trajectory.png", title=title)
+    return Path(out)
+
+
 def retarget_to_directory(
     retargeter: Retargeter,
     recording: Recording,
@@ -55,6 +151,7 @@ def retarget_to_directory(
     progress: Callable[[int, int], None] | None = None,
     *,
     force: bool = False,
+    extra: Mapping[str, bytes] | None = None,
 ) -> tuple[Path, Trajectory, dict[str, Any]]:
     """Run ``retargeter`` on ``recording`` from the start and write the run's directory.
 
@@ -73,6 +170,8 @@ def retarget_to_directory(
         Called with (frames done, frames) along the run.
     force
         Let an earlier output of another command be replaced.
+    extra
+        More files to write into the directory (name -> contents).
 
     Returns
     -------
@@ -81,48 +180,5 @@ def retarget_to_directory(
     """
     prepare_output_dir(out, "retarget", force=force)  # fail before the run, not after it
     traj = retargeter.run(recording.frames, t=recording.t, progress=progress)
-    robot = retargeter.robot
-    thumb, index = thumb_and_index(robot)
-    solved = ~traj.held
-    us = traj.ns[solved] / 1e3 if solved.any() else np.zeros(1)
-    record: dict[str, Any] = {
-        "inputs": inputs or {},
-        "versions": versions(),
-        "route": retargeter.route,
-        "method": retargeter.method,
-        "solver": retargeter.solver.name,
-        "calibration": traj.meta["calibration"],
-        "robot": {
-            "name": robot.name,
-            "joints": list(robot.joint_names),
-            "points": list(robot.point_names),
-            "q0": retargeter.robot_q0.tolist(),
-        },  # fmt: skip
-        "input": {"kind": recording.kind, "source": recording.source},
-        # the rate the run used (a file's t column wins over an fps that agrees with it)
-        "frame_rate": {"fps": recording.frame_rate, "from": recording.time_source},
-        "frames": len(traj),
-        "frames_held": int(traj.held.sum()),
-        "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},
-        "fidelity": {
-            **fidelity(traj.landmarks, traj.p_r, traj.q_r, thumb, index),
-            "robot_thumb": robot.point_names[thumb],
-            "robot_index": robot.point_names[index],
-        },
-        "within_limits": bool(
-            np.all((traj.q_r >= robot.lower - 1e-9) & (traj.q_r <= robot.upper + 1e-9))
-        ),
-    }
-    if retargeter.route == "synergies":
-        error = traj.reconstruction_error[solved]
-        record["synergies_k"] = int(retargeter.S_k.shape[1])
-        record["reconstruction_error_rad"] = {
-            "median": float(np.median(error)) if error.size else float("nan"),
-            "max": float(np.max(error)) if error.size else float("nan"),
-        }
-    with atomic_directory(out, "retarget", force=force) as tmp:
-        (tmp / "retarget.json").write_text(json.dumps(_json_ready(record), indent=2))
-        traj.save_npz(tmp / "trajectory.npz")
-        title = f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name})"
-        plot_retarget(traj, thumb, index, tmp / "trajectory.png", title=title)
-    return Path(out), traj, record
+    record = retarget_record(retargeter, recording, traj, inputs)
+    return write_retarget_directory(out, traj, record, extra=extra, force=force), traj, record

@@ -67,34 +67,9 @@ class Fingertip(MappingMethod):
 
     def _default_pairs(self) -> tuple[list[int], tuple[str, ...]]:
         """The config's pairs, else by finger, by name, by position (the module docstring)."""
-        from synergy_kin.hands.fingers import name_fingers, point_fingers
+        from synergy_kin.hands.pairing import point_pairs
 
-        human, robot = self.human, self.robot
-        names = human.point_names
-        config = robot.point_pairs
-        for r, h in config.items():
-            if r in robot.point_names and h not in names:
-                raise MappingError(
-                    f"[point_pairs] of {robot.name} pairs {r} with {h!r}, which is not a "
-                    f"reference point of {human.name} ({', '.join(names)}); name one of them"
-                )
-        robot_fingers = point_fingers(robot, name_fingers(robot))
-        human_fingers = point_fingers(human, name_fingers(human))
-        pairs, how = [], []
-        for i, (n, finger) in enumerate(zip(robot.point_names, robot_fingers, strict=True)):
-            if n in config:
-                pairs.append(names.index(config[n]))
-                how.append("[point_pairs]")
-            elif finger is not None and finger in human_fingers:
-                pairs.append(human_fingers.index(finger))
-                how.append(f"same finger: {finger}")
-            elif n in names:
-                pairs.append(names.index(n))
-                how.append("by name")
-            else:
-                pairs.append(i)
-                how.append("by position")
-        return pairs, tuple(how)
+        return point_pairs(self.human, self.robot)
 
     def choices(self) -> dict[str, Any]:
         """``point_pairs`` (robot point -> human point) and ``point_pairs_from`` (robot point ->

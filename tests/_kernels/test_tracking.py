@@ -160,14 +160,23 @@ class _Scene:
         self.C0 = self.Q0.mean(axis=0) + [0.002, -0.001, 0.003]
         self.frame = _rotation(rng)  # rows: the common axes in the robot's base coordinates
 
-    def carry(self, points: np.ndarray, scale: float, pad: float | None = None) -> np.ndarray:
+    def carry(
+        self,
+        points: np.ndarray,
+        scale: float,
+        pad: float | None = None,
+        pairs: np.ndarray | None = None,
+        tip_weight: float = 0.0,
+    ) -> np.ndarray:
         obj = fit_virtual_object("ellipsoid", points)
         if pad is None:
             pad = self.pad_ratio * float(obj.semi_axes.max())
+        if pairs is None:
+            pairs = np.full(len(self.Q0), -1, dtype=np.int64)
         return kernels.carried_points(
             np.ascontiguousarray(points), obj.center, np.ascontiguousarray(obj.axes),
             obj.semi_axes, pad, self.P0, self.human0.center, self.inverse0, self.Q0, self.C0,
-            scale, self.frame,
+            scale, self.frame, pairs, tip_weight,
         )  # fmt: skip
 
     def to_base(self, common: np.ndarray) -> np.ndarray:
@@ -305,3 +314,25 @@ def test_tracking_task_with_weight_sqrt_n_is_the_plain_point_task(rng):
     task, err = kernels.tracking_task(targets, points, J, np.sqrt(n), 1.0)
     assert np.allclose(task, J, atol=1e-12)
     assert np.allclose(err, (targets - points).reshape(-1), atol=1e-12)
+
+
+def test_a_tip_s_own_motion_is_added_at_the_robot_s_scale(rng):
+    """tip_weight w adds ``w k (P_j - c - F (P0_j - c0))`` to robot point i (j = pairs[i]): with
+    robot points that are the human's at scale k about the centres (Q0_i = C0 + k (P0_j - c0)),
+    w = 1 gives the human points at scale k, ``C0 + k (P_j - c0)``, whatever the motion; w = 0
+    the object's carrying alone; and a point paired with nothing is carried alone."""
+    scene = _Scene(rng)
+    k = 1.6
+    pairs = np.array([0, 2, 3, 4], dtype=np.int64)
+    scene.Q0 = scene.C0 + k * (scene.P0[pairs] - scene.human0.center)
+    moved = scene.P0 + rng.normal(scale=0.01, size=scene.P0.shape)  # a motion no object holds
+    full = scene.carry(moved, k, pairs=pairs, tip_weight=1.0)
+    expected = scene.to_base(scene.C0 + k * (moved[pairs] - scene.human0.center))
+    np.testing.assert_allclose(full, expected, rtol=0, atol=1e-12)
+    alone = scene.carry(moved, k, pairs=pairs, tip_weight=0.0)
+    assert np.abs(alone - expected).max() > 1e-3  # the object alone does not hold it
+    half = scene.carry(moved, k, pairs=pairs, tip_weight=0.5)
+    np.testing.assert_allclose(half, 0.5 * (alone + full), rtol=0, atol=1e-12)
+    unpaired = scene.carry(moved, k, pairs=np.array([0, -1, 3, 4], dtype=np.int64), tip_weight=1.0)
+    np.testing.assert_allclose(unpaired[1], alone[1], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(unpaired[[0, 2, 3]], full[[0, 2, 3]], rtol=0, atol=1e-12)

@@ -160,7 +160,7 @@ def test_object_route_from_keypoints_writes_the_documented_outputs(capsys, tmp_p
     assert (
         rec["inputs"]["keypoints"] == str(data["kp.npy"]) and rec["inputs"]["joint_angles"] is None
     )
-    assert rec["inputs"]["route"] == rec["route"] == "object"
+    assert rec["settings"]["route"] == rec["route"] == "object"
     assert rec["solver"] == "qp" and rec["method"] == "ellipsoid"
     assert rec["calibration"] == "reference"
     assert rec["versions"]["synergy_kin"] == synergy_kin.__version__
@@ -170,7 +170,11 @@ def test_object_route_from_keypoints_writes_the_documented_outputs(capsys, tmp_p
     assert 0 < us["median"] <= us["p90"]
     assert rec["within_limits"] is True
     assert rec["robot"]["name"] == "modular" and rec["robot"]["joints"] == list(robot.joint_names)
-    np.testing.assert_allclose(rec["robot"]["q0"], robot.start)
+    np.testing.assert_allclose(rec["robot"]["start"], robot.start)
+    # the calibration posture: the robot's fitted to the human's, within its limits
+    q0 = np.array(rec["robot"]["q0"])
+    assert np.all(q0 >= robot.lower) and np.all(q0 <= robot.upper)
+    assert rec["robot"]["scale"] > 0 and set(rec["robot"]["point_pairs"]) == set(robot.point_names)
     assert rec["input"] == {"kind": "keypoints", "source": "kp.npy"}
     for key in ("aperture_r", "spread_r"):
         assert -1.0 <= rec["fidelity"][key] <= 1.0
@@ -232,7 +236,7 @@ def test_joint_angles_take_the_synergies_route_on_allegro(capsys, tmp_path, data
     held = _lost_mask()
     np.testing.assert_array_equal(a["q_h"][~held], data.angles[~held])  # no fit for angles
     rec = record(out)
-    assert rec["route"] == "synergies" and rec["inputs"]["route"] == "synergies"
+    assert rec["route"] == "synergies" and rec["settings"]["route"] == "synergies"
     assert rec["input"]["kind"] == "angles" and rec["frames_held"] == len(LOST)
     assert rec["inputs"]["joint_angles"] == str(data["ang.npy"])
     assert rec["robot"]["name"] == "allegro_right" and len(rec["robot"]["joints"]) == 16
@@ -366,27 +370,33 @@ def test_config_file_in_place_of_robot(capsys, tmp_path, data):
 def test_calibrations(capsys, tmp_path, data, calibration):
     out = tmp_path / "cal"
     retarget(capsys, "--robot", "modular", "--keypoints", data["kp.npy"], "--fps", "30",
-             "--calibration", calibration, "--out", out)  # fmt: skip
+             "--calibration", calibration, "--no-pinch", "--no-collisions",
+             "--out", out)  # fmt: skip
     rec, a = record(out), arrays(out)
     robot = load_hand("modular")
     assert_valid_q_r(a["q_r"], "modular")
-    assert rec["inputs"]["calibration"] == calibration
-    expected_q0 = (
-        open_configuration(robot.lower, robot.upper) if calibration == "open" else robot.start
-    )
-    np.testing.assert_allclose(rec["robot"]["q0"], expected_q0)
+    assert str(rec["settings"]["calibration"]) == calibration
+    if calibration == "open":
+        np.testing.assert_allclose(rec["robot"]["q0"], open_configuration(robot.lower, robot.upper))
     assert rec["calibration"] == {"first": "first", "open": "open", "7": "given frame"}[calibration]
-    if calibration == "first":  # the robot starts where it already is
-        np.testing.assert_allclose(a["q_r"][0], robot.start, atol=1e-6)
+    if calibration == "first":  # the robot starts at the calibration posture, the targets there
+        np.testing.assert_allclose(a["q_r"][0], rec["robot"]["q0"], atol=1e-6)
 
 
 def test_human_keypoints_option(capsys, tmp_path, data):
+    from synergy_kin.human.landmarks import LANDMARKS
+
     base = ["--robot", "modular", "--keypoints", data["kp.npy"], "--fps", "30"]
     retarget(capsys, *base, "--out", tmp_path / "default")
-    retarget(capsys, *base, "--human-keypoints", "4,8,12,16,20", "--out", tmp_path / "tips")
+    # the default: the tips of the robot's fingers, finger by finger
+    pairs = record(tmp_path / "default")["robot"]["point_pairs"]
+    paired = ",".join(str(LANDMARKS.index(h)) for h, _ in pairs.values())
+    hows = [how for _, how in pairs.values()]
+    assert all(how == "[point_pairs]" or how.startswith("same finger") for how in hows)
+    retarget(capsys, *base, "--human-keypoints", paired, "--out", tmp_path / "tips")
     retarget(capsys, *base, "--human-keypoints", "0,4,8", "--out", tmp_path / "three")
     default, tips, three = (arrays(tmp_path / n) for n in ("default", "tips", "three"))
-    np.testing.assert_array_equal(tips["q_r"], default["q_r"])  # the tips are the default
+    np.testing.assert_array_equal(tips["q_r"], default["q_r"])
     np.testing.assert_array_equal(tips["center_h"], default["center_h"])
     # the human object is fitted to other points: it is elsewhere
     ok = ~_lost_mask()
@@ -394,7 +404,7 @@ def test_human_keypoints_option(capsys, tmp_path, data):
     assert not np.allclose(three["center_h"][ok], default["center_h"][ok], atol=1e-3)
     assert_valid_q_r(three["q_r"], "modular")
     assert not np.allclose(three["q_r"], default["q_r"])
-    assert record(tmp_path / "three")["inputs"]["human_keypoints"] == [0, 4, 8]
+    assert record(tmp_path / "three")["settings"]["human_keypoints"] == [0, 4, 8]
 
 
 def test_left_hand_is_mirrored(capsys, tmp_path, data):
@@ -405,7 +415,7 @@ def test_left_hand_is_mirrored(capsys, tmp_path, data):
     right, left, raw = (arrays(tmp_path / n) for n in ("right", "left", "unmirrored"))
     np.testing.assert_allclose(left["q_r"], right["q_r"], atol=1e-9)
     assert not np.allclose(raw["q_r"], right["q_r"], atol=1e-3)  # --left does something
-    assert record(tmp_path / "left")["inputs"]["left"] is True
+    assert record(tmp_path / "left")["settings"]["left"] is True
 
 
 def test_rotation_brings_keypoints_into_the_keypoint_frame(capsys, tmp_path, data):
@@ -418,7 +428,8 @@ def test_rotation_brings_keypoints_into_the_keypoint_frame(capsys, tmp_path, dat
     plain, rot, raw = (arrays(tmp_path / n) for n in ("plain", "rot", "raw"))
     np.testing.assert_allclose(rot["q_r"], plain["q_r"], atol=1e-9)
     assert not np.allclose(raw["q_r"], plain["q_r"], atol=1e-3)
-    assert record(tmp_path / "rot")["inputs"]["rotation"] == text
+    np.testing.assert_allclose(record(tmp_path / "rot")["settings"]["rotation"],
+                               data.rotation.ravel(), rtol=0, atol=0)  # fmt: skip
 
 
 def test_synergies_k(capsys, tmp_path, data):
@@ -428,7 +439,7 @@ def test_synergies_k(capsys, tmp_path, data):
     a = arrays(out)
     _check_synergy_arrays(a, 3)
     rec = record(out)
-    assert rec["synergies_k"] == 3 and rec["inputs"]["synergies_k"] == 3
+    assert rec["synergies_k"] == 3 and rec["settings"]["synergies_k"] == 3
 
 
 def test_dls_solver(capsys, tmp_path, data):
@@ -436,7 +447,7 @@ def test_dls_solver(capsys, tmp_path, data):
     stdout, _ = retarget(capsys, "--robot", "allegro_right", "--keypoints", data["kp.npy"],
                          "--fps", "30", "--solver", "dls", "--out", out)  # fmt: skip
     rec, a = record(out), arrays(out)
-    assert rec["solver"] == "dls" and rec["inputs"]["solver"] == "dls"
+    assert rec["solver"] == "dls" and rec["settings"]["solver"] == "dls"
     assert "dls" in stdout
     # dls ignores the joint limits (README): retarget.json must say whether they held
     robot = load_hand("allegro_right")
@@ -459,7 +470,8 @@ def test_robot_q0(capsys, tmp_path, data, as_file):
         text = str(tmp_path / "q0.csv")
     out = tmp_path / "q0"
     retarget(capsys, "--robot", "modular", "--keypoints", data["kp.npy"], "--fps", "30",
-             f"--robot-q0={text}", "--calibration", "first", "--out", out)  # fmt: skip
+             f"--robot-q0={text}", "--calibration", "first", "--no-pinch", "--no-collisions",
+             "--out", out)  # fmt: skip
     np.testing.assert_allclose(record(out)["robot"]["q0"], q0)
     q_r = arrays(out)["q_r"]
     assert_valid_q_r(q_r, "modular")

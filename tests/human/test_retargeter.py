@@ -25,6 +25,10 @@ CASES = [("object", "keypoints"), ("synergies", "keypoints"), ("synergies", "ang
 #: A solver damping [m] low enough that the robot settles on its target within a few frames
 #: (the tracking default, TRACKING_DAMPING, follows slowly on purpose).
 SETTLE_DAMPING = 0.01
+# the object tracking alone: no pinch pulling the thumb and index together, no collision rows
+# (the invariants of the tracking: tests/human/test_pinch.py and test_retarget_collisions.py
+# check those)
+TRACKING_ONLY = {"pinch": False, "collisions": False}
 
 
 @pytest.fixture(scope="module")
@@ -71,6 +75,12 @@ def _keypoints_of(model: HandFit, q: np.ndarray, scale: float = 1.05) -> np.ndar
     """The paradigmatic hand's landmarks at ``q`` in the keypoint frame, ``scale`` times its
     size (a person's keypoints)."""
     return scale * (model.hand.positions(q) @ model.frame.T)
+
+
+def _shape_misfit(robot: sk.Hand, q: np.ndarray, targets: np.ndarray) -> float:
+    """RMS distance [m] of the robot's points at q from ``targets``, up to a translation."""
+    d = robot.positions(q) - targets
+    return float(np.sqrt(np.mean(np.sum((d - d.mean(axis=0)) ** 2, axis=1))))
 
 
 def _raises(error, match: str, fn, *args, **kwargs) -> None:
@@ -190,7 +200,7 @@ def test_a_nan_first_frame_does_not_crash(robots, recording, route, kind, calibr
     r = Retargeter(robot, route, calibration=calibration)
     traj = r.run(frames)
     assert traj.held[0] and traj.held.sum() == 1
-    assert np.array_equal(traj.q_r[0], r.robot_q0)  # no target yet: the robot waits
+    assert np.array_equal(traj.q_r[0], robot.start)  # not calibrated yet: the robot waits
     assert np.isfinite(traj.q_r).all() and _in_limits(robot, traj.q_r)
     assert not np.allclose(traj.q_r[-1], r.robot_q0)
 
@@ -212,8 +222,8 @@ def test_object_route_needs_only_the_tracked_landmarks(robots, recording):
 @pytest.mark.parametrize("calibration", ["reference", "first", "open"])
 def test_object_route_first_frame_with_an_untracked_landmark_lost(robots, recording, calibration):
     frame = _frames(recording, "keypoints")[0].copy()
-    frame[2] = np.nan  # thumb MCP: not one of the five tips the object is made of
-    r = Retargeter(robots["modular"], "object", calibration=calibration)
+    frame[2] = np.nan  # thumb MCP: not one of the tips the object is made of
+    r = Retargeter(robots["modular"], "object", calibration=calibration, **TRACKING_ONLY)
     q = r.step(frame)
     assert r.held == 0 and r.tracker.calibration is not None
     assert np.isfinite(q).all()
@@ -257,7 +267,7 @@ def test_no_drift_from_a_to_b_and_back(robots, clean, robot_name, route, kind):
     a, path = frames[5], frames[6:30]
     seq = np.concatenate([np.repeat(a[None], 25, axis=0), path, path[::-1],
                           np.repeat(a[None], 25, axis=0)])  # fmt: skip
-    traj = Retargeter(robot, route, damping=SETTLE_DAMPING).run(seq)
+    traj = Retargeter(robot, route, damping=SETTLE_DAMPING, **TRACKING_ONLY).run(seq)
     p = traj.p_r
     excursion = np.abs(p[25 + len(path)] - p[24]).max()
     assert excursion > 0.005  # it did go somewhere
@@ -415,8 +425,9 @@ def test_every_calibration_runs(robots, recording, robot_name, route, kind, cali
     assert traj.meta["calibration"] == expected_name
     if calibration == "open":
         assert np.array_equal(r.robot_q0, np.clip(0.0, robot.lower, robot.upper))
-    else:
-        assert np.array_equal(r.robot_q0, robot.start)
+    else:  # the posture whose points best match the human's calibration points, scaled
+        human = r.tracker.calibration.human_points[r.pairs] * r.scale @ robot.hand_frame
+        assert _shape_misfit(robot, r.robot_q0, human) <= _shape_misfit(robot, robot.start, human)
 
 
 def test_calibrations_differ(robots, recording):
@@ -441,7 +452,7 @@ def test_object_route_at_the_calibration_posture_the_robot_stays(
                "first": model.hand.start, "frame": model.hand.start}[calibration]  # fmt: skip
     frame = _keypoints_of(model, posture)
     cal = frame if calibration == "frame" else calibration
-    r = Retargeter(robot, "object", calibration=cal)
+    r = Retargeter(robot, "object", calibration=cal, **TRACKING_ONLY)
     for _ in range(10):
         q = r.step(frame)
     assert np.allclose(q, r.robot_q0, atol=1e-6)
@@ -458,7 +469,7 @@ def test_synergies_route_at_a_calibration_posture_in_the_span_the_robot_stays(
     posture = mean if calibration == "reference" else mean + S[:, :5] @ [0.8, -0.5, 0.3, 0.2, -0.1]
     assert np.all(posture >= model.hand.lower) and np.all(posture <= model.hand.upper)
     cal = posture if calibration == "frame" else calibration
-    r = Retargeter(robot, "synergies", calibration=cal)
+    r = Retargeter(robot, "synergies", calibration=cal, **TRACKING_ONLY)
     for _ in range(10):
         q = r.step(posture)
     assert np.allclose(q, r.robot_q0, atol=1e-6)
@@ -474,7 +485,7 @@ def test_synergies_route_at_a_keypoint_calibration_the_robot_stays(
     posture = mean + S[:, :5] @ [0.8, -0.5, 0.3, 0.2, -0.1]  # in the span: rebuilt exactly
     frame = _keypoints_of(model, posture)
     cal = frame if calibration == "frame" else calibration
-    r = Retargeter(robot, "synergies", calibration=cal)
+    r = Retargeter(robot, "synergies", calibration=cal, **TRACKING_ONLY)
     for _ in range(30):
         q = r.step(frame)
     assert np.abs(robot.positions(q) - robot.positions(r.robot_q0)).max() < 1e-3
@@ -493,7 +504,7 @@ def test_synergies_route_at_an_angle_calibration_outside_the_span_the_robot_stay
         else hand.lower + 0.4 * (hand.upper - hand.lower)
     )
     cal = posture if calibration == "frame" else calibration
-    r = Retargeter(robot, "synergies", calibration=cal)
+    r = Retargeter(robot, "synergies", calibration=cal, **TRACKING_ONLY)
     for _ in range(30):
         q = r.step(posture)
     assert r.reconstruction_error > 0.1  # the posture is far from the span
@@ -503,7 +514,7 @@ def test_synergies_route_at_an_angle_calibration_outside_the_span_the_robot_stay
 def test_a_given_robot_q0(robots, recording):
     robot = robots["allegro_right"]
     q0 = robot.lower + 0.3 * (robot.upper - robot.lower)
-    r = Retargeter(robot, robot_q0=q0, calibration="first")
+    r = Retargeter(robot, robot_q0=q0, calibration="first", **TRACKING_ONLY)
     assert np.array_equal(r.robot_q0, q0)
     frame = _frames(recording, "keypoints")[0]
     assert np.allclose(r.step(frame), q0, atol=1e-9)
@@ -635,9 +646,9 @@ def test_trajectory_arrays_and_shapes(robots, recording, route, kind):
         obj = fit_virtual_object("ellipsoid", traj.p_r[i])
         assert np.allclose(traj.center_r[i], obj.center, atol=1e-9)
         assert np.allclose(traj.semi_axes_r[i], obj.semi_axes, atol=1e-9)
-    # the human object is that of the landmarks' tips, in the keypoint frame
+    # the human object is that of the landmarks tracked (the robot's fingers' tips), keypoint frame
     for i in (0, 20, T - 1):
-        obj = fit_virtual_object("ellipsoid", traj.landmarks[i, list(TIPS)])
+        obj = fit_virtual_object("ellipsoid", traj.landmarks[i, r.human_keypoints])
         assert np.allclose(traj.center_h[i], obj.center, atol=1e-6)
         assert np.allclose(traj.semi_axes_h[i], obj.semi_axes, atol=1e-6)
     if route == "object":

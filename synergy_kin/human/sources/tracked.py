@@ -23,6 +23,7 @@ import numpy as np
 from synergy_kin.errors import ConfigurationError, OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import N_LANDMARKS
+from synergy_kin.human.recording import Recording
 from synergy_kin.io.atomic import FileKind, npz_has_array, write_atomic
 
 __all__ = ["RECORDING_KEYS", "TRACKED_RECORDING", "TrackedRecording", "collect"]
@@ -118,6 +119,15 @@ class TrackedRecording:
         path = Path(path)
         if path.suffix.lower() != ".npz":
             raise OutputError(f"a tracked recording is written as .npz, not {str(path)!r}")
+        return write_atomic(path, self.npz_bytes(), TRACKED_RECORDING, force=force)
+
+    def as_recording(self) -> Recording:
+        """The keypoints and times as a keypoint :class:`~synergy_kin.Recording` (what
+        :meth:`synergy_kin.Retargeter.run` and ``retarget --keypoints`` take)."""
+        return Recording("keypoints", self.keypoints, self.t, self.source, "the video's times")
+
+    def npz_bytes(self) -> bytes:
+        """The recording as the contents of an ``.npz`` file (:meth:`save`'s)."""
         buffer = io.BytesIO()
         np.savez_compressed(
             buffer,
@@ -134,7 +144,7 @@ class TrackedRecording:
             dropped=np.array(self.dropped, dtype=int),
             synergy_kin_recording=np.array(True),  # _MARK: what a later save recognises
         )
-        return write_atomic(path, buffer.getvalue(), TRACKED_RECORDING, force=force)
+        return buffer.getvalue()
 
     @classmethod
     def load(cls, path: str | Path) -> TrackedRecording:

@@ -49,12 +49,9 @@ class SelfCollisionLimit(Limit):
         self.reach, self.margin, self.gain = float(reach), float(margin), float(gain)
 
     def constraint(self, state: HandState, dt: float) -> Constraint | None:
-        near = state.distances(self.reach)
+        near = [pd for pd in state.distances(self.reach) if pd.distance < self.reach]
         if not near:
             return None
-        G = np.empty((len(near), state.hand.nq))
-        h = np.empty(len(near))
-        for i, pd in enumerate(near):
-            G[i] = -state.distance_jacobian(pd)
-            h[i] = self.gain * (pd.distance - self.margin) / dt
+        G = -state.distance_jacobians(near)
+        h = np.array([self.gain * (pd.distance - self.margin) / dt for pd in near])
         return Constraint(G, h)
