@@ -15,7 +15,8 @@
 ``DIR/keypoints.npz``
     for a video or camera input, the tracked recording (``synergy-kin track``'s format).
 ``DIR/trajectory.png``
-    aperture and spread of both hands and the robot's joints against time.
+    aperture and spread of both hands and the robot's joints against time (unless ``plot`` is
+    False: a dataset run writes it only when asked).
 
 Everything is written into a temporary sibling directory swapped onto DIR at the end, so a failed
 run leaves no half-written output; an existing DIR is replaced only when it is empty or an earlier
@@ -124,9 +125,10 @@ def write_retarget_directory(
     *,
     extra: Mapping[str, bytes] | None = None,
     force: bool = False,
+    plot: bool = True,
 ) -> Path:
     """Write a retargeting run's directory (see the module docstring), ``extra`` files (name ->
-    contents) too, atomically; returns the directory."""
+    contents) too, atomically; returns the directory. ``plot``: draw ``trajectory.png``."""
     robot_points = traj.robot_points
     thumb = robot_points.index(record["fidelity"]["robot_thumb"])
     index = robot_points.index(record["fidelity"]["robot_index"])
@@ -135,11 +137,12 @@ def write_retarget_directory(
         traj.save_npz(tmp / "trajectory.npz")
         for name, data in (extra or {}).items():
             (tmp / name).write_bytes(data)
-        title = (
-            f"{record['input']['source']} -> {record['robot']['name']} ({record['route']}, "
-            f"{record['solver']})"
-        )
-        plot_retarget(traj, thumb, index, tmp / "trajectory.png", title=title)
+        if plot:
+            title = (
+                f"{record['input']['source']} -> {record['robot']['name']} ({record['route']}, "
+                f"{record['solver']})"
+            )
+            plot_retarget(traj, thumb, index, tmp / "trajectory.png", title=title)
     return Path(out)
 
 
@@ -152,6 +155,7 @@ def retarget_to_directory(
     *,
     force: bool = False,
     extra: Mapping[str, bytes] | None = None,
+    plot: bool = True,
 ) -> tuple[Path, Trajectory, dict[str, Any]]:
     """Run ``retargeter`` on ``recording`` from the start and write the run's directory.
 
@@ -172,6 +176,9 @@ def retarget_to_directory(
         Let an earlier output of another command be replaced.
     extra
         More files to write into the directory (name -> contents).
+    plot
+        Draw ``trajectory.png`` (a dataset run leaves it out unless asked: it costs more than
+        the rest of the directory).
 
     Returns
     -------
@@ -181,4 +188,5 @@ def retarget_to_directory(
     prepare_output_dir(out, "retarget", force=force)  # fail before the run, not after it
     traj = retargeter.run(recording.frames, t=recording.t, progress=progress)
     record = retarget_record(retargeter, recording, traj, inputs)
-    return write_retarget_directory(out, traj, record, extra=extra, force=force), traj, record
+    written = write_retarget_directory(out, traj, record, extra=extra, force=force, plot=plot)
+    return written, traj, record
