@@ -29,6 +29,9 @@ from synergy_kin.errors import (
 )
 
 if TYPE_CHECKING:  # the lazy names, for type checkers
+    from synergy_kin.datasets import (
+        retarget_many,
+    )
     from synergy_kin.grasp import (
         Contacts,
         ForceClosureResult,
@@ -90,6 +93,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers
 #: Where each lazy name lives.
 _EXPORTS: dict[str, str] = {
     "precompile": "synergy_kin.warmup",
+    "retarget_many": "synergy_kin.datasets.run",
     "Contacts": "synergy_kin.grasp",
     "ForceClosureResult": "synergy_kin.grasp",
     "GraspAnalysis": "synergy_kin.grasp",
@@ -133,6 +137,7 @@ _EXPORTS: dict[str, str] = {
 }
 #: The subpackages, also reachable as attributes (``synergy_kin.grasp``).
 _SUBPACKAGES = (
+    "datasets",
     "grasp",
     "hands",
     "human",
@@ -205,6 +210,7 @@ __all__ = [
     "read_postures",
     "register_method",
     "register_solver",
+    "retarget_many",
     "rigid_body_motions",
     "solver_names",
     "__version__",

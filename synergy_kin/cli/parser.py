@@ -6,7 +6,7 @@ import argparse
 from typing import NoReturn
 
 from synergy_kin import __version__
-from synergy_kin.cli import hands, map, quality, retarget, synergies, track
+from synergy_kin.cli import batch, hands, map, quality, retarget, synergies, track
 from synergy_kin.cli.console import PREFIX
 
 __all__ = ["build_parser"]
@@ -35,6 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     quality.register(sub)
     hands.register(sub)
     retarget.register(sub)
+    batch.register(sub)
     synergies.register(sub)
     track.register(sub)
     return parser

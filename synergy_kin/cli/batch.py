@@ -1,0 +1,244 @@
+"""``synergy-kin batch``: many recordings (keypoints, glove angles, videos) onto many robot
+hands, on a local process pool or on Ray; each pair written as ``retarget`` writes it, and
+``OUT/summary.csv``.
+
+Exit codes: 0 every pair done (now or by an earlier run), 1 one or more pairs failed (their rows
+in ``summary.csv`` say why), 2 a usage error (nothing started), 130 interrupted by Ctrl-C, 143 by
+SIGTERM (every pair that finished is kept: rerun the same command to complete the set).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import signal
+import sys
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from synergy_kin.cli.console import PREFIX, note
+from synergy_kin.cli.detection import add_detection_options, smoothing
+from synergy_kin.cli.hands import add_package_dir_option
+from synergy_kin.cli.settings_options import add_settings_options
+from synergy_kin.cli.values import positive_float, positive_int
+from synergy_kin.errors import UsageError
+
+if TYPE_CHECKING:
+    from synergy_kin.datasets.summary import BatchSummary, PairResult
+
+__all__ = ["register", "FAILED", "TERMINATED"]
+
+#: Exit code of a batch with a failed pair.
+FAILED = 1
+#: Exit code of a batch stopped by SIGTERM (128 + 15).
+TERMINATED = 143
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the run is, to stop it as Ctrl-C does."""
+
+
+@contextlib.contextmanager
+def _sigterm_stops() -> Iterator[None]:
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+class _Report:
+    """Progress over pairs: a bar on an interactive terminal, else a line every few pairs; each
+    failure one line as it happens (unless quiet)."""
+
+    def __init__(self, total: int, quiet: bool) -> None:
+        self.total, self.quiet = total, quiet
+        self.every = max(1, min(50, total // 10))
+        self.bar: Any = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc="pairs", unit="pair", file=sys.stderr, leave=False)
+        self.counts = {"ok": 0, "failed": 0, "skipped": 0}
+        self.frames = 0
+
+    def __call__(self, row: PairResult, done: int, total: int) -> None:
+        self.counts[row.status] += 1
+        self.frames += (row.frames or 0) if row.status == "ok" else 0
+        if self.quiet:
+            return
+        if row.status == "failed":
+            self._say(f"failed: {row.recording} -> {row.robot}: {row.error}")
+        if self.bar is not None:
+            self.bar.update(1)
+            self.bar.set_postfix(failed=self.counts["failed"], refresh=False)
+        elif done % self.every == 0 or done == total:
+            c = self.counts
+            note(
+                f"{done}/{total} pairs ({c['ok']} done, {c['failed']} failed, {c['skipped']} "
+                f"skipped), {self.frames} frames"
+            )
+
+    def _say(self, line: str) -> None:
+        if self.bar is not None:
+            self.bar.write(f"{PREFIX} {line}", file=sys.stderr)
+        else:
+            note(line)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def _ray_address(args: argparse.Namespace) -> str | None:
+    address = args.ray
+    if address is None:
+        return None
+    if address not in ("local", "auto") and Path(address).exists():
+        raise UsageError(
+            f"--ray took {address!r} as the cluster's address; put the recordings before --ray, "
+            "or write --ray=auto (or --ray=local)"
+        )
+    return str(address)
+
+
+def _end(summary: BatchSummary, out: Path) -> None:
+    """The totals, on stdout (each failure was said as it happened; summary.csv lists them)."""
+    where = summary.path if summary.path is not None else "(summary.csv could not be written)"
+    print(f"{summary.totals()}; outputs in {out}/, summary: {where}")
+
+
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from synergy_kin.cli.retarget import settings_of
+    from synergy_kin.datasets.plan import plan_batch
+    from synergy_kin.datasets.run import BatchInterrupted, run_plan
+    from synergy_kin.datasets.setup import Detection
+
+    if not args.recordings and args.manifest is None:
+        raise UsageError("give recordings (files, folders, globs) or --manifest FILE")
+    address = _ray_address(args)
+    smooth = smoothing(args)
+    detection = Detection(
+        model=args.hand_model, selfie=args.selfie, min_score=args.min_score,
+        smoothing=None if smooth is None else (smooth.min_cutoff, smooth.beta),
+        max_hands=args.max_hands,
+    )  # fmt: skip
+    plan = plan_batch(
+        args.recordings or None,
+        [*(args.robot or []), *(args.config or [])],
+        args.out,
+        manifest=args.manifest,
+        config=settings_of(args),
+        fps=args.fps,
+        hand=args.hand,
+        plots=args.plots,
+        workers=args.workers,
+        ray=address,
+        detection=detection,
+        imports=args.imports or (),
+        package_dirs=args.package_dir,
+    )
+    where = f"Ray ({address})" if address is not None else f"{plan.workers} worker processes"
+    robots = len({i.robot for i in plan.items})
+    if not args.quiet:
+        note(f"{len(plan.items)} pairs ({robots} robot hands) on {where}; outputs in {plan.out}/")
+    report = _Report(len(plan.items), args.quiet)
+
+    def compiling() -> None:
+        if not args.quiet:
+            note(
+                "first run after an install: compiling the retargeting kernels once, before the "
+                "workers start (numba; each worker then loads them)"
+            )
+
+    try:
+        with _sigterm_stops():
+            summary = run_plan(plan, report, compiling)
+    except BatchInterrupted as stop:
+        report.close()
+        _end(stop.summary, plan.out)
+        how = "SIGTERM" if isinstance(stop.cause, _Terminated) else "Ctrl-C"
+        print(
+            f"{PREFIX} interrupted ({how}): the {len(stop.summary.rows)} pairs that finished are "
+            "kept; run the same command again to do the rest",
+            file=sys.stderr,
+        )
+        from synergy_kin.cli import INTERRUPTED
+
+        return TERMINATED if isinstance(stop.cause, _Terminated) else INTERRUPTED
+    finally:
+        report.close()
+    _end(summary, plan.out)
+    return FAILED if summary.failed else 0
+
+
+def register(sub: Any) -> None:
+    """Add ``batch`` to the subcommands ``sub``."""
+    p = sub.add_parser(
+        "batch",
+        help="many recordings onto many robot hands (a process pool, or Ray), resumable",
+        description="Retarget every recording onto every robot hand: OUT/<recording>/<robot>/ "
+        "as retarget writes it, and OUT/summary.csv. A rerun skips the pairs already complete. "
+        "Exit codes: 0 all done, 1 a pair failed, 2 usage error, 130/143 interrupted.",
+    )
+    p.add_argument(
+        "recordings",
+        nargs="*",
+        metavar="RECORDING",
+        help="recording files, folders (searched recursively) or globs ('data/**/*.npy'): "
+        "keypoints, joint angles or videos",
+    )
+    p.add_argument(
+        "--manifest",
+        metavar="FILE",
+        help="CSV or JSON lines, one recording a row: recording, fps, hand, robot or config, "
+        "settings, name, kind, and any retargeting setting",
+    )
+    p.add_argument(
+        "--robot",
+        action="append",
+        metavar="HAND",
+        help="robot hand: built-in name, URDF, xacro or config (.toml); repeat for more",
+    )
+    p.add_argument(
+        "--config", action="append", metavar="FILE", help="robot hand config file (.toml); repeat"
+    )
+    p.add_argument("--out", required=True, help="output folder (new, empty, or a batch's)")
+    p.add_argument(
+        "--workers",
+        type=positive_int,
+        metavar="N",
+        help="worker processes (default: the CPUs available; with --ray: the cluster's CPUs)",
+    )
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="run on Ray (pip install 'synergy-kin[ray]'): alone, a local instance; auto, the "
+        "cluster `ray start` made; or an address (outputs: a path every node shares)",
+    )
+    p.add_argument("--plots", action="store_true", help="also draw each pair's trajectory.png")
+    p.add_argument("--fps", type=positive_float, help="frame rate [1/s] of files without t")
+    p.add_argument(
+        "--import",
+        dest="imports",
+        action="append",
+        metavar="MODULE",
+        help="a module every worker imports first (one that registers a solver); repeatable",
+    )
+    add_settings_options(p)
+    add_detection_options(p)
+    p.add_argument("--quiet", action="store_true", help="no notes, no progress")
+    add_package_dir_option(p)
+    p.set_defaults(func=_cmd_batch)
