@@ -116,26 +116,21 @@ class CollisionModel:
                 joint = model.joints[j]
                 if j > 0 and joint.nv > 0:
                     self.supports[g, joint.idx_v : joint.idx_v + joint.nv] = True
-        self.motion_bound = self._motion_bound()
+        #: how far each geometry can turn for a change of the joints (the broad phase's bound)
+        self.turns = self._turns()
 
-    def _motion_bound(self) -> np.ndarray:
-        """W (G, nq) [m/rad]: no point of geometry g moves more than ``sum_j W[g, j] |Δq_j|``
-        for a change Δq of the hand's joints: for each joint that moves it, the farthest the
-        geometry can be from that joint (the lengths of the chain between them, which no
-        posture changes, plus the geometry's own extent; 1 for a prismatic joint)."""
+    def _turns(self) -> np.ndarray:
+        """T (G, nq): geometry g turns by no more than ``sum_j T[g, j] |Δq_j|`` [rad] for a
+        change Δq of the hand's joints (the revolute joints that move it, through the coupling's
+        gains; a prismatic joint turns nothing)."""
         model = self.hand.model
-        W = np.zeros((len(self.finger), model.nv))
+        T = np.zeros((len(self.finger), model.nv))
         for g, obj in enumerate(self.geometry.geometryObjects):
-            chain = [j for j in model.supports[obj.parentJoint] if j > 0]
-            reach = self.radius[g] + float(np.linalg.norm(obj.placement.translation))
-            for i in range(len(chain) - 1, -1, -1):  # from the geometry's joint to the root
-                joint = model.joints[chain[i]]
-                if joint.nv > 0:
-                    prismatic = "Prismatic" in joint.shortname()
-                    W[g, joint.idx_v : joint.idx_v + joint.nv] = 1.0 if prismatic else reach
-                if i > 0:  # the next joint up the chain sits this far from this one
-                    reach += float(np.linalg.norm(model.jointPlacements[chain[i]].translation))
-        return np.ascontiguousarray(W @ np.abs(self.hand.velocity_coupling))
+            for j in model.supports[obj.parentJoint]:
+                joint = model.joints[j]
+                if j > 0 and joint.nv > 0 and "Prismatic" not in joint.shortname():
+                    T[g, joint.idx_v : joint.idx_v + joint.nv] = 1.0
+        return np.ascontiguousarray(T @ np.abs(self.hand.velocity_coupling))
 
     @property
     def names(self) -> tuple[str, ...]:

@@ -54,6 +54,7 @@ class HandState:
             n_pairs = len(self.collision.pairs)
             self._last = np.full(n_pairs, -np.inf)
             self._ref_q = np.zeros((n_pairs, self.hand.nq))
+            self._ref_centres = np.zeros((n_pairs, 2, 3))
             self._first = np.array([a for a, _ in self.collision.pairs], dtype=np.int64)
             self._second = np.array([b for _, b in self.collision.pairs], dtype=np.int64)
 
@@ -72,18 +73,24 @@ class HandState:
     def distances(self, reach: float) -> list[PairDistance]:
         """The self-collision pairs that may be within ``reach`` [m], with their signed distances
         now: every pair whose distance, when last computed, less the most its links can have
-        moved since (:attr:`CollisionModel.motion_bound`), is under ``reach`` (no pair closer
-        than ``reach`` is left out)."""
+        moved since (their centres' travel and their radii times the angle they can have turned,
+        :attr:`CollisionModel.turns`), is under ``reach`` (no pair closer than ``reach`` is left
+        out)."""
         if self.collision is None or self.geometry_data is None:
             return []
+        model = self.collision
+        centres = np.array([m.translation for m in self.geometry_data.oMg])
         unsure = kernels.unsure_pairs(
-            self.q, self._ref_q, self._last, self._first, self._second,
-            self.collision.motion_bound, float(reach),
+            self.q, self._ref_q, centres, self._ref_centres, self._last, self._first,
+            self._second, model.turns, model.radius, float(reach),
         )  # fmt: skip
-        near = self.collision.pair_distances(self.geometry_data, unsure.tolist())
+        near = model.pair_distances(self.geometry_data, unsure.tolist())
         for pd in near:
             self._last[pd.pair] = pd.distance
             self._ref_q[pd.pair] = self.q
+            a, b = model.pairs[pd.pair]
+            self._ref_centres[pd.pair, 0] = centres[a]
+            self._ref_centres[pd.pair, 1] = centres[b]
         return near
 
     def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:

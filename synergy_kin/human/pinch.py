@@ -5,7 +5,7 @@ keeping them from passing through each other.
 The task is the distance between the two fingertips' collision geometry (the shapes on the links
 their tip points are fixed to; coal's signed distance, the nearest pair of shapes), driven to
 ``gap`` [m]: one row ``d(distance)/dq`` and the rate ``(gap - distance) / dt``. Its weight rises
-from 0, where the human's tips are ``release`` [m] apart (40 mm), to ``weight`` where they are
+from 0, where the human's tips are ``release`` [m] apart (45 mm), to ``weight`` where they are
 ``grip`` [m] apart (30 mm) or closer (MediaPipe's tip landmarks come no closer than about 15 mm,
 so a pinch is seen as an aperture under about 30 mm), so the robot closes smoothly as the human's
 hand does and opens again with it.
@@ -29,9 +29,9 @@ __all__ = ["PinchTask", "GRIP", "RELEASE", "GAP"]
 #: The human aperture [m] at and below which the pinch pulls with its full weight.
 GRIP = 0.03
 #: The human aperture [m] at and above which it does not pull (a relaxed hand's is 50-80 mm).
-RELEASE = 0.04
+RELEASE = 0.045
 #: The gap [m] the robot's fingertips are pulled to (above the collision limit's margin).
-GAP = 1e-3
+GAP = 2e-3
 
 
 class PinchTask:
@@ -58,7 +58,7 @@ class PinchTask:
         robot: Hand,
         thumb: int,
         index: int,
-        weight: float = 100.0,
+        weight: float = 300.0,
         grip: float = GRIP,
         release: float = RELEASE,
         gap: float = GAP,

@@ -345,6 +345,7 @@ class Retargeter:
         #: the robot's size against the human's, from the calibration
         self.scale: float | None = None
         self._robot_lengths: np.ndarray | None = getattr(self, "_robot_lengths", None)
+        self._recording: np.ndarray | None = None  # run()'s keypoints, for the person's bones
         self.tracker.reset()
         self.fit.reset()
         if self._mapper is not None:
@@ -463,7 +464,9 @@ class Retargeter:
             _TIP_FINGER.get(int(self.human_keypoints[j])) if j >= 0 else None for j in self.pairs
         ]
         if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
-            landmarks = self._keypoints(frame)  # the person's bones
+            # the person's bones: over a whole recording when run() has one (a frame's depth is
+            # noisy), else this frame's
+            landmarks = self._keypoints(frame if self._recording is None else self._recording)
         else:  # the model's, at its own size: the synergies route's points
             landmarks = self.fit.hand.positions(self._q_k)
         human = human_finger_lengths(landmarks, fingers)
@@ -593,6 +596,7 @@ class Retargeter:
         if keypoints and not self.left:
             self._check_side(arr)
         self.reset()
+        self._recording = arr if keypoints else None
         if isinstance(self.calibration, int):  # a frame number of this recording
             if not 0 <= self.calibration < len(arr) or not np.isfinite(arr[self.calibration]).all():
                 raise MappingError(

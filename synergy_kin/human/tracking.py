@@ -220,4 +220,9 @@ class ObjectTracker:
             objectives, q_r, self.limits, dt, rows, self.robot.generic_rank
         )
         q = q_r + dt * qdot
-        return self.limits.clip(q) if self.solver.enforces_limits else q
+        if not self.solver.enforces_limits:
+            return q
+        q = self.limits.clip(q)
+        for limit in self.rows:
+            q = limit.correct(state, q_r, q)
+        return q

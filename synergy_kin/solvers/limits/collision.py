@@ -7,6 +7,14 @@ J_a(p_a)) q̇``; the limit asks ``ḋ >= -gain (d - margin) / dt``, so that one 
 ``gain`` of the room left above the margin (a pair already closer than the margin must open
 again). A pair beyond ``reach`` is left out: one step cannot close it, as long as no point moves
 more than ``reach`` in one step.
+
+The rows are the distances' first order: where a step turns a box's edge or face toward another,
+the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
+30 frames per second). :meth:`SelfCollisionLimit.correct` checks the constrained pairs whose
+predicted distance at the step's end is within :data:`SLACK` of the margin and shortens the step
+(halving it, at most :data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends
+inside another. A pair beyond ``reach`` has no row and is not checked: ``reach`` must exceed what
+two links can close in one step (20 mm: 0.6 m/s of relative speed at 30 frames per second).
 """
 
 from __future__ import annotations
@@ -22,7 +30,12 @@ from synergy_kin.solvers.problem import Constraint
 if TYPE_CHECKING:
     from synergy_kin.hands.state import HandState
 
-__all__ = ["SelfCollisionLimit"]
+__all__ = ["BACKTRACKS", "SelfCollisionLimit"]
+
+#: How many times a step that ends in an overlap is halved before it is dropped.
+BACKTRACKS = 4
+#: How far [m] above the margin a pair's predicted distance must be to be left unchecked.
+SLACK = 5e-3
 
 
 class SelfCollisionLimit(Limit):
@@ -40,18 +53,42 @@ class SelfCollisionLimit(Limit):
 
     needs_collisions = True
 
-    def __init__(self, reach: float = 0.02, margin: float = 5e-4, gain: float = 0.5) -> None:
+    def __init__(self, reach: float = 0.02, margin: float = 1e-3, gain: float = 0.5) -> None:
         for label, value in (("reach", reach), ("margin", margin)):
             if not (np.isfinite(value) and value >= 0.0):
                 raise SolverError(f"{label} must be a finite number >= 0 [m], got {value!r}")
         if not (np.isfinite(gain) and 0.0 < gain <= 1.0):
             raise SolverError(f"gain must be in (0, 1], got {gain!r}")
         self.reach, self.margin, self.gain = float(reach), float(margin), float(gain)
+        self._near: list[int] = []
+        self._distance = np.zeros(0)
+        self._rows = np.zeros((0, 0))
 
     def constraint(self, state: HandState, dt: float) -> Constraint | None:
         near = [pd for pd in state.distances(self.reach) if pd.distance < self.reach]
+        self._near = [pd.pair for pd in near]
         if not near:
             return None
         G = -state.distance_jacobians(near)
-        h = np.array([self.gain * (pd.distance - self.margin) / dt for pd in near])
+        self._distance = np.array([pd.distance for pd in near])
+        self._rows = G
+        h = self.gain * (self._distance - self.margin) / dt
         return Constraint(G, h)
+
+    def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+        """``q_to``, or the step toward it shortened until no constrained pair overlaps (see
+        the module docstring)."""
+        if not self._near:
+            return q_to
+        predicted = self._distance - self._rows @ (q_to - q_from)
+        close = [k for k, d in zip(self._near, predicted, strict=True) if d < self.margin + SLACK]
+        if not close:
+            return q_to
+        step = q_to - q_from
+        for _ in range(BACKTRACKS + 1):
+            q = q_from + step
+            state.update(q)
+            if min(pd.distance for pd in state.pair_distances(close)) >= 0.0:
+                return q
+            step = 0.5 * step
+        return q_from

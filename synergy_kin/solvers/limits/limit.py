@@ -5,6 +5,8 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 if TYPE_CHECKING:
     from synergy_kin.hands.state import HandState
     from synergy_kin.solvers.problem import Constraint
@@ -22,3 +24,8 @@ class Limit(ABC):
     def constraint(self, state: HandState, dt: float) -> Constraint | None:
         """``G q̇ <= h`` (q̇ [rad/s] in the hand's joint order) for the step ``dt`` [s] from
         ``state``, or None when nothing binds."""
+
+    def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+        """The configuration the step ends at, where the linearised rows let ``q_to`` break
+        what they stand for (default: ``q_to``). May move ``state``."""
+        return q_to
