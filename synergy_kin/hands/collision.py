@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -118,6 +119,10 @@ class CollisionModel:
                     self.supports[g, joint.idx_v : joint.idx_v + joint.nv] = True
         #: how far each geometry can turn for a change of the joints (the broad phase's bound)
         self.turns = self._turns()
+        objects = self.geometry.geometryObjects
+        round_ = [isinstance(g.geometry, coal.Sphere | coal.Capsule) for g in objects]
+        #: whether both shapes of each pair are round (spheres, capsules): a smooth distance
+        self.smooth_pairs = np.array([round_[a] and round_[b] for a, b in self.pairs], dtype=bool)
 
     def _turns(self) -> np.ndarray:
         """T (G, nq): geometry g turns by no more than ``sum_j T[g, j] |Δq_j|`` [rad] for a

@@ -1,11 +1,17 @@
 """Fitting the paradigmatic hand to a person's 21 keypoints: its joint angles, frame by frame.
 
 The keypoints are expressed in the model's base frame through the model's own keypoint frame
-(:func:`synergy_kin.human.landmarks.keypoint_frame` of its landmarks), and scaled to the model's
-size by the person's bone lengths against the model's (the median ratio, fixed at the first
-frame fitted). The joint angles then minimise the distance of all 21 landmarks by damped least
+(:func:`synergy_kin.human.landmarks.keypoint_frame` of its landmarks) and given the model's
+proportions: each finger's landmarks are rebuilt from the wrist outward along the person's bone
+directions with the model's bone lengths (a person's fingers are not the model's fingers scaled,
+and MediaPipe's depth varies their lengths frame to frame; the directions are what the joint
+angles set). The joint angles then minimise the distance of all 21 landmarks by damped least
 squares, a few Gauss-Newton steps per frame warm-started from the last frame's angles (the first
 frame, from the open hand, many more), each step kept inside the joint limits.
+
+The person's size against the model's (the median ratio of their bone lengths, fixed at the
+first frame) is kept as :attr:`HandFit.scale`, for the points that are compared at the person's
+size.
 """
 
 from __future__ import annotations
@@ -50,6 +56,12 @@ class HandFit:
         self._bones = np.array(
             [np.linalg.norm(model_points[b] - model_points[a]) for a, b in BONES]
         )
+        # each finger's chain of bones from the wrist, and the model's lengths of them
+        self._chains = [
+            (chain, [float(np.linalg.norm(model_points[b] - model_points[a])) for a, b in chain])
+            for chain in ([(0, base), (base, base + 1), (base + 1, base + 2), (base + 2, base + 3)]
+                          for base in (1, 5, 9, 13, 17))
+        ]  # fmt: skip
         self.scale: float | None = None
         self.q = q_open
         self._q_open = q_open
@@ -71,6 +83,19 @@ class HandFit:
             self.scale = ratio
         return (keypoints @ self.frame) / self.scale
 
+    def proportioned(self, keypoints: np.ndarray) -> np.ndarray:
+        """Keypoints (21, 3) in the model's base frame at the model's proportions: each finger
+        rebuilt from the wrist along its bone directions with the model's bone lengths (a bone
+        with a lost end keeps the person's)."""
+        points = self.to_model(keypoints)
+        out = points.copy()
+        for chain, lengths in self._chains:
+            for (a, b), length in zip(chain, lengths, strict=True):
+                bone = points[b] - points[a]
+                norm = float(np.linalg.norm(bone))
+                out[b] = out[a] + (bone * (length / norm) if norm > 0 else bone)
+        return out
+
     def fit_posture(self, keypoints: np.ndarray) -> np.ndarray:
         """Joint angles [rad] fitted to one frame ``keypoints`` (21, 3) on its own (a
         calibration frame), at its own scale; the frame-by-frame state is left as it was."""
@@ -85,7 +110,7 @@ class HandFit:
         """Joint angles [rad] of the paradigmatic hand fitted to ``keypoints`` (21, 3), and the
         RMS landmark distance left [m, model size] (by the last step's linear model: one
         kinematics call fewer per frame)."""
-        target = self.to_model(keypoints).reshape(-1)
+        target = self.proportioned(keypoints).reshape(-1)
         hand, q = self.hand, self.q
         error = np.zeros_like(target)
         for _ in range(self.iterations if self._warm else self.cold_iterations):

@@ -345,7 +345,6 @@ class Retargeter:
         #: the robot's size against the human's, from the calibration
         self.scale: float | None = None
         self._robot_lengths: np.ndarray | None = getattr(self, "_robot_lengths", None)
-        self._recording: np.ndarray | None = None  # run()'s keypoints, for the person's bones
         self.tracker.reset()
         self.fit.reset()
         if self._mapper is not None:
@@ -463,13 +462,15 @@ class Retargeter:
         fingers = [
             _TIP_FINGER.get(int(self.human_keypoints[j])) if j >= 0 else None for j in self.pairs
         ]
+        # the model's fingers at the person's size: the median ratio of all their bones, steadier
+        # than one finger's bones in one frame (MediaPipe's depth varies them); the synergies
+        # route's points are the model's own, at its size
+        model = self.fit.hand.positions(self.fit._q_open)
         if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
-            # the person's bones: over a whole recording when run() has one (a frame's depth is
-            # noisy), else this frame's
-            landmarks = self._keypoints(frame if self._recording is None else self._recording)
-        else:  # the model's, at its own size: the synergies route's points
-            landmarks = self.fit.hand.positions(self._q_k)
-        human = human_finger_lengths(landmarks, fingers)
+            if self.fit.scale is None:
+                self.fit.to_model(self._keypoints(frame))
+            model = model * float(self.fit.scale or 1.0)
+        human = human_finger_lengths(model, fingers)
         try:
             return hand_scale(self._robot_lengths, human)
         except MappingError:
@@ -596,7 +597,6 @@ class Retargeter:
         if keypoints and not self.left:
             self._check_side(arr)
         self.reset()
-        self._recording = arr if keypoints else None
         if isinstance(self.calibration, int):  # a frame number of this recording
             if not 0 <= self.calibration < len(arr) or not np.isfinite(arr[self.calibration]).all():
                 raise MappingError(

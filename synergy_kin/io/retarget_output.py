@@ -69,6 +69,9 @@ def retarget_record(
     robot = retargeter.robot
     thumb, index = thumb_and_index(robot)
     solved = ~traj.held
+    # the human the measures compare with: the person's keypoints when the input has them (the
+    # synergies route's rebuilt hand is what the robot followed, not what the person did)
+    human = traj.keypoints if "keypoints" in traj.arrays else traj.landmarks
     us = traj.ns[solved] / 1e3 if solved.any() else np.zeros(1)
     record: dict[str, Any] = {
         "inputs": inputs or {},
@@ -94,7 +97,7 @@ def retarget_record(
         "frames_held": int(traj.held.sum()),
         "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},
         "fidelity": {
-            **fidelity(traj.landmarks, traj.p_r, traj.q_r, thumb, index),
+            **fidelity(human, traj.p_r, traj.q_r, thumb, index),
             "robot_thumb": robot.point_names[thumb],
             "robot_index": robot.point_names[index],
         },
@@ -105,7 +108,7 @@ def retarget_record(
         "notes": list(retargeter.notes),
     }
     if robot.has_geometry():
-        record["fidelity"]["pinch"] = pinch_closure(robot, traj.q_r, traj.landmarks, thumb, index)
+        record["fidelity"]["pinch"] = pinch_closure(robot, traj.q_r, human, thumb, index)
         record["fidelity"]["penetration_m"] = penetration(robot, traj.q_r)
     if retargeter.route == "synergies":
         error = traj.reconstruction_error[solved]

@@ -30,12 +30,15 @@ from synergy_kin.solvers.problem import Constraint
 if TYPE_CHECKING:
     from synergy_kin.hands.state import HandState
 
-__all__ = ["BACKTRACKS", "SelfCollisionLimit"]
+__all__ = ["BACKTRACKS", "SLACK", "SMOOTH_GAIN", "SelfCollisionLimit"]
 
 #: How many times a step that ends in an overlap is halved before it is dropped.
 BACKTRACKS = 4
 #: How far [m] above the margin a pair's predicted distance must be to be left unchecked.
 SLACK = 5e-3
+#: The gain of a pair of round shapes (spheres, capsules): their distance is smooth, its first
+#: order holds over a step, and they may close faster (a pinch's fingertips).
+SMOOTH_GAIN = 0.9
 
 
 class SelfCollisionLimit(Limit):
@@ -72,7 +75,10 @@ class SelfCollisionLimit(Limit):
         G = -state.distance_jacobians(near)
         self._distance = np.array([pd.distance for pd in near])
         self._rows = G
-        h = self.gain * (self._distance - self.margin) / dt
+        assert state.collision is not None
+        smooth = state.collision.smooth_pairs[self._near]
+        gain = np.where(smooth, SMOOTH_GAIN, self.gain)
+        h = gain * (self._distance - self.margin) / dt
         return Constraint(G, h)
 
     def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
