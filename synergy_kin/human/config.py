@@ -101,6 +101,11 @@ class RetargetConfig:
     fps: float = 30.0
 
     def __post_init__(self) -> None:
+        for key in ("human_keypoints", "robot_q0", "rotation"):  # plain numbers, TOML-able
+            value = getattr(self, key)
+            if value is not None:
+                cast = int if key == "human_keypoints" else float
+                object.__setattr__(self, key, tuple(cast(v) for v in value))
         if self.route not in ROUTES:
             raise MappingError(f"unknown route {self.route!r}; choose one of {', '.join(ROUTES)}")
         if self.method not in ("ellipsoid", "sphere"):
