@@ -63,10 +63,25 @@ def kinematic_copy(urdf: Path, out_dir: Path) -> tuple[Path, set[str]]:
     return path, mimic
 
 
+def shipped(path: Path) -> dict:
+    """A config dex-retargeting ships (its ``configs/`` YAML), as a dict."""
+    import yaml
+
+    return dict(yaml.safe_load(path.read_text())["retargeting"])
+
+
 def build_retargeting(
     urdf: Path, mimic: set[str], args: argparse.Namespace, links: list[str], human: list[int]
 ) -> SeqRetargeting:
-    """Build the dex-retargeting optimiser for ``links`` paired with ``human``."""
+    """Build the dex-retargeting optimiser for ``links`` paired with ``human`` (or, with
+    ``--config``, as a config it ships says, on this URDF)."""
+    if args.config is not None:
+        config = shipped(args.config)
+        config["urdf_path"] = str(urdf)
+        if config["type"] == "vector":  # its "wrist" is this URDF's base link
+            n = len(config["target_task_link_names"])
+            config["target_origin_link_names"] = [args.base_link] * n
+        return RetargetingConfig.from_dict(config).build()
     # The library refuses mimic joints among the optimised joints: list the others.
     active = [n for n in RobotWrapper(str(urdf)).dof_joint_names if n not in mimic]
     config: dict = dict(
@@ -163,6 +178,12 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         f"(default: the library's {LIBRARY_LOW_PASS_ALPHA})",
     )
     p.add_argument("--joint-order", default="", help="comma-separated joint names for q")
+    p.add_argument(
+        "--config",
+        type=Path,
+        help="a config dex-retargeting ships (its configs/*.yml): its type, links, human "
+        "indices, scaling and filter, on --urdf (--tip-links, --human-tips: its links, unused)",
+    )
     p.add_argument("--out", type=Path, required=True, help="output .npz")
     return p.parse_args(argv)
 
@@ -171,6 +192,16 @@ def main(argv: list[str] | None = None) -> None:
     args = parse_args(argv)
     links = split(args.tip_links) + split(args.extra_links)
     human = split(args.human_tips, int) + split(args.human_extra, int)
+    if args.config is not None:  # the shipped config's own links and reference
+        config = shipped(args.config)
+        args.type = config["type"]
+        if args.type == "vector":
+            links = list(config["target_task_link_names"])
+            human = list(config["target_link_human_indices"][1])
+        else:
+            links = list(config["target_link_names"])
+            human = list(config["target_link_human_indices"])
+        args.low_pass_alpha = config.get("low_pass_alpha", LIBRARY_LOW_PASS_ALPHA)
     if len(links) != len(human):
         raise SystemExit(f"{len(links)} robot links but {len(human)} human keypoints")
     keypoints = np.load(args.keypoints).astype(np.float64)
