@@ -55,6 +55,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers
     )
     from synergy_kin.human import (
         Recording,
+        RetargetConfig,
         Retargeter,
         read_joint_angles,
         read_keypoints,
@@ -112,6 +113,7 @@ _EXPORTS: dict[str, str] = {
     "read_config": "synergy_kin.hands",
     "Recording": "synergy_kin.human",
     "Retargeter": "synergy_kin.human",
+    "RetargetConfig": "synergy_kin.human",
     "read_joint_angles": "synergy_kin.human",
     "read_keypoints": "synergy_kin.human",
     "Mapper": "synergy_kin.mapping",
@@ -167,6 +169,7 @@ __all__ = [
     "JointLimits",
     "Mapper",
     "Recording",
+    "RetargetConfig",
     "Retargeter",
     "read_joint_angles",
     "read_keypoints",

@@ -33,9 +33,10 @@ def shell_blocks() -> list[str]:
     return re.findall(r"```sh\n(.*?)```", text, flags=re.S)
 
 
-def _run_commands(block: str, cwd, python: str | None = None) -> None:
+def _run_commands(block: str, cwd, python: str | None = None, env: dict | None = None) -> None:
     """Run each ``synergy-kin`` line of a README block as the command (with ``python``'s
-    installation of synergy_kin: the test's own by default)."""
+    installation of synergy_kin: the test's own by default; ``env`` added to the environment)."""
+    import os
     import shlex
     import subprocess
     import sys
@@ -48,9 +49,12 @@ def _run_commands(block: str, cwd, python: str | None = None) -> None:
         assert argv[0] == "synergy-kin", line
         if argv[1] == "view" and "--html" not in argv:
             continue  # a live server runs until stopped; tests/viz/ covers it
+        if "--camera" in argv:
+            continue  # no camera here; tests/cli/test_cli_retarget.py replays one
         proc = subprocess.run(
             [python or sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
             cwd=cwd,
+            env={**os.environ, **(env or {})},
             capture_output=True,
             text=True,
             timeout=300,
@@ -106,8 +110,28 @@ def test_readme_retarget_commands_run(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     block = next(b for b in python_blocks() if "sk.Retargeter" in b)
     exec(compile(block, "README.md", "exec"), {})
-    _run_commands(next(b for b in shell_blocks() if "synergy-kin retarget" in b), tmp_path)
-    for out in ("rt", "rt2", "rt3"):
+    _run_commands(next(b for b in shell_blocks() if "keypoints.npy" in b), tmp_path)
+    for out in ("rt", "rt2", "rt3", "rt4"):
         assert (tmp_path / out / "trajectory.npz").is_file()
         assert (tmp_path / out / "retarget.json").is_file()
     assert (tmp_path / "rt.html").is_file()
+
+
+def test_readme_video_commands_run_on_the_shared_video(tmp_path):
+    """The video block, on the shared real video (as hand.mp4) with the shared model."""
+    import json
+
+    from video_cases import MODEL, VIDEO, need_video
+
+    need_video()
+    (tmp_path / "hand.mp4").symlink_to(VIDEO)
+    block = next(b for b in shell_blocks() if "synergy-kin track" in b)
+    _run_commands(block, tmp_path, env={"SYNERGY_KIN_HAND_MODEL": str(MODEL)})
+    with np.load(tmp_path / "hand.npz") as rec:
+        assert rec["keypoints"].shape == (621, 21, 3)
+    assert (tmp_path / "hand_overlay.mp4").stat().st_size > 0
+    for out in ("hand_rt", "hand_rt2"):
+        summary = json.loads((tmp_path / out / "retarget.json").read_text())
+        assert summary["frames"] == 621
+    assert (tmp_path / "hand_rt2" / "keypoints.npz").is_file()
+    assert (tmp_path / "hand_rt.html").is_file() and (tmp_path / "hand_rt2.mp4").is_file()

@@ -10,6 +10,9 @@ if TYPE_CHECKING:
     from synergy_kin.human.alignment import (
         hand_side,
     )
+    from synergy_kin.human.config import (
+        RetargetConfig,
+    )
     from synergy_kin.human.detection import (
         HandDetector,
     )
@@ -51,6 +54,7 @@ __getattr__, __dir__ = lazy_attributes(
     __name__,
     {
         "hand_side": "synergy_kin.human.alignment",
+        "RetargetConfig": "synergy_kin.human.config",
         "HandDetector": "synergy_kin.human.detection",
         "Frame": "synergy_kin.human.frames",
         "KEYPOINT_FRAME": "synergy_kin.human.landmarks",
@@ -80,6 +84,7 @@ __all__ = [
     "TIPS",
     "ObjectTracker",
     "Recording",
+    "RetargetConfig",
     "Retargeter",
     "Smoothing",
     "TrackedRecording",
