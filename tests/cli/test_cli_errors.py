@@ -226,6 +226,8 @@ def test_robot_and_config_together_are_refused(capsys, tmp_path, command):
     assert code == 0, err
     out = tmp_path / "o"
     argv = [command, "--robot", "modular", "--config", str(cfg), "--out", str(out)]
+    if command == "retarget":  # its input is checked first
+        argv += ["--keypoints", str(tmp_path / "k.npy")]
     code, _, err = run(capsys, *argv)
     assert code == 2 and len(error_lines(err)) == 1 and "not both" in err
     assert not out.exists()

@@ -53,25 +53,32 @@ def test_fingers_driven_into_each_other_stop_at_the_margin(name):
 
 
 def test_the_rows_are_the_velocity_damper():
-    """Each row is ``-d(distance)/dq`` and its bound ``gain (d - margin) / dt``."""
+    """Each row is ``-d(distance)/dq`` and its bound ``gain (d - margin) / dt``, with the round
+    shapes' own gain for a pair of them."""
     hand = sk.load_hand("allegro_right")
     q = hand.start.copy()
     state = HandState(hand, q, collisions=True)
-    limit = SelfCollisionLimit(reach=1.0, margin=1e-3, gain=0.25)
+    limit = SelfCollisionLimit(reach=1.0, margin=1e-3, gain=0.25, smooth_gain=0.75)
     rows = limit.constraint(state, DT)
     near = state.distances(1.0)
+    assert state.collision is not None
+    smooth = state.collision.smooth_pairs
+    assert smooth.any() and not smooth.all()  # the tips' spheres and the links' boxes
     assert rows is not None and rows.G.shape == (len(near), hand.nq)
     for i, pd in enumerate(near):
         # coal starts each query from the last one's GJK guess: witness points agree to its
         # tolerance (1e-9 m), rows to that times the joints' lever arms
         np.testing.assert_allclose(rows.G[i], -state.distance_jacobian(pd), rtol=0, atol=1e-8)
-        assert rows.h[i] == pytest.approx(0.25 * (pd.distance - 1e-3) / DT, abs=1e-7)
+        gain = 0.75 if smooth[pd.pair] else 0.25
+        # h is (d - margin) gain / dt: d to coal's 1e-9 m, over dt
+        assert rows.h[i] == pytest.approx(gain * (pd.distance - 1e-3) / DT, abs=1e-7)
     close = SelfCollisionLimit(reach=0.0).constraint(state, DT)  # bounding spheres overlapping
     assert close is None or close.G.shape[0] < rows.G.shape[0]
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{"reach": -1.0}, {"margin": float("nan")}, {"gain": 0.0}, {"gain": 1.5}]
+    "kwargs",
+    [{"reach": -1.0}, {"margin": float("nan")}, {"gain": 0.0}, {"gain": 1.5}, {"smooth_gain": 0.0}],
 )
 def test_bad_parameters_are_refused(kwargs):
     with pytest.raises(SolverError):

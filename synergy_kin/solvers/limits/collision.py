@@ -52,17 +52,27 @@ class SelfCollisionLimit(Limit):
         The smallest distance kept [m] (> 0: the linearised step keeps clear of contact).
     gain
         Fraction of the room above the margin one step may close, in (0, 1].
+    smooth_gain
+        The same for a pair of round shapes (spheres, capsules), in (0, 1].
     """
 
     needs_collisions = True
 
-    def __init__(self, reach: float = 0.02, margin: float = 1e-3, gain: float = 0.5) -> None:
+    def __init__(
+        self,
+        reach: float = 0.02,
+        margin: float = 1e-3,
+        gain: float = 0.5,
+        smooth_gain: float = SMOOTH_GAIN,
+    ) -> None:
         for label, value in (("reach", reach), ("margin", margin)):
             if not (np.isfinite(value) and value >= 0.0):
                 raise SolverError(f"{label} must be a finite number >= 0 [m], got {value!r}")
-        if not (np.isfinite(gain) and 0.0 < gain <= 1.0):
-            raise SolverError(f"gain must be in (0, 1], got {gain!r}")
+        for label, value in (("gain", gain), ("smooth_gain", smooth_gain)):
+            if not (np.isfinite(value) and 0.0 < value <= 1.0):
+                raise SolverError(f"{label} must be in (0, 1], got {value!r}")
         self.reach, self.margin, self.gain = float(reach), float(margin), float(gain)
+        self.smooth_gain = float(smooth_gain)
         self._near: list[int] = []
         self._distance = np.zeros(0)
         self._rows = np.zeros((0, 0))
@@ -77,7 +87,7 @@ class SelfCollisionLimit(Limit):
         self._rows = G
         assert state.collision is not None
         smooth = state.collision.smooth_pairs[self._near]
-        gain = np.where(smooth, SMOOTH_GAIN, self.gain)
+        gain = np.where(smooth, self.smooth_gain, self.gain)
         h = gain * (self._distance - self.margin) / dt
         return Constraint(G, h)
 
