@@ -12,8 +12,8 @@ it draws and its node tree.
 
 A retargeting run (a robot hand driven by a tracked human hand) has a view of its own:
 :func:`export_retarget_html` writes it as one HTML file and :func:`build_retarget_scene` loads it
-into a viewer (the human's 21 keypoints as a skeleton beside the robot hand;
-:mod:`.retarget_scene`).
+into a viewer (the human's 21 keypoints as a skeleton beside the robot hand, labelled, every
+frame, the time of the frame shown over the page; :mod:`.retarget_scene`).
 """
 
 from typing import TYPE_CHECKING
@@ -29,6 +29,7 @@ if TYPE_CHECKING:
         show,
     )
     from synergy_kin.viz.retarget_scene import (
+        MAX_FRAMES,
         RetargetSceneInfo,
         build_retarget_scene,
         export_retarget_html,
@@ -50,6 +51,7 @@ __getattr__, __dir__ = lazy_attributes(
         "export_html": "synergy_kin.viz.html_export",
         "LiveView": "synergy_kin.viz.live",
         "show": "synergy_kin.viz.live",
+        "MAX_FRAMES": "synergy_kin.viz.retarget_scene",
         "RetargetSceneInfo": "synergy_kin.viz.retarget_scene",
         "build_retarget_scene": "synergy_kin.viz.retarget_scene",
         "export_retarget_html": "synergy_kin.viz.retarget_scene",
@@ -69,6 +71,7 @@ __all__ = [
     "SceneInfo",
     "RetargetSceneInfo",
     "LiveView",
+    "MAX_FRAMES",
     "build_scene",
     "build_retarget_scene",
     "export_html",

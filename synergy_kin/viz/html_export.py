@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -91,21 +92,31 @@ def export_html(
 
 
 def _write_page(
-    path: Path, title: str, force: bool, build: Any, *args: Any, **options: Any
+    path: Path,
+    title: str,
+    force: bool,
+    build: Any,
+    *args: Any,
+    overlay: Callable[[Any], str] | None = None,
+    **options: Any,
 ) -> Path:
     """Load a scene with ``build(vis, *args, **options)`` into a temporary meshcat server, take
     its static page, titled ``title`` and marked as synergy_kin's, and write it to ``path``
     atomically (the caller has checked ``path`` and the inputs: the server costs seconds to
-    start)."""
+    start). ``overlay(info)``, given what ``build`` returned, is HTML put at the end of the
+    page's body, after the viewer's scripts (so that its own scripts find ``viewer``)."""
     from synergy_kin import __version__
 
     vis = _start_server()
     try:
-        _server_call("loading the scene", build, vis, *args, **options)
+        info = _server_call("loading the scene", build, vis, *args, **options)
         page = _server_call("exporting the scene", vis.static_html)
     finally:
         _stop_server(vis)
     head = f'<title>{html.escape(title)}</title> {_GENERATOR} {html.escape(__version__)}">'
     page = page.replace("<title>MeshCat</title>", head, 1)
+    if overlay is not None:
+        end = page.rindex("</body>")
+        page = page[:end] + overlay(info) + page[end:]
     write_atomic(path, page, HTML_VIEW, force=force)
     return path

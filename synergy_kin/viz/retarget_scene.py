@@ -1,18 +1,25 @@
 """The scene of a retargeting run, loaded into a meshcat viewer: the tracked human hand's 21
-keypoints as a skeleton beside the robot hand it drives, both virtual objects, and the animation.
+keypoints as a skeleton beside the robot hand it drives, both virtual objects, labels, and the
+animation of every frame.
 
-The human side has no hand model: its landmarks (small spheres) and bones
-(:data:`synergy_kin.human.landmarks.BONES`, thin cylinders) are drawn from the recorded keypoints
-themselves. It is turned into the orientation the paradigmatic hand has in
-:func:`~synergy_kin.viz.build_scene` (the keypoint frame relates to the common hand frame through
-the paradigmatic hand's own keypoint frame, :class:`synergy_kin.human.hand_fit.HandFit`), so that
-the skeleton and the robot hand, turned by its ``hand_frame``, appear alike: fingers up, palms
-towards the default camera, the robot ``spacing`` metres to the right (+x). The robot is drawn as
-:func:`~synergy_kin.viz.build_scene` draws it (its meshes, or sticks from its kinematics).
+The human side has no hand model: its landmarks and bones (:mod:`.skeleton`) are drawn from the
+run's ``landmarks``, the one human hand the robot followed: the input keypoints in the
+``object`` route, the paradigmatic hand rebuilt from the synergies in the ``synergies`` route
+(its label says which). Both sides stand in the common hand frame: the skeleton turned by
+:attr:`HandFit().keypoint_to_common <synergy_kin.human.hand_fit.HandFit.keypoint_to_common>`,
+the robot by its ``hand_frame``, then both by the display turn of
+:func:`~synergy_kin.viz.build_scene` (common y, along the fingers, up; the back of the hand away
+from the camera): fingers up, palms towards the default camera, the robot ``spacing`` metres to
+the right (+x). The robot is drawn as :func:`~synergy_kin.viz.build_scene` draws it.
+
+Every sample of the run is an animation frame, up to :data:`MAX_FRAMES` (10 minutes at 30 fps);
+a longer run keeps that many, spread evenly, and its page says so. The tracks are typed arrays
+(:mod:`.clips`): about 3 kB a frame for Allegro, so a 3-minute recording makes a page of about
+20 MB.
 
 A frame whose landmarks hold a NaN is a lost one (the tracker lost the hand): it shows the last
-tracked frame (before the first tracked frame, the first one). The human object is held the same
-way, on its own frames.
+tracked frame (before the first tracked frame, the first one) and the label "hand lost" above
+the skeleton. The human object is held the same way, on its own frames.
 
 Scene tree (meshcat paths)::
 
@@ -23,6 +30,10 @@ Scene tree (meshcat paths)::
     /meshcat/synergy_kin/human/object             the human virtual object (a unit sphere, scaled)
     /meshcat/synergy_kin/human/path               its centre's path
     /meshcat/synergy_kin/robot/...                the robot, as in build_scene
+    /meshcat/synergy_kin/labels/<name>            text labels (human, robot, human_object,
+                                                  robot_object, lost), in the scene root's frame
+    /meshcat/synergy_kin/clock                    no geometry: its x position is the number of
+                                                  the animation frame shown (the page's clock)
 
 Positions are in metres.
 """
@@ -36,25 +47,26 @@ from pathlib import Path
 from typing import Any
 
 import meshcat
-import meshcat.geometry as mg
 import numpy as np
-from meshcat.animation import Animation
 
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands import Hand
-from synergy_kin.human.landmarks import BONES, LANDMARKS
 from synergy_kin.io import prepare_output_file
 from synergy_kin.mapping import Trajectory
 from synergy_kin.viz._checks import _check_retarget, _finite_frames
-from synergy_kin.viz._transforms import _transform, _translation
-from synergy_kin.viz.camera import _view
+from synergy_kin.viz._transforms import _rotation_of, _semi_axes, _transform, _translation
+from synergy_kin.viz.camera import _aim_camera, _view
+from synergy_kin.viz.clips import Clips
 from synergy_kin.viz.hand_drawing import _HandDrawing
 from synergy_kin.viz.html_export import HTML_VIEW, _write_page
+from synergy_kin.viz.labels import TextSprite
+from synergy_kin.viz.retarget_labels import (
+    hand_labels,
+    label_spots,
+    object_label_heights,
+)
 from synergy_kin.viz.scene import (
     _DISPLAY,
-    SceneInfo,
-    _animate_hand,
-    _animate_object,
     _auto_spacing,
     _check_options,
     _clip_frames,
@@ -65,37 +77,78 @@ from synergy_kin.viz.scene import (
     _load_side,
     _object_tips,
     _placed,
-    _play_and_aim,
     _pose_geometry,
     frame_indices,
 )
-from synergy_kin.viz.style import (
-    _POINT_COLOR,
-    HUMAN_COLOR,
-    ROBOT_COLOR,
-    SCENE_ROOT,
-    _color,
-    _rgb_int,
-)
+from synergy_kin.viz.skeleton import Skeleton, bone_frames
+from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, _color
 
-__all__ = ["RetargetSceneInfo", "build_retarget_scene", "export_retarget_html"]
+__all__ = ["MAX_FRAMES", "RetargetSceneInfo", "build_retarget_scene", "export_retarget_html"]
+
+#: The most animation frames a retargeting view keeps (10 minutes at 30 fps, a page of about
+#: 55 MB for Allegro); a longer run keeps this many, spread evenly, and says so.
+MAX_FRAMES = 18_000
 
 _HUMAN = f"{SCENE_ROOT}/human"
-_BONE_RADIUS = 0.5  # of the landmark radius: the joints stand out of the bones
+_LABELS = f"{SCENE_ROOT}/labels"
+_CLOCK = f"{SCENE_ROOT}/clock"
 
 
 @dataclass(frozen=True)
-class RetargetSceneInfo(SceneInfo):
-    """What :func:`build_retarget_scene` put into the viewer: as :class:`SceneInfo`, but
-    ``placements["human"]`` is the keypoint frame's transform in the scene root's frame.
+class RetargetSceneInfo:
+    """What :func:`build_retarget_scene` put into the viewer.
 
     Attributes
     ----------
+    paths
+        Every meshcat node created, as absolute paths (``/meshcat/synergy_kin/...``).
+    animated
+        The nodes the animation moves (a subset of ``paths``).
+    frame_indices
+        The samples of the run shown as animation frames (ascending, first and last included;
+        all of them up to ``max_frames``).
+    n_samples
+        The run's number of samples.
+    fps
+        Frame rate of the animation clip; frame ``k`` plays at ``t[frame_indices[k]] - t[0]``
+        divided by ``speed``.
+    duration
+        Length of one playback [s].
+    speed
+        The playback speed (1: the run's time).
+    placements
+        ``{"human": T, "robot": T}``: 4 x 4 transform of the keypoint frame and of the robot's
+        base frame in the scene root's frame [m].
     held
         (T,) bool: the samples whose landmarks were lost (NaN) and show another frame's.
+    labels
+        ``{name: text}`` of the labels drawn (``human``, ``robot``, ``human_object``,
+        ``robot_object``, ``lost``), at ``/meshcat/synergy_kin/labels/<name>``.
+    clock
+        The node whose x position is the animation frame shown (absolute path).
     """
 
+    paths: tuple[str, ...]
+    animated: tuple[str, ...]
+    frame_indices: np.ndarray
+    n_samples: int
+    fps: float
+    duration: float
+    speed: float
+    placements: dict[str, np.ndarray]
     held: np.ndarray = field(repr=False)
+    labels: dict[str, str] = field(default_factory=dict)
+    clock: str = ""
+
+    @property
+    def n_frames(self) -> int:
+        """Number of animation frames."""
+        return int(self.frame_indices.size)
+
+    @property
+    def every_frame(self) -> bool:
+        """Whether every sample of the run is an animation frame."""
+        return self.n_frames == self.n_samples
 
 
 @functools.cache
@@ -129,24 +182,11 @@ def _hold_last_finite(*arrays: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.n
     return tuple(np.asarray(a, dtype=float)[source] for a in arrays), ~finite
 
 
-def _y_to(u: np.ndarray) -> np.ndarray:
-    """The shortest rotation taking +y to the unit vector ``u`` (meshcat's cylinders lie
-    along y)."""
-    c = float(u[1])
-    if c < -1.0 + 1e-9:  # antiparallel: any half-turn about an axis normal to y
-        return np.diag([1.0, -1.0, -1.0])
-    v = np.array([u[2], 0.0, -u[0]])  # y x u
-    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-    return np.eye(3) + K + K @ K / (1.0 + c)
-
-
-def _bone(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """Rotation, midpoint [m] and length [m] of the unit cylinder drawn from ``a`` to ``b``."""
-    d = b - a
-    length = float(np.linalg.norm(d))
-    R = _y_to(d / length) if length > 1e-9 else np.eye(3)
-    # a zero scale makes the node's matrix singular in three.js
-    return R, 0.5 * (a + b), max(length, 1e-6)
+def _samples(n: int, max_frames: int | None) -> np.ndarray:
+    """The samples shown: all ``n`` up to ``max_frames`` (default :data:`MAX_FRAMES`)."""
+    if max_frames is not None and (isinstance(max_frames, bool) or max_frames < 2):
+        raise ConfigurationError(f"max_frames must be at least 2, got {max_frames!r}")
+    return frame_indices(n, MAX_FRAMES if max_frames is None else int(max_frames))
 
 
 def _human_extent(
@@ -158,13 +198,26 @@ def _human_extent(
     return np.vstack([landmarks.reshape(-1, 3), *tips])
 
 
+def _object_frames(axes: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rotations (F, 3, 3) and drawn semi-axes (F, 3) [m] of an object's frames."""
+    return np.array([_rotation_of(a) for a in axes]), np.array([_semi_axes(s) for s in semi])
+
+
+def _route_of(traj: Trajectory) -> tuple[str, int | None]:
+    """The run's route and, for the synergies route, how many synergies rebuilt the hand."""
+    route = str(traj.meta.get("route", "object"))
+    z = traj.arrays.get("z")
+    k = int(np.shape(z)[1]) if route == "synergies" and z is not None and np.ndim(z) == 2 else None
+    return route, k
+
+
 def build_retarget_scene(
     vis: meshcat.Visualizer,
     traj: Trajectory,
     robot: Hand,
     *,
     spacing: float | None = None,
-    max_frames: int = 200,
+    max_frames: int | None = None,
     speed: float = 1.0,
     loop: bool = True,
     play: bool = True,
@@ -172,8 +225,8 @@ def build_retarget_scene(
     point_radius: float = 0.003,
     camera: bool = True,
 ) -> RetargetSceneInfo:
-    """Load a retargeting run into a meshcat viewer: the human keypoints as a skeleton, the robot
-    hand, both objects, and the animation of the motion.
+    """Load a retargeting run into a meshcat viewer: the human hand as a skeleton, the robot
+    hand, both objects, their labels, and the animation of every frame.
 
     Parameters
     ----------
@@ -185,7 +238,7 @@ def build_retarget_scene(
         and object ``center_r``, ``axes_r``, ``semi_axes_r`` in its base frame [m], all finite;
         the human ``landmarks`` (T, 21, 3) and object ``center_h``, ``axes_h``, ``semi_axes_h``
         in the keypoint frame [m], where a frame with a NaN is lost and shows the last tracked
-        one.
+        one. ``meta["route"]`` (and ``z`` for the synergies route) names the human hand drawn.
     robot
         The robot hand the run drove (its joint and point counts must match ``traj``).
     spacing
@@ -193,7 +246,8 @@ def build_retarget_scene(
         +x side. Default: both sides' widths over the motion plus 4 cm, so that they never
         overlap.
     max_frames
-        At most this many animation frames, spread evenly over the samples (>= 2).
+        At most this many animation frames, spread evenly over the samples (>= 2). Default
+        (None): every sample, up to :data:`MAX_FRAMES`.
     speed
         Playback speed; 1 plays in the run's time.
     loop
@@ -212,8 +266,6 @@ def build_retarget_scene(
     Returns
     -------
     RetargetSceneInfo
-        As :class:`~synergy_kin.viz.SceneInfo` (``placements["human"]`` places the keypoint
-        frame), and ``held``: the samples whose landmarks were lost.
 
     Raises
     ------
@@ -226,18 +278,19 @@ def build_retarget_scene(
     _check_retarget(traj, robot)
     _check_options(spacing, speed, point_radius)
     color = _color(robot_color, "robot_color")
-    idx = frame_indices(len(traj), max_frames)
+    idx = _samples(len(traj), max_frames)
     (landmarks,), held = _hold_last_finite(traj.arrays["landmarks"])
     (c_h, a_h, s_h), _ = _hold_last_finite(
         traj.arrays["center_h"], traj.arrays["axes_h"], traj.arrays["semi_axes_h"]
     )
-    q_r, c_r = traj.arrays["q_r"], traj.arrays["center_r"]
+    q_r, p_r = traj.arrays["q_r"], traj.arrays["p_r"]
+    c_r, a_r, s_r = (traj.arrays[k] for k in ("center_r", "axes_r", "semi_axes_r"))
 
     vis[SCENE_ROOT].delete()
     drawing = _HandDrawing(vis, "robot", robot, color)
 
-    # Both sides turned into the display orientation, each object's start centre at its origin,
-    # as build_scene lays out two hands.
+    # Both sides turned into the common frame and the display orientation, each object's start
+    # centre at its side's origin, as build_scene lays out two hands.
     rotations = {"human": _DISPLAY @ _keypoint_to_common(), "robot": _placed(robot.hand_frame)}
     samples = _layout_samples(idx)
     extents = {
@@ -252,60 +305,90 @@ def build_retarget_scene(
     placements = {
         side: _transform(R, offsets[side] - R @ starts[side]) for side, R in rotations.items()
     }
-    scene_pts = np.vstack([extents[side] + offsets[side] for side in rotations])
+    side_pts = {side: extents[side] + offsets[side] for side in rotations}
+    route, k_syn = _route_of(traj)
+    texts = hand_labels(robot.name, route, k_syn)
+    spots = label_spots(side_pts)
+    scene_pts = np.vstack([*side_pts.values(), *spots.values()])
     center, eye = _view(scene_pts)
     vis[SCENE_ROOT].set_transform(_translation(-center))
 
-    # The skeleton at the first sample.
-    landmark_nodes = [f"{_HUMAN}/landmarks/{name}" for name in LANDMARKS]
-    bone_nodes = [f"{_HUMAN}/bones/{LANDMARKS[a]}-{LANDMARKS[b]}" for a, b in BONES]
+    # The first sample: the skeleton, the human object and path, the robot and its side.
+    skeleton = Skeleton(_HUMAN)
     object_node, path_node = f"{_HUMAN}/object", f"{_HUMAN}/path"
     vis[_HUMAN].set_transform(placements["human"])
-    joint_mat = mg.MeshPhongMaterial(color=_rgb_int(_POINT_COLOR["human"]))
-    for node, pos in zip(landmark_nodes, landmarks[0], strict=True):
-        vis[node].set_object(mg.Sphere(point_radius), joint_mat)
-        vis[node].set_transform(_translation(pos))
-    bone_mat = mg.MeshPhongMaterial(color=_rgb_int(HUMAN_COLOR))
-    bone_geom = mg.Cylinder(1.0, radius=_BONE_RADIUS * point_radius)
-    for node, (a, b) in zip(bone_nodes, BONES, strict=True):
-        R, mid, length = _bone(landmarks[0, a], landmarks[0, b])
-        vis[node].set_object(bone_geom, bone_mat)
-        vis[node].set_transform(_transform(R, mid, np.array([1.0, length, 1.0])))
+    skeleton.load(vis, landmarks[0], point_radius)
     _load_object(vis, object_node, "human", c_h[0], a_h[0], s_h[0])
     _load_path(vis, path_node, "human", c_h)
-    paths = [_HUMAN, *landmark_nodes, *bone_nodes, object_node, path_node]
-
+    paths = [_HUMAN, *skeleton.nodes, object_node, path_node]
     vis[drawing.root].set_transform(placements["robot"])
     paths += _pose_geometry(vis, drawing, q_r[0])
     paths += _load_side(vis, drawing, traj, "r", point_radius)
 
-    # The animation: the skeleton's joints and bones (a bone's length as its scale along y, as
-    # an object's semi-axes are its scale), the objects, the robot at the chosen samples.
-    frames, fps = _clip_frames(traj.t, idx, speed)
-    anim = Animation(default_framerate=fps)
-    animated = [*landmark_nodes, *bone_nodes, object_node]
-    animated += [*drawing.geom_nodes, *drawing.point_nodes, drawing.object_node]
-    for frame, k in zip(frames, idx, strict=True):
-        with anim.at_frame(vis, float(frame)) as fv:
-            for node, pos in zip(landmark_nodes, landmarks[k], strict=True):
-                fv[node].set_transform(_translation(pos))
-            for node, (a, b) in zip(bone_nodes, BONES, strict=True):
-                R, mid, length = _bone(landmarks[k, a], landmarks[k, b])
-                fv[node].set_transform(_transform(R, mid))
-                fv[node].set_property("scale", "vector3", [1.0, length, 1.0])
-            _animate_object(fv, object_node, c_h[k], a_h[k], s_h[k])
-            _animate_hand(fv, drawing, traj, "r", q_r[k], k)
+    # Labels: each hand's under it, each object's above it (moving with it), "hand lost" above
+    # the skeleton while the hand is lost.
+    heights = {
+        "human_object": object_label_heights(placements["human"], c_h[idx], a_h[idx], s_h[idx]),
+        "robot_object": object_label_heights(placements["robot"], c_r[idx], a_r[idx], s_r[idx]),
+    }
+    label_nodes = {name: f"{_LABELS}/{name}" for name in texts}
+    for name, text in texts.items():
+        vis[label_nodes[name]].set_object(TextSprite(text))
+        start = heights[name][0] if name in heights else spots[name]
+        vis[label_nodes[name]].set_transform(_translation(start))
+    vis[label_nodes["lost"]].set_property("visible", bool(held[idx[0]]))
+    paths += [*label_nodes.values(), _CLOCK]
 
-    prefix = _play_and_aim(vis, anim, scene_pts, center, eye, play=play, loop=loop, camera=camera)
+    # The animation: every node that moves, at the chosen samples, as typed arrays; the clock
+    # counts the frames.
+    prefix = str(vis.path.lower()).rstrip("/")
+    frames, fps = _clip_frames(traj.t, idx, speed)
+    clips = Clips(frames, fps, prefix)
+    clips.vectors(_CLOCK, "position", np.c_[np.arange(idx.size), np.zeros((idx.size, 2))],
+                  keep=True)  # fmt: skip
+    lm = landmarks[idx]
+    for i, node in enumerate(skeleton.landmark_nodes):
+        clips.vectors(node, "position", lm[:, i])
+    q_bone, mid, length = bone_frames(lm)
+    for i, node in enumerate(skeleton.bone_nodes):
+        clips.vectors(node, "position", mid[:, i])
+        clips.rotations(node, q_bone[:, i])
+        clips.vectors(node, "scale", np.c_[np.ones(idx.size), length[:, i], np.ones(idx.size)])
+    for node, (c, a, s) in (
+        (object_node, (c_h, a_h, s_h)),
+        (drawing.object_node, (c_r, a_r, s_r)),
+    ):
+        R, semi = _object_frames(a[idx], s[idx])
+        clips.poses(node, R, c[idx])
+        clips.vectors(node, "scale", semi)
+    placed = [drawing.geometry_placements(q) for q in q_r[idx]]
+    for g, node in enumerate(drawing.geom_nodes):
+        clips.poses(
+            node,
+            np.array([p[g].rotation for p in placed]),
+            np.array([p[g].translation for p in placed]),
+        )
+    for i, node in enumerate(drawing.point_nodes):
+        clips.vectors(node, "position", p_r[idx, i])
+    for name, spot in heights.items():
+        clips.vectors(label_nodes[name], "position", spot)
+    clips.switch(label_nodes["lost"], "visible", held[idx])
+    vis.window.send(clips.command(play=play, loop=loop))
+    if camera:
+        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
+
     return RetargetSceneInfo(
         paths=tuple(f"{prefix}/{p}" for p in [SCENE_ROOT, *paths]),
-        animated=tuple(f"{prefix}/{p}" for p in animated),
+        animated=clips.paths,
         frame_indices=idx,
+        n_samples=len(traj),
         fps=fps,
         duration=float(frames[-1] / fps),
+        speed=float(speed),
         placements=placements,
-        animation=anim,
         held=held,
+        labels=dict(texts),
+        clock=f"{prefix}/{_CLOCK}",
     )
 
 
@@ -330,6 +413,11 @@ def export_retarget_html(
     temporary meshcat server on 127.0.0.1 and written through a temporary sibling renamed onto
     ``path``, so a failure leaves no partial file. The inputs are checked before the server
     starts.
+
+    The page also shows, over the scene (:mod:`.retarget_page`), the recording's time of the
+    frame shown [s], its number, and "hand lost" while the tracker had lost the hand, as it
+    plays and as it is scrubbed (meshcat's "Animations" panel); a legend of what is drawn; and,
+    for a run longer than ``max_frames`` (default :data:`MAX_FRAMES`), how many frames it keeps.
 
     Parameters
     ----------
@@ -358,7 +446,15 @@ def export_retarget_html(
     HandError, ConfigurationError
         As :func:`build_retarget_scene`.
     """
+    from synergy_kin.viz.retarget_page import overlay_html
+
     path = prepare_output_file(path, HTML_VIEW, force=force)
     _check_retarget(traj, robot)  # before a server is started for nothing
     title = _retarget_title(traj, robot)
-    return _write_page(path, title, force, build_retarget_scene, traj, robot, **options)
+
+    def overlay(info: RetargetSceneInfo) -> str:
+        return overlay_html(info, np.asarray(traj.t, dtype=float), robot.name)
+
+    return _write_page(
+        path, title, force, build_retarget_scene, traj, robot, overlay=overlay, **options
+    )

@@ -67,6 +67,7 @@ class PageShot:
     requests: list[str] = field(default_factory=list)  # URLs the page requested
     exceptions: list[str] = field(default_factory=list)  # uncaught JS exceptions
     seconds: float = 0.0  # time from navigation to screenshot
+    value: Any = None  # what read_js evaluated to, just before the screenshot
 
 
 class _Timeout(AssertionError):
@@ -178,6 +179,7 @@ class Chromium:
         ready_js: str = "true",
         script: str | None = None,
         settle: float = 0.5,
+        read_js: str | None = None,
     ) -> PageShot:
         """Open ``url`` in a new tab, wait until ``ready_js`` is true, and screenshot it.
 
@@ -193,6 +195,9 @@ class Chromium:
             JS run once the page is ready (e.g. to pause and seek an animation).
         settle
             Seconds to let the page render after it is ready.
+        read_js
+            A JS expression evaluated (by value; a promise is awaited) after the page has
+            rendered, just before the screenshot: its value is :attr:`PageShot.value`.
         """
         start = time.monotonic()
         target = self.send("Target.createTarget", {"url": "about:blank"})["targetId"]
@@ -226,6 +231,14 @@ class Chromium:
             },
             session=sid,
         )
+        value = None
+        if read_js is not None:
+            res = self.send(
+                "Runtime.evaluate",
+                {"expression": read_js, "returnByValue": True, "awaitPromise": True},
+                session=sid,
+            )
+            value = res.get("result", {}).get("value")
         data = self.send("Page.captureScreenshot", {"format": "png"}, session=sid)["data"]
         requests = [p["request"]["url"] for p in self._drain("Network.requestWillBeSent", sid)]
         exceptions = [
@@ -235,7 +248,9 @@ class Chromium:
             for p in self._drain("Runtime.exceptionThrown", sid)
         ]
         self.send("Target.closeTarget", {"targetId": target})
-        return PageShot(base64.b64decode(data), requests, exceptions, time.monotonic() - start)
+        return PageShot(
+            base64.b64decode(data), requests, exceptions, time.monotonic() - start, value
+        )
 
     # ----------------------------------------------------------------------------- lifetime
     def close(self) -> None:
