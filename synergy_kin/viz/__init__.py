@@ -13,7 +13,8 @@ it draws and its node tree.
 A retargeting run (a robot hand driven by a tracked human hand) has a view of its own:
 :func:`export_retarget_html` writes it as one HTML file and :func:`build_retarget_scene` loads it
 into a viewer (the human's 21 keypoints as a skeleton beside the robot hand, labelled, every
-frame, the time of the frame shown over the page; :mod:`.retarget_scene`).
+frame, the time of the frame shown over the page; :mod:`.retarget_scene`). A camera's
+retargeting is shown as it comes by :class:`LiveRetargetView` (:mod:`.live_retarget`).
 """
 
 from typing import TYPE_CHECKING
@@ -27,6 +28,9 @@ if TYPE_CHECKING:
     from synergy_kin.viz.live import (
         LiveView,
         show,
+    )
+    from synergy_kin.viz.live_retarget import (
+        LiveRetargetView,
     )
     from synergy_kin.viz.retarget_scene import (
         MAX_FRAMES,
@@ -51,6 +55,7 @@ __getattr__, __dir__ = lazy_attributes(
         "export_html": "synergy_kin.viz.html_export",
         "LiveView": "synergy_kin.viz.live",
         "show": "synergy_kin.viz.live",
+        "LiveRetargetView": "synergy_kin.viz.live_retarget",
         "MAX_FRAMES": "synergy_kin.viz.retarget_scene",
         "RetargetSceneInfo": "synergy_kin.viz.retarget_scene",
         "build_retarget_scene": "synergy_kin.viz.retarget_scene",
@@ -71,6 +76,7 @@ __all__ = [
     "SceneInfo",
     "RetargetSceneInfo",
     "LiveView",
+    "LiveRetargetView",
     "MAX_FRAMES",
     "build_scene",
     "build_retarget_scene",
