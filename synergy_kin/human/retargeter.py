@@ -462,11 +462,15 @@ class Retargeter:
         fingers = [
             _TIP_FINGER.get(int(self.human_keypoints[j])) if j >= 0 else None for j in self.pairs
         ]
+        # the model's fingers at the person's size: the median ratio of all their bones, steadier
+        # than one finger's bones in one frame (MediaPipe's depth varies them); the synergies
+        # route's points are the model's own, at its size
+        model = self.fit.hand.positions(self.fit._q_open)
         if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
-            landmarks = self._keypoints(frame)  # the person's bones
-        else:  # the model's, at its own size: the synergies route's points
-            landmarks = self.fit.hand.positions(self._q_k)
-        human = human_finger_lengths(landmarks, fingers)
+            if self.fit.scale is None:
+                self.fit.to_model(self._keypoints(frame))
+            model = model * float(self.fit.scale or 1.0)
+        human = human_finger_lengths(model, fingers)
         try:
             return hand_scale(self._robot_lengths, human)
         except MappingError:
