@@ -124,9 +124,9 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     from synergy_kin.datasets.run import BatchInterrupted, run_plan
     from synergy_kin.datasets.setup import Detection
 
+    address = _ray_address(args)  # first: `--ray DATA` took the recordings for an address
     if not args.recordings and args.manifest is None:
         raise UsageError("give recordings (files, folders, globs) or --manifest FILE")
-    address = _ray_address(args)
     smooth = smoothing(args)
     detection = Detection(
         model=args.hand_model, selfie=args.selfie, min_score=args.min_score,
