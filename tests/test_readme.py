@@ -25,7 +25,8 @@ def test_readme_python_examples_run(tmp_path, monkeypatch):
     assert blocks, "the README has no Python example"
     monkeypatch.chdir(tmp_path)
     for block in blocks:
-        exec(compile(block, "README.md", "exec"), {})
+        # run as a script: a block's work under `if __name__ == "__main__":` runs too
+        exec(compile(block, "README.md", "exec"), {"__name__": "__main__"})
 
 
 def shell_blocks() -> list[str]:
@@ -135,3 +136,24 @@ def test_readme_video_commands_run_on_the_shared_video(tmp_path):
         assert summary["frames"] == 621
     assert (tmp_path / "hand_rt2" / "keypoints.npz").is_file()
     assert (tmp_path / "hand_rt.html").is_file() and (tmp_path / "hand_rt2.mp4").is_file()
+
+
+def test_readme_batch_example_and_commands_run(tmp_path, monkeypatch):
+    """The dataset section: its Python example (the pool, a failed row) and its commands (a rerun
+    that keeps every pair, a manifest, local Ray)."""
+    from synergy_kin.datasets.summary import read_summary
+
+    monkeypatch.chdir(tmp_path)
+    block = next(b for b in python_blocks() if "retarget_many" in b)
+    scope: dict = {"__name__": "__main__"}
+    exec(compile(block, "README.md", "exec"), scope)
+    rows = read_summary(tmp_path / "dataset_out" / "summary.csv")
+    assert len(rows) == 14
+    assert sorted(r["recording"] for r in rows if r["status"] == "failed") == ["in_mm", "in_mm"]
+    _run_commands(next(b for b in shell_blocks() if "synergy-kin batch" in b), tmp_path)
+    again = read_summary(tmp_path / "batch_out" / "summary.csv")
+    assert len(again) == 12 and {r["status"] for r in again} == {"skipped"}  # the rerun's rows
+    manifest = read_summary(tmp_path / "batch_manifest" / "summary.csv")
+    assert [(r["recording"], r["robot"]) for r in manifest] == [
+        ("pinch_tips", "allegro_right"), ("power", "modular")]  # fmt: skip
+    assert len(read_summary(tmp_path / "batch_ray" / "summary.csv")) == 6

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -11,6 +13,7 @@ from synergy_kin.cli.console import warnings_to_stderr
 from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import positive_int
+from synergy_kin.errors import UsageError
 
 __all__ = ["register"]
 
@@ -26,10 +29,22 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
     from synergy_kin.synergies import learn_synergies
     from synergy_kin.synergies.formats import basis_file_kind
 
+    if (args.postures is None) == (args.keypoints is None):
+        raise UsageError("give one input: a postures FILE or --keypoints FILE [FILE ...]")
+    if args.keypoints is not None and args.hand != "paradigmatic":
+        raise UsageError(
+            "--keypoints fits the paradigmatic hand to the keypoints: drop --hand (learn a "
+            "robot's basis from its own postures)"
+        )
+    if args.left and args.keypoints is None:
+        raise UsageError("--left mirrors keypoints: give --keypoints")
     prepare_output_file(args.out, basis_file_kind(args.out), force=args.force)
     with warnings_to_stderr():
         hand = load_hand(args.hand, package_dirs=args.package_dir)
-        basis = learn_synergies(args.postures, hand, args.components)
+        if args.keypoints is None:
+            basis = learn_synergies(args.postures, hand, args.components)
+        else:
+            basis = _learn_from_keypoints(args.keypoints, args.left, hand, args.components)
         basis.save(args.out, force=args.force)
     ratio = basis.explained_variance_ratio
     assert ratio is not None  # a learnt basis has one
@@ -38,6 +53,22 @@ def _cmd_synergies_learn(args: argparse.Namespace) -> int:
     print(f"  cumulative:               {_ratios(np.cumsum(ratio))}")
     print(f"wrote {args.out}")
     return 0
+
+
+def _learn_from_keypoints(paths: list[str], left: bool, hand: Any, k: int | None) -> Any:
+    from synergy_kin.human import postures_from_keypoints, read_keypoint_frames
+    from synergy_kin.synergies import learn_synergies
+
+    fitted = postures_from_keypoints([read_keypoint_frames(p) for p in paths], left=left)
+    mm = 1e3 * fitted.residual
+    print(
+        f"fitted the paradigmatic hand to {len(fitted.postures)} frames of {len(paths)} "
+        f"recording(s) ({fitted.frames_lost} lost frames left out); landmark error median "
+        f"{np.median(mm):.1f} mm, p90 {np.percentile(mm, 90):.1f} mm"
+    )
+    basis = learn_synergies(fitted.postures, hand, k, joint_names=fitted.joint_names)
+    names = ", ".join(Path(p).name for p in paths[:3]) + (", ..." if len(paths) > 3 else "")
+    return replace(basis, source=f"PCA of the hand fitted to {names}")
 
 
 def _cmd_synergies_show(args: argparse.Namespace) -> int:
@@ -80,9 +111,20 @@ def register(sub: Any) -> None:
         "learn",
         help="learn a synergy basis by PCA of postures",
         description="Learn a synergy basis by PCA of postures (one per row, in radians; a CSV "
-        "with '#' comments and an optional header of joint names, or a .npy array).",
+        "with '#' comments and an optional header of joint names, or a .npy array), or of the "
+        "paradigmatic hand's postures fitted to keypoint recordings (--keypoints).",
     )
-    p.add_argument("postures", help="postures file (.csv or .npy), one posture per row [rad]")
+    p.add_argument(
+        "postures", nargs="?", help="postures file (.csv or .npy), one posture per row [rad]"
+    )
+    p.add_argument(
+        "--keypoints",
+        nargs="+",
+        metavar="FILE",
+        help="instead, keypoint recordings (as retarget reads them): the paradigmatic hand "
+        "fitted to every tracked frame, its postures learnt from",
+    )
+    p.add_argument("--left", action="store_true", help="the keypoints are a left hand's")
     p.add_argument(
         "--hand", default="paradigmatic", help="hand the postures are of (default: paradigmatic)"
     )

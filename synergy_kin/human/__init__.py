@@ -25,9 +25,14 @@ if TYPE_CHECKING:
         TIPS,
         keypoint_frame,
     )
+    from synergy_kin.human.postures import (
+        FittedPostures,
+        postures_from_keypoints,
+    )
     from synergy_kin.human.recording import (
         Recording,
         read_joint_angles,
+        read_keypoint_frames,
         read_keypoints,
     )
     from synergy_kin.human.retargeter import (
@@ -64,6 +69,9 @@ __getattr__, __dir__ = lazy_attributes(
         "Recording": "synergy_kin.human.recording",
         "read_joint_angles": "synergy_kin.human.recording",
         "read_keypoints": "synergy_kin.human.recording",
+        "read_keypoint_frames": "synergy_kin.human.recording",
+        "FittedPostures": "synergy_kin.human.postures",
+        "postures_from_keypoints": "synergy_kin.human.postures",
         "ROUTES": "synergy_kin.human.routes",
         "Smoothing": "synergy_kin.human.smoothing",
         "TrackedRecording": "synergy_kin.human.sources.tracked",
@@ -91,6 +99,9 @@ __all__ = [
     "hand_side",
     "keypoint_frame",
     "read_joint_angles",
+    "read_keypoint_frames",
     "read_keypoints",
+    "FittedPostures",
+    "postures_from_keypoints",
     "synthetic_recording",
 ]

@@ -131,20 +131,26 @@ def pinch_closure(robot: Hand, q_r: np.ndarray, landmarks: np.ndarray, thumb: in
 def penetration(robot: Hand, q_r: np.ndarray) -> float:
     """The deepest any link of a finger goes into a link of another over a run (T, nq) [m]
     (0: none), from the hand's collision geometry (:mod:`synergy_kin.hands.collision`)."""
-    from synergy_kin.hands.state import HandState
+    import pinocchio as pin
 
     rows = q_r[np.isfinite(q_r).all(axis=1)]
-    if rows.size == 0:
+    model = robot.collision_model()
+    if rows.size == 0 or not model.pairs:
         return 0.0
-    state = HandState(robot, robot.clip(rows[0]), collisions=True)
-    model = state.collision
-    assert model is not None and state.geometry_data is not None
-    every = list(range(len(model.pairs)))
+    data, geometry_data = robot.model.createData(), model.data()
+    first = np.array([a for a, _ in model.pairs])
+    second = np.array([b for _, b in model.pairs])
+    reach = model.radius[first] + model.radius[second]
     deepest = 0.0
     for q in rows:
-        state.update(robot.clip(q))
-        near = model.pair_distances(state.geometry_data, every)
-        if near:
+        pin.forwardKinematics(robot.model, data, robot.to_pinocchio_unchecked(robot.clip(q)))
+        pin.updateGeometryPlacements(robot.model, data, model.geometry, geometry_data)
+        centres = np.array([m.translation for m in geometry_data.oMg])
+        # only pairs whose bounding spheres overlap can overlap
+        apart = np.linalg.norm(centres[first] - centres[second], axis=1)
+        maybe = np.flatnonzero(apart < reach)
+        if maybe.size:
+            near = model.pair_distances(geometry_data, maybe.tolist())
             deepest = max(deepest, -min(pd.distance for pd in near))
     return deepest
 

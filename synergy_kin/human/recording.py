@@ -228,6 +228,19 @@ def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:
 def read_keypoints(path: str | Path, fps: float | None = None) -> Recording:
     """Read tracked keypoints (see the module docstring)."""
     path = Path(path)
+    arr, t = _keypoint_arrays(path)
+    times = frame_times(len(arr), fps, t, path.name)
+    return Recording("keypoints", arr, times, path.name, _times_from(t, path))
+
+
+def read_keypoint_frames(path: str | Path) -> np.ndarray:
+    """The keypoint frames (T, 21, 3) [m] of a file read as :func:`read_keypoints` reads it,
+    without their times (for what needs none: fitting postures)."""
+    return _keypoint_arrays(Path(path))[0]
+
+
+def _keypoint_arrays(path: Path) -> tuple[np.ndarray, np.ndarray | None]:
+    """A keypoint file's checked frames, and its times where it has them."""
     suffix = _open(path, "keypoints")
     t = None
     if suffix == ".npy":
@@ -243,9 +256,7 @@ def read_keypoints(path: str | Path, fps: float | None = None) -> Recording:
                 "x y z [m]), after an optional t column"
             )
         t, frames = (values[:, 0], values[:, 1:]) if has_t else (None, values)
-    arr = check_keypoints(frames, path.name)
-    times = frame_times(len(arr), fps, t, path.name)
-    return Recording("keypoints", arr, times, path.name, _times_from(t, path))
+    return check_keypoints(frames, path.name), t
 
 
 def read_joint_angles(

@@ -18,6 +18,7 @@ replaced only when it is empty or such an output (of the same command, or with `
 
 from __future__ import annotations
 
+import functools
 import json
 import platform
 from collections.abc import Callable
@@ -35,18 +36,26 @@ from synergy_kin.objects import VirtualObject
 __all__ = ["map_to_directory", "versions"]
 
 
+@functools.cache
+def _package_versions() -> tuple[tuple[str, str], ...]:
+    # read once per process: the metadata lookups cost ~20 ms, a dataset's pair reads them each
+    out = []
+    for dist in ("synergy_kin", "pin", "numpy", "scipy", "qpsolvers", "daqp", "proxsuite"):
+        try:
+            out.append((dist, metadata.version(dist)))
+        except metadata.PackageNotFoundError:
+            out.append((dist, "not installed"))
+    return tuple(out)
+
+
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages that shape the results, and how the compiled
     kernels ran (a first run's are plain Python until numba's cache is filled)."""
     from synergy_kin._kernels import jit
 
-    out = {"python": platform.python_version(), "kernels": jit.describe()}
-    for dist in ("synergy_kin", "pin", "numpy", "scipy", "qpsolvers", "daqp", "proxsuite"):
-        try:
-            out[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            out[dist] = "not installed"
-    return out
+    return {
+        "python": platform.python_version(), "kernels": jit.describe(), **dict(_package_versions())
+    }
 
 
 def _object_json(obj: VirtualObject) -> dict[str, Any]:

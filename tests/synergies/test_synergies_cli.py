@@ -73,3 +73,53 @@ def test_cli_errors_exit_2_with_one_line(tmp_path, hand, capsys, argv):
     err = capsys.readouterr().err
     assert err.startswith("synergy-kin: error: ") and err.count("\n") == 1, err
     assert not (tmp_path / "x.npz").exists()
+
+
+def test_cli_learn_from_keypoint_recordings(tmp_path, capsys):
+    from synergy_kin.human import synthetic_recording
+
+    paths = []
+    for i, motion in enumerate(("synergies", "pinch")):
+        kp, _ = synthetic_recording(motion, seconds=2.0, noise=0.0, seed=i)
+        paths.append(tmp_path / f"{motion}.npy")
+        np.save(paths[-1], kp.frames)
+    out = tmp_path / "mine.npz"
+    code = cli.main(["synergies", "learn", "--keypoints", *map(str, paths), "--out", str(out),
+                     "--components", "5"])  # fmt: skip
+    printed = capsys.readouterr()
+    assert code == 0, printed.err
+    assert "of 2 recording(s)" in printed.out and "landmark error median" in printed.out
+    learnt = SynergyBasis.load(out)
+    assert learnt.nz == 5 and learnt.mean is not None
+    assert "PCA of the hand fitted to synergies.npy, pinch.npy" in printed.out
+    # a basis the synergies route runs on
+    rec = sk.human.read_keypoints(paths[1], fps=30)
+    config = sk.RetargetConfig(route="synergies", synergies=str(out), synergies_k=5)
+    traj = sk.Retargeter("allegro_right", config=config).run(rec)
+    assert np.isfinite(traj.q_r).all()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["synergies", "learn", "--out", "{tmp}/x.npz"],
+        ["synergies", "learn", "{postures}", "--keypoints", "{kp}", "--out", "{tmp}/x.npz"],
+        ["synergies", "learn", "--keypoints", "{kp}", "--hand", "modular", "--out", "{tmp}/x.npz"],
+        ["synergies", "learn", "{postures}", "--left", "--out", "{tmp}/x.npz"],
+        ["synergies", "learn", "--keypoints", "{tmp}/none.npy", "--out", "{tmp}/x.npz"],
+        ["synergies", "learn", "--keypoints", "{mm}", "--out", "{tmp}/x.npz"],
+    ],
+)
+def test_cli_learn_from_keypoints_errors_exit_2_with_one_line(tmp_path, capsys, argv):
+    from synergy_kin.human import synthetic_recording
+
+    kp, ang = synthetic_recording("pinch", seconds=1.0, seed=0)
+    np.save(tmp_path / "kp.npy", kp.frames)
+    np.save(tmp_path / "mm.npy", 1000 * kp.frames)
+    np.save(tmp_path / "p.npy", ang.frames)
+    argv = [a.format(tmp=tmp_path, kp=tmp_path / "kp.npy", mm=tmp_path / "mm.npy",
+                     postures=tmp_path / "p.npy") for a in argv]  # fmt: skip
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("synergy-kin: error: ") and err.count("\n") == 1, err
+    assert not (tmp_path / "x.npz").exists()
