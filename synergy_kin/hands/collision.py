@@ -169,13 +169,24 @@ class CollisionModel:
 
     def pair_distances(self, data: pin.GeometryData, pairs: Sequence[int]) -> list[PairDistance]:
         """The signed distances of the pairs ``pairs`` (indices into :attr:`pairs`)."""
+        self.distance_values(data, pairs)
+        return self.last_results(data, pairs)
+
+    def distance_values(self, data: pin.GeometryData, pairs: Sequence[int]) -> np.ndarray:
+        """The signed distances [m] of the pairs ``pairs`` computed now (each pair's result,
+        witness points included, kept in ``data`` for :meth:`last_results`)."""
         compute, geometry = pin.computeDistance, self.geometry
+        return np.array([compute(geometry, data, int(k)).min_distance for k in pairs], dtype=float)
+
+    def last_results(self, data: pin.GeometryData, pairs: Sequence[int]) -> list[PairDistance]:
+        """The pairs' results as last computed by :meth:`distance_values` in ``data``."""
+        results = data.distanceResults
         out = []
         for k in pairs:
-            r = compute(geometry, data, k)
+            r = results[int(k)]
             # the normal is unit, from a to b (coal's convention)
-            out.append(PairDistance(k, r.min_distance, r.getNearestPoint1(), r.getNearestPoint2(),
-                                    r.normal))  # fmt: skip
+            out.append(PairDistance(int(k), r.min_distance, r.getNearestPoint1(),
+                                    r.getNearestPoint2(), r.normal))  # fmt: skip
         return out
 
 

@@ -71,11 +71,12 @@ class HandState:
             )
 
     def distances(self, reach: float) -> list[PairDistance]:
-        """The self-collision pairs that may be within ``reach`` [m], with their signed distances
-        now: every pair whose distance, when last computed, less the most its links can have
-        moved since (their centres' travel and their radii times the angle they can have turned,
-        :attr:`CollisionModel.turns`), is under ``reach`` (no pair closer than ``reach`` is left
-        out)."""
+        """The self-collision pairs within ``reach`` [m] now, with their signed distances and
+        witness points. Only the pairs that may be within it are computed: those whose distance,
+        when last computed, less the most their links can have moved since (their centres'
+        travel and their radii times the angle they can have turned,
+        :attr:`CollisionModel.turns`), is under ``reach``; so no pair closer than ``reach`` is
+        left out."""
         if self.collision is None or self.geometry_data is None:
             return []
         model = self.collision
@@ -84,14 +85,13 @@ class HandState:
             self.q, self._ref_q, centres, self._ref_centres, self._last, self._first,
             self._second, model.turns, model.radius, float(reach),
         )  # fmt: skip
-        near = model.pair_distances(self.geometry_data, unsure.tolist())
-        for pd in near:
-            self._last[pd.pair] = pd.distance
-            self._ref_q[pd.pair] = self.q
-            a, b = model.pairs[pd.pair]
-            self._ref_centres[pd.pair, 0] = centres[a]
-            self._ref_centres[pd.pair, 1] = centres[b]
-        return near
+        d = model.distance_values(self.geometry_data, unsure)
+        self._last[unsure] = d
+        self._ref_q[unsure] = self.q
+        self._ref_centres[unsure, 0] = centres[self._first[unsure]]
+        self._ref_centres[unsure, 1] = centres[self._second[unsure]]
+        # the witness points only for the pairs within reach: the others need none
+        return model.last_results(self.geometry_data, unsure[d < reach])
 
     def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:
         """The signed distances now of the collision pairs ``pairs`` (their indices)."""

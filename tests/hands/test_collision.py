@@ -44,7 +44,7 @@ def test_the_distance_jacobian_matches_finite_differences(name):
     for _ in range(8):
         q = rng.uniform(hand.lower + H, hand.upper - H)
         state.update(q)
-        for pd in state.distances(0.05):
+        for pd in state.distances(1.0):
             if pd.distance < 1e-3:  # a contact: its witness points are not unique
                 continue
             row = state.distance_jacobian(pd)
