@@ -177,7 +177,7 @@ class ObjectShape:
 
 def _convex_points(convex: Any) -> np.ndarray:
     """The vertices (n, 3) of a coal convex hull [m]."""
-    return np.array([convex.points(i) for i in range(convex.num_points)], dtype=float)
+    return np.array(convex.points(), dtype=float).reshape(-1, 3)
 
 
 def _load_convex(path: str) -> Any:

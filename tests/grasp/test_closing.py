@@ -1,0 +1,173 @@
+"""Closing hands on objects along a synergy: the contacts lie on the object, their normals are
+the object's, no link ends inside it, joint limits hold; directions that open, objects that
+start inside the hand, and the object's spelling."""
+
+from __future__ import annotations
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import synergy_kin as sk
+from synergy_kin.errors import ConfigurationError, UsageError
+from synergy_kin.grasp.closing import close_hand
+from synergy_kin.grasp.object_pose import default_object_pose
+from synergy_kin.grasp.shapes import ObjectShape, parse_object
+from synergy_kin.hands.collision import GJK_TOLERANCE
+from synergy_kin.synergies import default_synergies
+
+TOL = 1e-3  # contact tolerance of the closures [m]
+# a witness point and normal on a sphere are coal's centre + radius * direction: exact to the
+# GJK tolerance (relative to the shapes' size, ~0.1 m) and round-off
+COAL_PRECISION = 1e3 * GJK_TOLERANCE
+
+
+@pytest.fixture(scope="module")
+def paradigmatic():
+    hand = sk.load_hand("paradigmatic")
+    return hand, default_synergies().for_hand(hand).S[:, :1]
+
+
+@pytest.fixture(scope="module")
+def allegro(paradigmatic):
+    human, _ = paradigmatic
+    robot = sk.load_hand("allegro_right")
+    mapper = sk.Mapper(human, robot, "ellipsoid", "pinv", default_synergies(), synergy_indices=[0])
+    return robot, mapper.synergy_matrix()
+
+
+def _sphere_closure(hand, S, radius):
+    obj, _ = default_object_pose(hand, ObjectShape("sphere", (radius,)), S, 1.0, tolerance=TOL)
+    return obj, close_hand(hand, obj, S, 1.0, tolerance=TOL)
+
+
+def _all_distances(hand, obj, q):
+    """Every collision geometry's signed distance to the object at q, computed afresh."""
+    model = hand.collision_model().geometry
+    data, gdata = hand.model.createData(), pin.GeometryData(model)
+    pin.updateGeometryPlacements(hand.model, data, model, gdata, hand.to_pinocchio(q))
+    request = coal.DistanceRequest()
+    request.enable_signed_distance = True
+    shape, placement = obj.coal_geometry(), pin.SE3(obj.rotation, obj.center)
+    out = []
+    for g, go in enumerate(model.geometryObjects):
+        result = coal.DistanceResult()
+        out.append(coal.distance(go.geometry, gdata.oMg[g], shape, placement, request, result))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("which", ["paradigmatic", "allegro"])
+@pytest.mark.parametrize("radius", [0.02, 0.035])
+def test_contacts_lie_on_the_sphere_with_radial_normals(which, radius, request):
+    hand, S = request.getfixturevalue(which)
+    obj, closure = _sphere_closure(hand, S, radius)
+    c = closure.contacts
+    assert closure.formed and c.n >= 2 and sum(closure.touched) >= 2
+    rel = c.points - obj.center
+    dist = np.linalg.norm(rel, axis=1)
+    # the witness points are on the object itself
+    np.testing.assert_array_less(np.abs(dist - radius), COAL_PRECISION)
+    radial_in = -rel / dist[:, None]
+    np.testing.assert_array_less(np.linalg.norm(c.normals - radial_in, axis=1), COAL_PRECISION)
+    # every contact was made within the tolerance, none inside the object
+    assert np.all(c.distances >= 0.0) and np.all(c.distances <= TOL)
+    assert len(c.links) == c.n and all(isinstance(n, str) for n in c.links)
+
+
+@pytest.mark.parametrize("which", ["paradigmatic", "allegro"])
+def test_no_link_penetrates_and_the_limits_hold(which, request):
+    hand, S = request.getfixturevalue(which)
+    obj, closure = _sphere_closure(hand, S, 0.03)
+    assert np.all(closure.q >= hand.lower) and np.all(closure.q <= hand.upper)
+    d = _all_distances(hand, obj, closure.q)
+    assert d.min() >= -TOL
+    # the accepted steps keep every distance >= 0: only coal's precision below
+    assert d.min() >= -COAL_PRECISION
+    assert closure.joints == hand.joint_names
+
+
+def test_a_touching_link_freezes_the_joints_that_move_it(paradigmatic):
+    hand, S = paradigmatic
+    obj, closure = _sphere_closure(hand, S, 0.03)
+    moving = S[:, 0] != 0
+    d = _all_distances(hand, obj, closure.q)
+    names = hand.collision_model().names
+    # a link that touched did not move afterwards: its distance at the end is its contact's
+    for geometry, at_touch in zip(closure.contacts.geometries, closure.contacts.distances):
+        assert d[names.index(geometry)] == pytest.approx(at_touch, abs=COAL_PRECISION)
+    # a finger that has not touched ran its joints to their limits
+    for k, touched in enumerate(closure.touched):
+        if touched:
+            continue
+        own = [i for i, n in enumerate(hand.joint_names) if n.startswith(hand.tip_frames[k][:4])]
+        at_limit = np.isclose(closure.q[own], hand.upper[own]) | np.isclose(
+            closure.q[own], hand.lower[own]
+        )
+        assert np.all(at_limit | ~moving[own])
+
+
+def test_a_direction_that_opens_the_hand_forms_no_grasp(paradigmatic):
+    hand, S = paradigmatic
+    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0, tolerance=TOL)
+    closure = close_hand(hand, obj, S, -1.0, tolerance=TOL)
+    assert not closure.formed
+    assert closure.contacts.n <= 1
+
+
+def test_an_object_inside_the_hand_at_the_start_is_refused(paradigmatic):
+    hand, S = paradigmatic
+    palm = hand.frame_position("palm", hand.start)
+    with pytest.raises(ConfigurationError, match="starts inside the hand at link .*--object-pose"):
+        close_hand(hand, ObjectShape("sphere", (0.03,), (np.eye(3), palm)), S, 1.0)
+
+
+def test_a_direction_of_the_wrong_length_is_refused(paradigmatic):
+    hand, S = paradigmatic
+    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0)
+    with pytest.raises(sk.SynergyError, match="direction"):
+        close_hand(hand, obj, S, [1.0, 0.3])
+
+
+def test_a_box_closure_keeps_out_of_the_box(allegro):
+    hand, S = allegro
+    obj, _ = default_object_pose(hand, ObjectShape("box", (0.04, 0.04, 0.04)), S, 1.0)
+    closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
+    assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION
+    # the witness points are on the box's surface: one coordinate at a half side
+    local = (closure.contacts.points - obj.center) @ obj.rotation
+    np.testing.assert_array_less(np.abs(np.abs(local).max(axis=1) - 0.02), COAL_PRECISION)
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "size"),
+    [
+        ("sphere:0.03", "sphere", (0.03,)),
+        ("box:0.04,0.05,0.06", "box", (0.04, 0.05, 0.06)),
+        ("cylinder:0.02,0.1", "cylinder", (0.02, 0.1)),
+    ],
+)
+def test_parse_object(text, kind, size):
+    obj = parse_object(text)
+    assert obj.kind == kind and obj.size == size
+    assert isinstance(obj.coal_geometry(), coal.ShapeBase)
+
+
+@pytest.mark.parametrize(
+    "text", ["sphere:-0.03", "sphere:nan", "box:0.04,0.04", "cone:0.1", "sphere", "box:a,b,c"]
+)
+def test_bad_object_spellings_are_usage_errors(text):
+    with pytest.raises(UsageError, match="sphere:R"):
+        parse_object(text)
+
+
+def test_meshes(tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    path = tmp_path / "box.stl"
+    trimesh.creation.box((0.02, 0.04, 0.06)).export(path)
+    obj = parse_object(f"mesh:{path}")
+    assert obj.radius == pytest.approx(0.5 * np.linalg.norm([0.02, 0.04, 0.06]))
+    (tmp_path / "bad.stl").write_text("not a mesh")
+    for bad in (tmp_path / "bad.stl", tmp_path / "missing.stl"):
+        with pytest.raises(ConfigurationError, match="mesh"):
+            parse_object(f"mesh:{bad}")
