@@ -94,7 +94,8 @@ def test_a_touching_link_freezes_the_joints_that_move_it(paradigmatic):
     d = _all_distances(hand, obj, closure.q)
     names = hand.collision_model().names
     # a link that touched did not move afterwards: its distance at the end is its contact's
-    for geometry, at_touch in zip(closure.contacts.geometries, closure.contacts.distances):
+    contacts = closure.contacts
+    for geometry, at_touch in zip(contacts.geometries, contacts.distances, strict=True):
         assert d[names.index(geometry)] == pytest.approx(at_touch, abs=COAL_PRECISION)
     # a finger that has not touched ran its joints to their limits
     for k, touched in enumerate(closure.touched):
