@@ -6,7 +6,7 @@ import argparse
 from typing import NoReturn
 
 from synergy_kin import __version__
-from synergy_kin.cli import batch, hands, map, quality, retarget, synergies, track
+from synergy_kin.cli import batch, grasp, hands, map, quality, retarget, synergies, track
 from synergy_kin.cli.console import PREFIX
 
 __all__ = ["build_parser"]
@@ -38,4 +38,5 @@ def build_parser() -> argparse.ArgumentParser:
     batch.register(sub)
     synergies.register(sub)
     track.register(sub)
+    grasp.register(sub)
     return parser

@@ -1,0 +1,96 @@
+"""``synergy-kin grasp``: grasp.json of a closure, and the bad inputs (one line, exit 2, no
+output directory)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from cli_cases import error_lines, run
+
+from synergy_kin.hands.collision import GJK_TOLERANCE
+
+COAL_PRECISION = 1e3 * GJK_TOLERANCE  # as tests/grasp/test_closing.py
+
+
+def test_a_sphere_in_the_paradigmatic_hand(capsys, tmp_path):
+    out = tmp_path / "grasp"
+    code, stdout, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.02",
+                            "--out", out)  # fmt: skip
+    assert code == 0, err
+    assert "object centred at" in err and "synergies: human" in err  # the choices, on stderr
+    assert f"outputs in {out}/" in stdout
+    record = json.loads((out / "grasp.json").read_text())
+    assert len(record["q"]) == len(record["joints"]) == 20
+    obj = record["object"]
+    assert obj["kind"] == "sphere" and obj["size_m"] == [0.02]
+    assert np.allclose(np.array(obj["pose"])[:3, 3], obj["center_m"])
+    contacts = record["contacts"]
+    points, normals = np.array(contacts["points"]), np.array(contacts["normals"])
+    assert points.shape == normals.shape == (contacts["n"], 3) and contacts["n"] >= 3
+    rel = points - obj["center_m"]
+    dist = np.linalg.norm(rel, axis=1)
+    np.testing.assert_array_less(np.abs(dist - 0.02), COAL_PRECISION)
+    np.testing.assert_array_less(np.linalg.norm(normals + rel / dist[:, None], axis=1), 1e-6)
+    assert len(contacts["links"]) == contacts["n"]
+    assert record["epsilon"] >= 0.0 and isinstance(record["force_closure"], bool)
+    assert record["cost"] is not None and record["internal_forces"] >= 1
+    assert record["formed"] is True
+
+
+def test_a_robot_hand_closes_along_mapped_synergies(capsys, tmp_path):
+    out = tmp_path / "grasp"
+    code, _, err = run(capsys, "grasp", "--robot", "allegro_right", "--object",
+                       "box:0.04,0.04,0.04", "--direction", "1,0.3", "--out", out)  # fmt: skip
+    assert code == 0, err
+    assert "synergies: mapped:ellipsoid" in err
+    record = json.loads((out / "grasp.json").read_text())
+    assert record["inputs"]["direction"] == [1.0, 0.3]
+    assert len(record["q"]) == 16
+    if record["cost"] is None:  # fewer than 3 contacts: said why
+        assert "contact" in record["analysis_note"]
+
+
+BAD = {
+    "negative size": (["--object", "sphere:-0.03"], "sphere:R"),
+    "unknown kind": (["--object", "cone:0.03"], "sphere:R"),
+    "missing mesh": (["--object", "mesh:{tmp}/none.stl"], "not found"),
+    "pose of 2 numbers": (["--object", "sphere:0.03", "--object-pose", "1,2"], "6 numbers"),
+    "direction not numbers": (["--object", "sphere:0.03", "--direction", "1,x"], "not a number"),
+    "unknown method": (["--object", "sphere:0.03", "--synergies", "mapped:no"], "unknown method"),
+    "too many synergies": (
+        ["--object", "sphere:0.03", "--direction", ",".join(["1"] * 30)],
+        "--direction has 30",
+    ),
+    "object inside": (
+        ["--object", "sphere:0.05", "--object-pose", "0,0.05,-0.01,0,0,0"],
+        "starts inside the hand",
+    ),
+    "two edges": (["--object", "sphere:0.03", "--edges", "2"], "3 edges"),
+    "no hand": (["--object", "sphere:0.03"], "no robot hand"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_input_gives_one_line_and_exit_2(capsys, tmp_path, case):
+    extra, fragment = BAD[case]
+    hand = [] if case == "no hand" else ["--robot", "paradigmatic"]
+    argv = ["grasp", *hand, *[a.format(tmp=tmp_path) for a in extra], "--out", tmp_path / "out"]
+    code, _, err = run(capsys, *argv)
+    assert code == 2
+    lines = error_lines(err)
+    assert len(lines) == 1 and fragment in lines[0], err
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+def test_an_output_directory_that_is_not_ours_is_refused_first(capsys, tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep")
+    code, _, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.03",
+                       "--out", out)  # fmt: skip
+    assert code == 2 and len(error_lines(err)) == 1
+    assert (out / "notes.txt").read_text() == "keep"
