@@ -26,6 +26,11 @@ Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian)
 ``subspaces`` (internal forces ``range(P)``, rigid-body motions ``null(P)``), ``force_closure``
 (contact forces, constraints, the ``SGVcost`` cost), ``internal_forces`` (its minimisation) and
 ``analysis`` (the whole chain, :func:`analyse_grasp`).
+
+Grasps made by closing a hand on an object: ``shapes`` (:class:`ObjectShape`, the object as a
+coal geometry), ``closing`` (:func:`close_hand` along a synergy direction, contacts from the
+geometry), ``object_pose`` (a default pose where the fingers close), ``epsilon`` (the
+Ferrari–Canny ε) and ``closure_analysis`` (the analysis above on a closure's contacts).
 """
 
 from typing import TYPE_CHECKING
@@ -42,10 +47,24 @@ if TYPE_CHECKING:
         GraspAnalysis,
         analyse_grasp,
     )
+    from synergy_kin.grasp.closing import (
+        Closure,
+        GeometricContacts,
+        close_hand,
+    )
+    from synergy_kin.grasp.closure_analysis import (
+        analyse_closure,
+        closure_jacobian,
+    )
     from synergy_kin.grasp.contacts import (
         Contacts,
         contact_jacobian,
         hard_finger_contacts,
+    )
+    from synergy_kin.grasp.epsilon import (
+        EpsilonQuality,
+        ferrari_canny,
+        primitive_wrenches,
     )
     from synergy_kin.grasp.force_closure import (
         contact_constraints,
@@ -57,9 +76,16 @@ if TYPE_CHECKING:
         ForceClosureResult,
         optimise_internal_forces,
     )
+    from synergy_kin.grasp.object_pose import (
+        default_object_pose,
+    )
     from synergy_kin.grasp.quasistatic import (
         QuasistaticMaps,
         quasistatic_maps,
+    )
+    from synergy_kin.grasp.shapes import (
+        ObjectShape,
+        parse_object,
     )
     from synergy_kin.grasp.stiffness import (
         stiffness_matrix,
@@ -76,6 +102,17 @@ __getattr__, __dir__ = lazy_attributes(
     {
         "GraspAnalysis": "synergy_kin.grasp.analysis",
         "analyse_grasp": "synergy_kin.grasp.analysis",
+        "Closure": "synergy_kin.grasp.closing",
+        "GeometricContacts": "synergy_kin.grasp.closing",
+        "close_hand": "synergy_kin.grasp.closing",
+        "analyse_closure": "synergy_kin.grasp.closure_analysis",
+        "closure_jacobian": "synergy_kin.grasp.closure_analysis",
+        "EpsilonQuality": "synergy_kin.grasp.epsilon",
+        "ferrari_canny": "synergy_kin.grasp.epsilon",
+        "primitive_wrenches": "synergy_kin.grasp.epsilon",
+        "default_object_pose": "synergy_kin.grasp.object_pose",
+        "ObjectShape": "synergy_kin.grasp.shapes",
+        "parse_object": "synergy_kin.grasp.shapes",
         "Contacts": "synergy_kin.grasp.contacts",
         "contact_jacobian": "synergy_kin.grasp.contacts",
         "hard_finger_contacts": "synergy_kin.grasp.contacts",
@@ -117,4 +154,15 @@ __all__ = [
     "force_closure_cost",
     "optimise_internal_forces",
     "analyse_grasp",
+    "Closure",
+    "GeometricContacts",
+    "close_hand",
+    "analyse_closure",
+    "closure_jacobian",
+    "EpsilonQuality",
+    "ferrari_canny",
+    "primitive_wrenches",
+    "default_object_pose",
+    "ObjectShape",
+    "parse_object",
 ]
