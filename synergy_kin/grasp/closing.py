@@ -273,8 +273,8 @@ def close_hand(
         )
     S = synergy_matrix(hand, synergies)
     qdot = _direction(S, np.atleast_1d(direction))
-    q = hand.as_configuration(hand.start if start is None else start, check_limits=True,
-                              what="start configuration").copy()  # fmt: skip
+    q0 = hand.start if start is None else np.asarray(start, dtype=float)
+    q = hand.as_configuration(q0, check_limits=True, what="start configuration").copy()
     q = hand.clip(q)
     scene = _Scene(hand, obj)
     n_geometries = len(scene.objects)

@@ -56,7 +56,7 @@ def default_object_pose(
     """
     S = synergy_matrix(hand, synergies)
     qdot = _direction(S, np.atleast_1d(direction))
-    q0 = hand.as_configuration(hand.start if start is None else start)
+    q0 = hand.as_configuration(hand.start if start is None else np.asarray(start, dtype=float))
     # far enough along the direction that every moving joint reaches a limit
     span = float(np.max(hand.upper - hand.lower))
     scale = np.abs(qdot).max()

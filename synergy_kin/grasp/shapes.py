@@ -30,7 +30,7 @@ OBJECT_SHAPES: dict[str, int] = {"sphere": 1, "box": 3, "cylinder": 2, "mesh": 0
 _SPELLING = "sphere:R | box:X,Y,Z | cylinder:R,L | mesh:FILE (sizes in metres)"
 
 
-def pose_from_xyz_rpy(values: Sequence[float]) -> np.ndarray:
+def pose_from_xyz_rpy(values: Sequence[float] | np.ndarray) -> np.ndarray:
     """The 4 x 4 pose of ``x, y, z [m], roll, pitch, yaw [rad]`` (``R = Rz(yaw) Ry(pitch)
     Rx(roll)``, Pinocchio's and URDF's convention)."""
     x, y, z, roll, pitch, yaw = (float(v) for v in values)
@@ -50,6 +50,7 @@ def pose_from_xyz_rpy(values: Sequence[float]) -> np.ndarray:
 
 def _as_pose(pose: Any) -> np.ndarray:
     """A read-only 4 x 4 rigid transform from a 4 x 4 array, an ``(R, p)`` pair or None."""
+    T: np.ndarray
     if pose is None:
         T = np.eye(4)
     elif isinstance(pose, tuple) and len(pose) == 2:
