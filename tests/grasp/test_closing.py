@@ -172,3 +172,35 @@ def test_meshes(tmp_path):
     for bad in (tmp_path / "bad.stl", tmp_path / "missing.stl"):
         with pytest.raises(ConfigurationError, match="mesh"):
             parse_object(f"mesh:{bad}")
+
+
+def test_a_mesh_closes_like_the_primitive_it_describes(allegro, tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    hand, S = allegro
+    path = tmp_path / "box.stl"
+    trimesh.creation.box((0.04, 0.04, 0.04)).export(path)
+    box, _ = default_object_pose(hand, ObjectShape("box", (0.04, 0.04, 0.04)), S, 1.0)
+    mesh = parse_object(f"mesh:{path}", box.pose)
+    a = close_hand(hand, box, S, 1.0, tolerance=TOL)
+    b = close_hand(hand, mesh, S, 1.0, tolerance=TOL)
+    # the same convex solid: GJK on the hull's vertices agrees with the box's to its precision,
+    # so every step and bisection decides alike and the contacts coincide
+    assert a.contacts.links == b.contacts.links and a.steps == b.steps
+    np.testing.assert_allclose(b.contacts.points, a.contacts.points, atol=COAL_PRECISION)
+    np.testing.assert_allclose(b.q, a.q, atol=1e-12)
+
+
+def test_cylinder_contacts_lie_on_its_surface(paradigmatic):
+    hand, S = paradigmatic
+    radius, length = 0.02, 0.1
+    # lying across the fingers: its axis (local z) along the hand's x
+    across = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    start = ObjectShape("cylinder", (radius, length), (across, np.zeros(3)))
+    obj, _ = default_object_pose(hand, start, S, 1.0, tolerance=TOL)
+    closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
+    assert closure.contacts.n >= 1
+    local = (closure.contacts.points - obj.center) @ obj.rotation
+    on_side = np.abs(np.hypot(local[:, 0], local[:, 1]) - radius) <= COAL_PRECISION
+    on_cap = np.abs(np.abs(local[:, 2]) - 0.5 * length) <= COAL_PRECISION
+    assert np.all(on_side | on_cap)
+    assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION
