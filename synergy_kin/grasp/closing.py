@@ -10,9 +10,14 @@ the normal there become a contact, and the joints that move it (every joint from
 its link, through the hand's coupling) freeze, as SynGrasp's ``SGcloseHand`` stops a finger's
 joints up to the link in contact. The other joints keep closing (a finger touching with a
 proximal link wraps its distal links on), until no joint can move: each is frozen or at the
-limit it moves toward. Joint values are always within the limits, and at the end no geometry
-is closer than ``-tolerance`` to the object (in fact none penetrates: every accepted step has
-all distances >= 0).
+limit it moves toward (after every finger touches, its distal joints may still wrap on; the
+loop ends when nothing moves). Joint values are always within the limits, and at the end no
+geometry is closer than ``-tolerance`` to the object: every accepted step has all the moving
+geometries' distances >= 0 (coal's), and a start may touch the object at most ``tolerance``
+deep.
+
+A grasp is *formed* when at least two of the fingers and the palm touch; whether it resists
+every wrench is for the Ferrari–Canny ε (:mod:`synergy_kin.grasp.epsilon`) to say.
 
 Units are SI: metres, radians; points and normals in the hand's base frame.
 """

@@ -94,3 +94,19 @@ def test_an_output_directory_that_is_not_ours_is_refused_first(capsys, tmp_path)
                        "--out", out)  # fmt: skip
     assert code == 2 and len(error_lines(err)) == 1
     assert (out / "notes.txt").read_text() == "keep"
+
+
+def test_a_basis_file_gives_the_same_grasp_as_the_basis(capsys, tmp_path):
+    from synergy_kin.synergies import default_synergies
+
+    path = default_synergies().save(tmp_path / "basis.npz")
+    records = []
+    for spec in ("human", str(path)):
+        out = tmp_path / f"out_{len(records)}"
+        code, _, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.02",
+                           "--synergies", spec, "--quiet", "--out", out)  # fmt: skip
+        assert code == 0, err
+        assert err == ""  # --quiet: no notes
+        records.append(json.loads((out / "grasp.json").read_text()))
+    assert records[0]["q"] == records[1]["q"]
+    assert records[0]["contacts"] == records[1]["contacts"]
