@@ -18,8 +18,10 @@ from synergy_kin.hands.collision import GJK_TOLERANCE
 from synergy_kin.synergies import default_synergies
 
 TOL = 1e-3  # contact tolerance of the closures [m]
-# a witness point and normal on a sphere are coal's centre + radius * direction: exact to the
-# GJK tolerance (relative to the shapes' size, ~0.1 m) and round-off
+# coal's GJK stops at a duality gap of GJK_TOLERANCE (1e-9) relative to the shapes' size (at
+# most ~0.1 m here), which bounds the error of a witness point, a normal's direction and a
+# distance; three more orders cover the round-off of the placements (a witness point on a
+# sphere is coal's centre + radius * direction, on the surface to machine precision)
 COAL_PRECISION = 1e3 * GJK_TOLERANCE
 
 
@@ -111,9 +113,20 @@ def test_a_touching_link_freezes_the_joints_that_move_it(paradigmatic):
 def test_a_direction_that_opens_the_hand_forms_no_grasp(paradigmatic):
     hand, S = paradigmatic
     obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0, tolerance=TOL)
+    # the paradigmatic hand's synergy 1 flexes every finger: reversed, it opens them all
     closure = close_hand(hand, obj, S, -1.0, tolerance=TOL)
     assert not closure.formed
     assert closure.contacts.n <= 1
+
+
+def test_opening_toward_the_lower_limits_forms_no_grasp(allegro):
+    hand, S = allegro
+    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0, tolerance=TOL)
+    # the mapped synergy 1 mixes signs (reversed, it flexes some joints): open every joint instead
+    opening = (hand.lower - hand.start)[:, None]
+    closure = close_hand(hand, obj, opening, 1.0, tolerance=TOL)
+    assert not closure.formed and closure.contacts.n == 0
+    np.testing.assert_allclose(closure.q, hand.lower)
 
 
 def test_an_object_inside_the_hand_at_the_start_is_refused(paradigmatic):
