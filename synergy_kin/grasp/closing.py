@@ -148,8 +148,8 @@ def _direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
     d = np.asarray(direction, dtype=float).reshape(-1)
     if d.shape != (S.shape[1],) or not np.all(np.isfinite(d)):
         raise SynergyError(
-            f"the synergy direction has {d.size} finite values or fewer, expected {S.shape[1]} "
-            "(one per column of the synergy matrix)"
+            f"the synergy direction has {d.size} values, expected {S.shape[1]} finite ones (one "
+            "per column of the synergy matrix)"
         )
     return S @ d
 
