@@ -4,10 +4,14 @@ start inside the hand, and the object's spelling."""
 
 from __future__ import annotations
 
+import importlib.util
+import sys
+
 import coal
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import ROOT
 
 import synergy_kin as sk
 from synergy_kin.errors import ConfigurationError, UsageError
@@ -217,3 +221,28 @@ def test_cylinder_contacts_lie_on_its_surface(paradigmatic):
     on_cap = np.abs(np.abs(local[:, 2]) - 0.5 * length) <= COAL_PRECISION
     assert np.all(on_side | on_cap)
     assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION
+
+
+def test_a_hand_cut_out_of_an_arm_closes_in_its_base_frame(tmp_path, monkeypatch):
+    # the arm's joints put the hand's base frame far from Pinocchio's world (turned, 0.7 m up):
+    # the object's pose and the contacts are in the base frame all the same
+    spec = importlib.util.spec_from_file_location(
+        "hand_patterns", ROOT / "tests" / "hands" / "hand_patterns.py"
+    )
+    assert spec is not None and spec.loader is not None
+    patterns = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, spec.name, patterns)  # its dataclasses look it up there
+    spec.loader.exec_module(patterns)
+    path = patterns.write_pattern("hand_in_arm", tmp_path)
+    hand = sk.load_hand(str(path), root_link="hand_palm_link")
+    assert np.linalg.norm(hand._base_pos) > 0.5  # the premise: the base is not the world
+    S = (hand.upper - hand.start)[:, None]  # every joint toward its upper limit: a fist
+    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.01,)), S, 1.0, tolerance=TOL)
+    closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
+    assert closure.formed
+    rel = closure.contacts.points - obj.center
+    dist = np.linalg.norm(rel, axis=1)
+    np.testing.assert_array_less(np.abs(dist - 0.01), COAL_PRECISION)
+    np.testing.assert_array_less(
+        np.linalg.norm(closure.contacts.normals + rel / dist[:, None], axis=1), COAL_PRECISION
+    )
