@@ -170,10 +170,8 @@ class _Scene:
         self.base_rot = np.asarray(hand._base_rot)
         self.base_pos = np.asarray(hand._base_pos)
         self.shape = obj.coal_geometry()
-        centre = self.base_rot @ obj.center + self.base_pos
-        self.placement = pin.SE3(self.base_rot @ obj.rotation, centre)
-        self.object_centre = self.placement.translation.copy()
         self.object_radius = obj.radius
+        self.move_object(obj)
         self.request = coal.DistanceRequest()
         self.request.enable_signed_distance = True
         self.request.gjk_tolerance = GJK_TOLERANCE
@@ -182,6 +180,12 @@ class _Scene:
         #: the hand's joints that move each geometry (G, nq)
         self.moved_by = (self.collision.supports.astype(float) @ C) > 0
         self.queries = 0
+
+    def move_object(self, obj: ObjectShape) -> None:
+        """Put the object (the same shape) at ``obj``'s pose."""
+        centre = self.base_rot @ obj.center + self.base_pos
+        self.placement = pin.SE3(self.base_rot @ obj.rotation, centre)
+        self.object_centre = self.placement.translation.copy()
 
     def place(self, q: np.ndarray) -> None:
         """Put the hand's geometries at ``q`` (hand order)."""

@@ -63,12 +63,13 @@ def default_object_pose(
     closed = hand.clip(q0 + qdot * (span / scale if scale > 0 else 0.0))
     centroid = hand.positions(closed).mean(axis=0)
     out_of_palm = hand.hand_frame.T @ np.array([0.0, 0.0, -1.0])  # the palm faces -z (common)
+    scene = _Scene(hand, obj)
+    scene.place(q0)
+    everything = np.arange(len(scene.objects))
     for s in np.arange(0.0, SEARCH_REACH, SEARCH_STEP):
-        pose = (obj.rotation, centroid + s * out_of_palm)
-        moved = obj.moved(pose)
-        scene = _Scene(hand, moved)
-        scene.place(q0)
-        if scene.distances(np.arange(len(scene.objects)), tolerance).min() > tolerance:
+        moved = obj.moved((obj.rotation, centroid + s * out_of_palm))
+        scene.move_object(moved)
+        if scene.distances(everything, tolerance).min() > tolerance:
             c = moved.center
             note = (
                 f"object centred at ({c[0]:.3f}, {c[1]:.3f}, {c[2]:.3f}) m, hand base frame: the "
