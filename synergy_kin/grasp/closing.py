@@ -47,6 +47,8 @@ __all__ = ["CONTACT_TOLERANCE", "Closure", "GeometricContacts", "close_hand", "s
 CONTACT_TOLERANCE = 1e-3
 #: Default largest joint step [rad] (a link 0.1 m from its joint moves by at most 2 mm).
 STEP = 0.02
+#: A joint whose rate is below this fraction of the fastest does not move (round-off).
+ZERO_RTOL = 1e-9
 #: Bisections of a step at a touch; each halves the interval, so 60 reach any float's precision
 #: and the interval of distances ``[0, tolerance]`` is found long before for a continuous path.
 MAX_BISECTIONS = 60
@@ -288,7 +290,9 @@ def close_hand(
     scene = _Scene(hand, obj)
     n_geometries = len(scene.objects)
     lower, upper = hand.lower, hand.upper
-    free = qdot != 0  # joints that still move
+    # joints that still move; a component at round-off level (a mapped synergy's numerical
+    # zero) is none: once the others stop, the normalised step would drive it to its limit
+    free = np.abs(qdot) > ZERO_RTOL * np.abs(qdot).max(initial=0.0)
     touched = np.zeros(n_geometries, dtype=bool)
     found: list[tuple[int, float, np.ndarray, np.ndarray]] = []
 
