@@ -246,3 +246,14 @@ def test_a_hand_cut_out_of_an_arm_closes_in_its_base_frame(tmp_path, monkeypatch
     np.testing.assert_array_less(
         np.linalg.norm(closure.contacts.normals + rel / dist[:, None], axis=1), COAL_PRECISION
     )
+
+
+def test_a_rate_at_round_off_level_does_not_move_its_joint(allegro):
+    hand, _ = allegro
+    obj = ObjectShape("sphere", (0.01,), (np.eye(3), np.array([0.0, 0.0, 0.5])))  # out of reach
+    S = np.zeros((hand.nq, 1))
+    S[1] = 1.0  # one flexion joint closes (to its limit: nothing to touch)
+    S[5] = 1e-14  # another's rate is a numerical zero
+    closure = close_hand(hand, obj, S, 1.0)
+    assert closure.q[1] == hand.upper[1] and closure.q[5] == hand.start[5]
+    assert not closure.formed and closure.contacts.n == 0
