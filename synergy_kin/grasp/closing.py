@@ -169,8 +169,7 @@ class _Scene:
         self.geometry_data = pin.GeometryData(model)
         # the hand's base frame in Pinocchio's world (not the identity for a hand cut out of a
         # larger model at a root link)
-        self.base_rot = np.asarray(hand._base_rot)
-        self.base_pos = np.asarray(hand._base_pos)
+        self.base_rot, self.base_pos = hand.base_pose
         self.shape = obj.coal_geometry()
         self.object_radius = obj.radius
         self.move_object(obj)

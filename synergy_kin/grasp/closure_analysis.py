@@ -40,7 +40,7 @@ def closure_jacobian(hand: Hand, closure: Closure) -> np.ndarray:
     objects = collision.geometry.geometryObjects
     model, data = hand.model, hand.model.createData()
     pin.computeJointJacobians(model, data, hand.to_pinocchio(closure.q))
-    R, p0 = np.asarray(hand._base_rot), np.asarray(hand._base_pos)
+    R, p0 = hand.base_pose
     C = hand.velocity_coupling
     rows = []
     for geometry, point in zip(closure.contacts.geometries, closure.contacts.points, strict=True):

@@ -548,6 +548,13 @@ class Hand:
         """Stacked translational Jacobian (3n x nq) of the reference points at ``q``."""
         return self.kinematics(q)[1]
 
+    @property
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The hand base frame in the model's world frame: its rotation (3, 3) and origin (3,)
+        [m] (identity and zero unless the hand is cut out of a larger description at
+        ``root_link``); a world point ``p`` is ``R.T @ (p - origin)`` in the base frame."""
+        return self._base_rot.copy(), self._base_pos.copy()
+
     def frame_position(self, frame: str, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Position of any frame of the hand at ``q`` [m], in the hand base frame."""
         fid = self._frame_id(frame)
