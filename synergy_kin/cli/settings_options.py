@@ -3,13 +3,14 @@
 into a :class:`~synergy_kin.human.config.RetargetConfig`, with the same names, types and help
 (``tests/cli/test_cli_batch.py`` checks them against ``retarget``'s).
 
-``--solver`` takes any name here, not only the registered ones: a batch's ``--import MODULE`` may
-register more, and the batch checks the name once its modules are imported.
+For ``batch``, ``--solver`` takes any name, not only the registered ones: a batch's ``--import
+MODULE`` may register more, and the batch checks the name once its modules are imported.
 """
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 
 from synergy_kin.cli.values import nonnegative_float, positive_float, positive_int
 from synergy_kin.human.routes import CALIBRATIONS, ROUTES
@@ -18,14 +19,22 @@ from synergy_kin.solvers.qp import QP_BACKENDS
 __all__ = ["add_settings_options"]
 
 
-def add_settings_options(p: argparse.ArgumentParser) -> None:
-    """Add ``--settings`` and every option of ``retarget`` that sets a retargeting setting."""
+def add_settings_options(
+    p: argparse.ArgumentParser, solvers: Sequence[str] | None = None
+) -> None:
+    """Add ``--settings`` and every option that sets a retargeting setting (``retarget``'s and
+    ``batch``'s); ``solvers``: the names ``--solver`` takes (None: any, checked later)."""
     p.add_argument(
         "--settings", metavar="FILE.toml", help="retargeting settings (options given override)"
     )
     p.add_argument("--route", choices=ROUTES, help="(default: object; synergies for angles)")
     p.add_argument("--method", choices=("ellipsoid", "sphere"), help="(default: ellipsoid)")
-    p.add_argument("--solver", metavar="NAME", help="(default: qp; pinv, dls, or one registered)")
+    if solvers is None:
+        p.add_argument(
+            "--solver", metavar="NAME", help="(default: qp; pinv, dls, or one registered)"
+        )
+    else:
+        p.add_argument("--solver", choices=solvers, help="(default: qp)")
     p.add_argument(
         "--qp-backend",
         metavar="NAME",
