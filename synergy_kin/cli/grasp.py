@@ -1,5 +1,6 @@
 """``synergy-kin grasp``: close a hand on an object along a synergy direction, rate the grasp
-(Ferrari–Canny ε, the synergy force-closure cost), write ``DIR/grasp.json``."""
+(Ferrari–Canny ε, the synergy force-closure cost), write ``DIR/grasp.json`` and
+``DIR/grasp.png``, and with ``--html FILE`` a meshcat page of the grasp."""
 
 from __future__ import annotations
 
@@ -110,7 +111,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         "epsilon": {"metric": "L1", "mu": args.mu, "edges": args.edges, "length_m": obj.radius},
     }  # fmt: skip
     record = grasp_record(hand, closure, quality, analysis, inputs, analysis_note=why)
-    out = write_grasp_directory(args.out, record, force=args.force)
+    out = write_grasp_directory(args.out, record, force=args.force, hand=hand, closure=closure)
     eps = 0.0 if quality is None else quality.epsilon
     cost = "-" if analysis is None else f"{analysis.cost:.4g}"
     print(
@@ -152,7 +153,7 @@ def register(sub: Any) -> None:
     p.add_argument("--tolerance", type=positive_float, default=1e-3, help="contact [m]")
     p.add_argument("--mu", type=positive_float, default=0.5, help="friction of epsilon")
     p.add_argument("--edges", type=positive_int, default=8, help="friction cone edges (>= 3)")
-    p.add_argument("--out", required=True, help="output directory (grasp.json)")
+    p.add_argument("--out", required=True, help="output directory (grasp.json, grasp.png)")
     p.add_argument("--quiet", action="store_true", help="do not list the choices made")
     add_force_option(p)
     add_hand_options(p)

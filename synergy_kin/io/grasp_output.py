@@ -1,4 +1,5 @@
-"""The output directory of ``synergy-kin grasp``: ``grasp.json``, written atomically.
+"""The output directory of ``synergy-kin grasp``: ``grasp.json`` and ``grasp.png``, written
+atomically (a temporary sibling directory swapped onto DIR at the end: :mod:`.atomic`).
 
 ``grasp.json`` holds the closed configuration ``q`` in the hand's joint order with the ``joints``,
 the ``contacts`` (``points`` (n, 3) [m, hand base frame], ``normals`` (n, 3) into the object,
@@ -6,6 +7,8 @@ the ``contacts`` (``points`` (n, 3) [m, hand base frame], ``normals`` (n, 3) int
 its parameters) and ``force_closure`` (ε > 0), the synergy grasp analysis (``cost``, the paper's
 force-closure cost over the controllable internal forces, and its verdict; null with the reason
 when it cannot run), the ``object`` with its pose, and the run's inputs and versions.
+``grasp.png`` draws the hand at ``q``, the object, the contacts and their normals
+(:func:`synergy_kin.io.grasp_plot.plot_grasp`).
 """
 
 from __future__ import annotations
@@ -26,10 +29,12 @@ if TYPE_CHECKING:
     from synergy_kin.grasp.epsilon import EpsilonQuality
     from synergy_kin.hands.hand import Hand
 
-__all__ = ["GRASP_JSON", "grasp_record", "write_grasp_directory"]
+__all__ = ["GRASP_JSON", "GRASP_PNG", "grasp_record", "write_grasp_directory"]
 
 #: The file of the run's results.
 GRASP_JSON = "grasp.json"
+#: The file of the run's figure.
+GRASP_PNG = "grasp.png"
 
 
 def _finite_or_none(value: float) -> float | None:
@@ -92,9 +97,39 @@ def _json_ready(value: Any) -> Any:
     return value
 
 
-def write_grasp_directory(out: str | Path, record: dict[str, Any], *, force: bool = False) -> Path:
-    """Write ``record`` as ``out/grasp.json`` in an atomic output directory (an existing ``out``
-    is replaced only when empty or an earlier ``grasp`` output); returns ``out``."""
+def write_grasp_directory(
+    out: str | Path,
+    record: dict[str, Any],
+    *,
+    force: bool = False,
+    hand: Hand | None = None,
+    closure: Closure | None = None,
+) -> Path:
+    """Write a grasp's output directory atomically.
+
+    Parameters
+    ----------
+    out
+        The directory; an existing one is replaced only when empty or an earlier ``grasp``
+        output (any synergy_kin output with ``force``).
+    record
+        What ``grasp.json`` holds (:func:`grasp_record`).
+    force
+        Let an earlier output of another command be replaced.
+    hand, closure
+        The hand and its closure: given both, ``grasp.png`` is drawn too (its title's ε is
+        ``record["epsilon"]``).
+
+    Returns
+    -------
+    Path
+        ``out``.
+    """
     with atomic_directory(out, "grasp", force=force) as tmp:
         (tmp / GRASP_JSON).write_text(json.dumps(_json_ready(record), indent=2))
+        if hand is not None and closure is not None:
+            # drawn inside the temporary directory: a failed figure leaves no half output
+            from synergy_kin.io.grasp_plot import plot_grasp
+
+            plot_grasp(hand, closure, tmp / GRASP_PNG, epsilon=float(record["epsilon"]))
     return Path(out)

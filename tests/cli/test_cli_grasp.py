@@ -37,6 +37,21 @@ def test_a_sphere_in_the_paradigmatic_hand(capsys, tmp_path):
     assert record["epsilon"] >= 0.0 and isinstance(record["force_closure"], bool)
     assert record["cost"] is not None and record["internal_forces"] >= 1
     assert record["formed"] is True
+    _check_png(out / "grasp.png")
+
+
+def _check_png(path):
+    """A PNG file of a drawn figure: its signature, a size beyond a blank page's, and pixels of
+    more than the background (the hand, the object and the contacts are drawn)."""
+    from PIL import Image
+
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert path.stat().st_size > 20_000
+    with Image.open(path) as image:
+        assert image.format == "PNG" and min(image.size) >= 400
+        rgb = np.asarray(image.convert("RGB"), dtype=int)
+    reddish = (rgb[..., 0] > 150) & (rgb[..., 1] < 90) & (rgb[..., 2] < 90)  # the contacts
+    assert reddish.sum() > 50
 
 
 def test_a_robot_hand_closes_along_mapped_synergies(capsys, tmp_path):
@@ -48,6 +63,7 @@ def test_a_robot_hand_closes_along_mapped_synergies(capsys, tmp_path):
     record = json.loads((out / "grasp.json").read_text())
     assert record["inputs"]["direction"] == [1.0, 0.3]
     assert len(record["q"]) == 16
+    assert (out / "grasp.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"  # drawn, contacts or not
     if record["cost"] is None:  # fewer than 3 contacts: said why
         assert "contact" in record["analysis_note"]
 
