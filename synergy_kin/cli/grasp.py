@@ -79,7 +79,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from synergy_kin.grasp.shapes import parse_object
     from synergy_kin.io.grasp_output import grasp_record, write_grasp_directory
 
-    check_run_outputs(args.out, None, "grasp", args.force)
+    check_run_outputs(args.out, args.html, "grasp", args.force)  # before any work
     if args.edges < 3:
         raise UsageError(f"--edges {args.edges}: a friction cone needs at least 3 edges")
     source = robot_source_of(args)
@@ -119,6 +119,14 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         f"{sum(closure.touched)} fingers, {'a grasp' if closure.formed else 'no grasp'}, "
         f"epsilon = {eps:.4g}, cost = {cost}; outputs in {out}/"
     )
+    if args.html:
+        from synergy_kin.viz.grasp_scene import export_grasp_html
+
+        with warnings_to_stderr(args.quiet):
+            page = export_grasp_html(
+                hand, closure, args.html, mu=args.mu, epsilon=eps, force=args.force
+            )
+        print(f"view: {page}")
     return 0
 
 
@@ -154,6 +162,12 @@ def register(sub: Any) -> None:
     p.add_argument("--mu", type=positive_float, default=0.5, help="friction of epsilon")
     p.add_argument("--edges", type=positive_int, default=8, help="friction cone edges (>= 3)")
     p.add_argument("--out", required=True, help="output directory (grasp.json, grasp.png)")
+    p.add_argument(
+        "--html",
+        metavar="FILE",
+        help="also write a self-contained meshcat HTML view of the grasp here (the hand, the "
+        "object, the contacts and their friction cones at --mu)",
+    )
     p.add_argument("--quiet", action="store_true", help="do not list the choices made")
     add_force_option(p)
     add_hand_options(p)

@@ -15,6 +15,10 @@ A retargeting run (a robot hand driven by a tracked human hand) has a view of it
 into a viewer (the human's 21 keypoints as a skeleton beside the robot hand, labelled, every
 frame, the time of the frame shown over the page; :mod:`.retarget_scene`). A camera's
 retargeting is shown as it comes by :class:`LiveRetargetView` (:mod:`.live_retarget`).
+
+A closed grasp (:func:`synergy_kin.close_hand`) has one too: :func:`export_grasp_html` writes the
+hand at its closed configuration, the object, the contacts and their friction cones as one HTML
+file, and :func:`build_grasp_scene` loads them into a viewer (:mod:`.grasp_scene`).
 """
 
 from typing import TYPE_CHECKING
@@ -22,6 +26,11 @@ from typing import TYPE_CHECKING
 from synergy_kin._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from synergy_kin.viz.grasp_scene import (
+        GraspSceneInfo,
+        build_grasp_scene,
+        export_grasp_html,
+    )
     from synergy_kin.viz.html_export import (
         export_html,
     )
@@ -52,6 +61,9 @@ if TYPE_CHECKING:
 __getattr__, __dir__ = lazy_attributes(
     __name__,
     {
+        "GraspSceneInfo": "synergy_kin.viz.grasp_scene",
+        "build_grasp_scene": "synergy_kin.viz.grasp_scene",
+        "export_grasp_html": "synergy_kin.viz.grasp_scene",
         "export_html": "synergy_kin.viz.html_export",
         "LiveView": "synergy_kin.viz.live",
         "show": "synergy_kin.viz.live",
@@ -75,12 +87,15 @@ __all__ = [
     "SCENE_ROOT",
     "SceneInfo",
     "RetargetSceneInfo",
+    "GraspSceneInfo",
     "LiveView",
     "LiveRetargetView",
     "MAX_FRAMES",
     "build_scene",
     "build_retarget_scene",
+    "build_grasp_scene",
     "export_html",
+    "export_grasp_html",
     "export_retarget_html",
     "show",
     "frame_indices",

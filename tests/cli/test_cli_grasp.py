@@ -126,3 +126,60 @@ def test_a_basis_file_gives_the_same_grasp_as_the_basis(capsys, tmp_path):
         records.append(json.loads((out / "grasp.json").read_text()))
     assert records[0]["q"] == records[1]["q"]
     assert records[0]["contacts"] == records[1]["contacts"]
+
+
+def test_html_writes_a_view_of_the_grasp(capsys, tmp_path):
+    out, page = tmp_path / "grasp", tmp_path / "grasp.html"
+    code, stdout, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.02",
+                            "--quiet", "--out", out, "--html", page)  # fmt: skip
+    assert code == 0, err
+    assert f"view: {page}" in stdout
+    record = json.loads((out / "grasp.json").read_text())
+    text = page.read_text(encoding="utf-8")
+    assert "<title>synergy_kin: paradigmatic grasps a sphere</title>" in text
+    assert f"{record['contacts']['n']} contacts" in text and "mu = 0.5" in text
+    assert (out / "grasp.png").is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["grasp", "grasp.html"]
+
+
+BAD_HTML = {
+    "a directory": ("{tmp}", "is a directory"),
+    "under a file": ("{tmp}/plain/view.html", "is a file"),
+    "inside --out": ("{tmp}/out/view.html", "inside --out"),
+    "the user's file": ("{tmp}/mine.html", "not one synergy_kin wrote"),
+    "unwritable": ("/proc/view.html", "choose a writable path"),  # even for root
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_HTML))
+def test_a_bad_html_path_is_refused_before_any_work(capsys, tmp_path, case):
+    (tmp_path / "plain").write_text("a file, not a directory")
+    (tmp_path / "mine.html").write_text("<html>the user's page</html>")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    html, fragment = BAD_HTML[case]
+    html = html.format(tmp=tmp_path)
+    code, stdout, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.02",
+                            "--out", tmp_path / "out", "--html", html)  # fmt: skip
+    assert code == 2 and stdout == ""
+    lines = error_lines(err)
+    assert len(lines) == 1 and fragment in lines[0], err
+    assert "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written
+    assert (tmp_path / "mine.html").read_text() == "<html>the user's page</html>"
+
+
+def test_a_read_only_html_directory_is_refused(capsys, tmp_path):
+    import os
+
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):  # root writes anywhere
+            pytest.skip("running as a user who can write a read-only directory")
+        code, _, err = run(capsys, "grasp", "--robot", "paradigmatic", "--object", "sphere:0.02",
+                           "--out", tmp_path / "out", "--html", locked / "view.html")  # fmt: skip
+        assert code == 2 and len(error_lines(err)) == 1, err
+        assert list(locked.iterdir()) == [] and not (tmp_path / "out").exists()
+    finally:
+        locked.chmod(0o700)
