@@ -253,3 +253,18 @@ def test_the_page_shows_the_hand_the_object_and_the_cones(page):
     assert blue.sum() > 5000 and amber.sum() > 2000 and red.sum() > 500, (
         blue.sum(), amber.sum(), red.sum()
     )  # fmt: skip
+
+
+def test_a_closure_without_contacts_is_drawn_without_cones(grasp, tmp_path):
+    from synergy_kin.io.grasp_plot import plot_grasp
+
+    hand, S, _ = grasp
+    far = ObjectShape("sphere", (0.02,), (np.eye(3), [0.0, 0.3, 0.3]))  # out of the hand's reach
+    closure = close_hand(hand, far, S, 1.0)
+    assert closure.contacts.n == 0 and not closure.formed
+    vis, window = cases.recording_visualizer()
+    info = viz.build_grasp_scene(vis, hand, closure, closure.object)
+    assert info.contact_nodes == info.cone_nodes == ()
+    assert info.object_node in _set_objects(window.commands)
+    png = plot_grasp(hand, closure, tmp_path / "grasp.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
