@@ -19,6 +19,9 @@ Modules, in the order of the flow:
 - :mod:`~synergy_kin.paper.setups`: :func:`grasp_setup`, the set-ups and how they are built;
 - :mod:`~synergy_kin.paper.analysis`: :func:`analyse_hand_grasp`, one hand's grasp analysis;
 - :mod:`~synergy_kin.paper.tables`: :func:`quality_tables`, Tables I-II;
+- :mod:`~synergy_kin.paper.closed_objects`: :func:`closing_object`, the objects hands close on;
+- :mod:`~synergy_kin.paper.closed_tables`: :func:`closed_quality_tables`, Tables I-II from grasps
+  made by closing the hands along synergy 1;
 - :mod:`~synergy_kin.paper.rigid_body`: :func:`rigid_body_experiment`, Fig. 4;
 - :mod:`~synergy_kin.paper.figure`: :func:`plot_rigid_body`, Fig. 4 drawn;
 - :mod:`~synergy_kin.paper.report`: :func:`write_quality_report`, Markdown, CSV and JSON.
@@ -34,6 +37,16 @@ if TYPE_CHECKING:
     )
     from synergy_kin.paper.basis import (
         resolve_synergies,
+    )
+    from synergy_kin.paper.closed_objects import (
+        closing_object,
+    )
+    from synergy_kin.paper.closed_tables import (
+        ClosedGrasp,
+        ClosedResults,
+        ClosedTable,
+        closed_quality_table,
+        closed_quality_tables,
     )
     from synergy_kin.paper.figure import (
         plot_rigid_body,
@@ -83,6 +96,12 @@ __getattr__, __dir__ = lazy_attributes(
     {
         "analyse_hand_grasp": "synergy_kin.paper.analysis",
         "resolve_synergies": "synergy_kin.paper.basis",
+        "closing_object": "synergy_kin.paper.closed_objects",
+        "ClosedGrasp": "synergy_kin.paper.closed_tables",
+        "ClosedResults": "synergy_kin.paper.closed_tables",
+        "ClosedTable": "synergy_kin.paper.closed_tables",
+        "closed_quality_table": "synergy_kin.paper.closed_tables",
+        "closed_quality_tables": "synergy_kin.paper.closed_tables",
         "plot_rigid_body": "synergy_kin.paper.figure",
         "OBJECT_KINDS": "synergy_kin.paper.objects",
         "GraspObject": "synergy_kin.paper.objects",
@@ -138,6 +157,12 @@ __all__ = [
     "mapped_synergy_matrices",
     "quality_table",
     "quality_tables",
+    "ClosedGrasp",
+    "ClosedTable",
+    "ClosedResults",
+    "closing_object",
+    "closed_quality_table",
+    "closed_quality_tables",
     "rigid_body_experiment",
     "plot_rigid_body",
     "write_quality_report",
