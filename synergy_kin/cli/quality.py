@@ -26,7 +26,7 @@ def _cmd_quality(args: argparse.Namespace) -> int:
     start_kernels(MAPPING)
     out = write_quality_report(
         args.out, synergies=basis, synergy_name=args.synergies, params=params,
-        rigid_body=not args.no_fig4, force=args.force, progress=note,
+        rigid_body=not args.no_fig4, closed_grasps=args.closed, force=args.force, progress=note,
     )  # fmt: skip
     print(f"quality report: {Path(out) / 'quality_report.md'}")
     return 0
@@ -40,6 +40,11 @@ def register(sub: Any) -> None:
     p.add_argument("--mean", help="mean posture file for --synergies")
     p.add_argument("--solver", choices=solver_names(), default="pinv", help="J_r^# (default: pinv)")
     p.add_argument("--no-fig4", action="store_true", help="skip the rigid-body experiment")
+    p.add_argument(
+        "--closed",
+        action="store_true",
+        help="also the tables from grasps made by closing the hands along synergy 1",
+    )
     p.add_argument(
         "--ellipsoid-pad",
         type=nonnegative_float,

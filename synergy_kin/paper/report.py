@@ -16,6 +16,8 @@ from numpy.typing import ArrayLike
 from synergy_kin.hands import Hand
 from synergy_kin.io import atomic_directory, prepare_output_dir
 from synergy_kin.paper._shared import ROBOT_TITLES
+from synergy_kin.paper.closed_report import closed_json, closed_markdown, write_closed_csv
+from synergy_kin.paper.closed_tables import ClosedResults, closed_quality_tables
 from synergy_kin.paper.figure import plot_rigid_body
 from synergy_kin.paper.objects import OBJECT_KINDS
 from synergy_kin.paper.parameters import QualityParameters
@@ -347,6 +349,7 @@ def write_quality_report(
     *,
     results: QualityResults | None = None,
     rigid: RigidBodyResults | None = None,
+    closed: ClosedResults | None = None,
     synergies: Any = None,
     synergy_name: str | None = None,
     params: QualityParameters | None = None,
@@ -354,6 +357,7 @@ def write_quality_report(
     robots: Sequence[str | Hand] = ("modular", "dlr_hit2"),
     rigid_body: bool = True,
     rigid_options: Mapping[str, Any] | None = None,
+    closed_grasps: bool = False,
     progress: Callable[[str], None] | None = None,
     force: bool = False,
 ) -> Path:
@@ -363,7 +367,9 @@ def write_quality_report(
     ``table_i_sphere.csv`` and ``table_ii_cube.csv`` (the tables as printed),
     ``quality_cells.csv`` (every cell at full precision, with the optimum cost also where force
     closure fails), ``fig4_rigid_body.png``, ``fig4_rms.csv``, ``fig4_paths.csv`` and
-    ``parameters.json`` (everything, machine-readable). All are written into a temporary sibling
+    ``parameters.json`` (everything, machine-readable); with the closed-grasp tables also
+    ``closed_table_i_sphere.csv``, ``closed_table_ii_cube.csv`` and ``closed_cells.csv`` (their
+    grasps under ``closed`` in ``parameters.json``). All are written into a temporary sibling
     directory swapped onto ``out_dir`` at the end, so a failure leaves no partial output; an
     existing directory is replaced only when it is empty or an earlier ``quality`` output (any
     synergy_kin output with ``force``), as :mod:`synergy_kin.io.atomic` says.
@@ -375,12 +381,18 @@ def write_quality_report(
         Precomputed tables; default :func:`quality_tables` with the arguments below.
     rigid : RigidBodyResults, optional
         Precomputed Fig. 4; default :func:`rigid_body_experiment` (when ``rigid_body``).
+    closed : ClosedResults, optional
+        Precomputed tables from closed grasps; default :func:`closed_quality_tables` on the
+        hand-placed set-ups (when ``closed_grasps``).
     synergies, synergy_name, params, solver, robots
         As :func:`quality_tables`.
     rigid_body : bool
         Include Fig. 4.
     rigid_options : mapping, optional
         Extra keyword arguments of :func:`rigid_body_experiment`.
+    closed_grasps : bool
+        Include Tables I-II from grasps made by closing the hands along synergy 1
+        (:mod:`synergy_kin.paper.closed_tables`), after the hand-placed ones.
     progress : callable, optional
         Called with a short message before each stage.
     force : bool
@@ -416,6 +428,15 @@ def write_quality_report(
             solver=solver,
             **dict(rigid_options or {}),
         )
+    if closed is None and closed_grasps:
+        say("tables from grasps made by closing the hands")
+        closed = closed_quality_tables(
+            robots=robots,
+            synergies=synergies,
+            synergy_name=synergy_name,
+            params=results.params,
+            setups={(t.robot, t.kind): t.setup for t in results.tables},
+        )
     say(f"writing {out}")
     with atomic_directory(out, "quality", force=force) as tmp:
         files = _write_tables_csv(results, tmp)
@@ -428,6 +449,9 @@ def write_quality_report(
             "",
         ]
         md.extend(_quality_markdown(results))
+        if closed is not None:
+            files.extend(write_closed_csv(closed, tmp))
+            md.extend(closed_markdown(closed))
         if rigid is not None:
             plot_rigid_body(rigid, tmp / "fig4_rigid_body.png")
             files.extend(_write_rigid_csv(rigid, tmp))
@@ -435,12 +459,15 @@ def write_quality_report(
             md.extend(_rigid_markdown(rigid, "fig4_rigid_body.png"))
         elapsed = time.perf_counter() - start
         record = _json_ready(results, rigid)
+        if closed is not None:
+            record["closed"] = closed_json(closed)
         record["versions"] = versions()
         record["elapsed_s"] = elapsed
         (tmp / "parameters.json").write_text(json.dumps(record, indent=2))
         files.append("parameters.json")
         md.append(
             f"Computed in {elapsed:.1f} s (tables {results.elapsed:.1f} s"
+            + (f", closed-grasp tables {closed.elapsed:.1f} s" if closed is not None else "")
             + (f", Fig. 4 {rigid.elapsed:.1f} s" if rigid is not None else "")
             + "). Files: "
             + ", ".join(f"`{f}`" for f in ["quality_report.md", *files])

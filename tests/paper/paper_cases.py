@@ -19,9 +19,11 @@ from conftest import SYNGRASP
 
 from synergy_kin.paper import (
     OBJECT_KINDS,
+    ClosedResults,
     GraspSetup,
     QualityResults,
     RigidBodyResults,
+    closed_quality_tables,
     grasp_setup,
     quality_tables,
     rigid_body_experiment,
@@ -65,3 +67,9 @@ def small_results() -> QualityResults:
     return quality_tables(
         robots=("modular",), objects=("sphere",), synergies=basis(), synergy_name="test basis"
     )
+
+
+@functools.cache
+def closed_results() -> ClosedResults:
+    """The closed-grasp tables of every robot and object, with :func:`basis` and :func:`setups`."""
+    return closed_quality_tables(synergies=basis(), synergy_name="test basis", setups=setups())

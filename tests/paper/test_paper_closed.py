@@ -7,7 +7,6 @@ they are the experiment's outcome, reported in the README.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import coal
@@ -26,23 +25,15 @@ from synergy_kin.paper.closed_tables import (
     ClosedGrasp,
     ClosedResults,
     closed_quality_table,
-    closed_quality_tables,
     closing_sign,
 )
-
-
-@functools.cache
-def _results() -> ClosedResults:
-    return closed_quality_tables(
-        synergies=cases.basis(), synergy_name="test basis", setups=cases.setups()
-    )
 
 
 @pytest.fixture(scope="module")
 def results() -> ClosedResults:
     if not (SYNGRASP / "santello_synergies.csv").is_file():
         pytest.skip(f"Santello synergies not found in {SYNGRASP}")
-    return _results()
+    return cases.closed_results()
 
 
 def _grasps(results: ClosedResults) -> list[tuple[str, str, ClosedGrasp]]:
