@@ -39,9 +39,10 @@ def _grasp_lines(table: ClosedTable) -> list[str]:
     for col in table.columns:
         g = table.grasps[col]
         links = ", ".join(g.closure.contacts.links) or "none"
+        plural = "" if g.n_contacts == 1 else "s"
         lines.append(
-            f"- {col} (`{g.hand.name}`, synergy 1 x {g.direction:+.0f}): {g.n_contacts} contacts "
-            f"({links}); {_object_text(table, col)}, base frame"
+            f"- {col} (`{g.hand.name}`, synergy 1 x {g.direction:+.0f}): {g.n_contacts} "
+            f"contact{plural} ({links}); {_object_text(table, col)}, base frame"
         )
     lines.append(f"- k_sc = {table.k_sc:.4f} (the robot's objects are the human's scaled by it)")
     return lines
