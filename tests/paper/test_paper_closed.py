@@ -19,7 +19,8 @@ from conftest import SYNGRASP
 from synergy_kin.errors import MappingError
 from synergy_kin.grasp import analyse_closure, ferrari_canny
 from synergy_kin.hands.collision import GJK_TOLERANCE
-from synergy_kin.paper import COLUMNS, ROWS, QualityParameters
+from synergy_kin.paper import COLUMNS, ROWS, QualityParameters, closing_object
+from synergy_kin.paper.closed_objects import closing_path
 from synergy_kin.paper.closed_tables import (
     EPSILON_EDGES,
     ClosedGrasp,
@@ -40,14 +41,12 @@ def _grasps(results: ClosedResults) -> list[tuple[str, str, ClosedGrasp]]:
     return [(t.robot, t.kind, g) for t in results.tables for g in t.grasps.values()]
 
 
-def _signed_distances(grasp: ClosedGrasp) -> np.ndarray:
-    """Every collision geometry's signed distance to the object at the closed q, by coal here."""
-    hand, closure = grasp.hand, grasp.closure
+def _signed_distances(hand, q: np.ndarray, obj) -> np.ndarray:
+    """Every collision geometry's signed distance to ``obj`` at ``q``, by coal here."""
     model = hand.collision_model().geometry
     data, gdata = hand.model.createData(), pin.GeometryData(model)
-    pin.updateGeometryPlacements(hand.model, data, model, gdata, hand.to_pinocchio(closure.q))
+    pin.updateGeometryPlacements(hand.model, data, model, gdata, hand.to_pinocchio(q))
     R, p = hand.base_pose
-    obj = closure.object
     placement = pin.SE3(R @ obj.rotation, R @ obj.center + p)
     request = coal.DistanceRequest()
     request.enable_signed_distance = True
@@ -79,7 +78,7 @@ def test_tables_have_the_papers_rows_and_columns(results):
 
 def test_no_link_ends_inside_the_object(results):
     for robot, kind, g in _grasps(results):
-        d = _signed_distances(g)
+        d = _signed_distances(g.hand, g.closure.q, g.closure.object)
         assert d.min() >= -g.closure.tolerance, (robot, kind, g.column, d.min())
         assert np.all(g.closure.q >= g.hand.lower - 1e-12)
         assert np.all(g.closure.q <= g.hand.upper + 1e-12)
@@ -162,3 +161,20 @@ def test_columns_must_start_with_the_human(results):
         closed_quality_table(setup, cases.basis()[0], columns=["VE", "P"])
     with pytest.raises(MappingError, match="no closed-grasp table"):
         results.table("allegro", "sphere")
+
+
+def test_the_objects_clear_the_hands_at_their_starts_and_follow_the_rule(results):
+    setup = cases.setups()["modular", "sphere"]
+    hand, q0 = setup.human_hand, setup.human.q_start
+    qdot = closing_sign(hand, q0, cases.basis()[0][:, 0]) * cases.basis()[0][:, 0]
+    path = closing_path(hand, q0, qdot)
+    thumb = [True, False, False, False]
+    obj, reach = closing_object(hand, "sphere", q0, qdot, thumb=thumb, tolerance=1e-3)
+    assert reach == pytest.approx(0.5 * (path.radii[0] + path.radii.min()))
+    assert obj.size[0] <= reach + 1e-15  # shrunk, never grown
+    assert path.radii[0] > reach > path.radii.min()
+    assert _signed_distances(hand, q0, obj).min() > 1e-3
+    for t in results.tables:  # every robot's object clears its start as well
+        for col in COLUMNS[1:]:
+            g = t.grasps[col]
+            assert _signed_distances(g.hand, g.hand.start, g.closure.object).min() > 1e-3
