@@ -70,7 +70,7 @@ def main() -> None:
                 analysis = f"{t_an:6.2f} ms"
             except sk.GeometryError:
                 analysis = "   n/a (fewer than 3 contacts)"
-            scene = closing._Scene(hand, obj)
+            scene = closing.ObjectScene(hand, obj)
             scene.place(closure.q)
             geometries = range(len(scene.objects))
             n, t = 0, time.perf_counter()
@@ -91,18 +91,18 @@ def main() -> None:
 def _count_queries(hand, obj, S, closing) -> int:
     """The coal distance queries of one closure (counted by the scene it builds)."""
     counts = []
-    original = closing._Scene
+    original = closing.ObjectScene
 
     class Counting(original):  # type: ignore[misc, valid-type]
         def __init__(self, *a, **k):
             super().__init__(*a, **k)
             counts.append(self)
 
-    closing._Scene = Counting
+    closing.ObjectScene = Counting
     try:
         closing.close_hand(hand, obj, S, 1.0)
     finally:
-        closing._Scene = original
+        closing.ObjectScene = original
     return sum(s.queries for s in counts)
 
 

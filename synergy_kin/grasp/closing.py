@@ -41,7 +41,15 @@ from synergy_kin.hands.collision import GJK_TOLERANCE
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
 
-__all__ = ["CONTACT_TOLERANCE", "Closure", "GeometricContacts", "close_hand", "synergy_matrix"]
+__all__ = [
+    "CONTACT_TOLERANCE",
+    "Closure",
+    "GeometricContacts",
+    "ObjectScene",
+    "close_hand",
+    "joint_direction",
+    "synergy_matrix",
+]
 
 #: Default contact tolerance [m]: a geometry this close to the object touches it.
 CONTACT_TOLERANCE = 1e-3
@@ -145,7 +153,7 @@ def synergy_matrix(hand: Hand, synergies: Any) -> np.ndarray:
     return S
 
 
-def _direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
+def joint_direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
     """The joint direction ``S @ direction`` (nq,) from a direction in synergy space."""
     d = np.asarray(direction, dtype=float).reshape(-1)
     if d.shape != (S.shape[1],) or not np.all(np.isfinite(d)):
@@ -156,7 +164,7 @@ def _direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
     return S @ d
 
 
-class _Scene:
+class ObjectScene:
     """The hand's collision geometries and the object in Pinocchio's world frame, with the
     signed distances of coal."""
 
@@ -282,11 +290,11 @@ def close_hand(
             f"step {step!r} and tolerance {tolerance!r} must be finite and > 0 (rad, m)"
         )
     S = synergy_matrix(hand, synergies)
-    qdot = _direction(S, np.atleast_1d(direction))
+    qdot = joint_direction(S, np.atleast_1d(direction))
     q0 = hand.start if start is None else np.asarray(start, dtype=float)
     q = hand.as_configuration(q0, check_limits=True, what="start configuration").copy()
     q = hand.clip(q)
-    scene = _Scene(hand, obj)
+    scene = ObjectScene(hand, obj)
     n_geometries = len(scene.objects)
     lower, upper = hand.lower, hand.upper
     # joints that still move; a component at round-off level (a mapped synergy's numerical
@@ -355,14 +363,14 @@ def close_hand(
     return _closure(hand, scene, obj, q, found, steps, tolerance)
 
 
-def _link_name(hand: Hand, scene: _Scene, g: int) -> str:
+def _link_name(hand: Hand, scene: ObjectScene, g: int) -> str:
     """The link (body frame) a geometry is attached to."""
     return str(hand.model.frames[scene.objects[g].parentFrame].name)
 
 
 def _closure(
     hand: Hand,
-    scene: _Scene,
+    scene: ObjectScene,
     obj: ObjectShape,
     q: np.ndarray,
     found: list[tuple[int, float, np.ndarray, np.ndarray]],

@@ -14,7 +14,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.grasp.closing import CONTACT_TOLERANCE, _direction, _Scene, synergy_matrix
+from synergy_kin.grasp.closing import (
+    CONTACT_TOLERANCE,
+    ObjectScene,
+    joint_direction,
+    synergy_matrix,
+)
 from synergy_kin.grasp.shapes import ObjectShape
 
 if TYPE_CHECKING:
@@ -55,7 +60,7 @@ def default_object_pose(
         No pose within :data:`SEARCH_REACH` of the palm clears the hand at the start.
     """
     S = synergy_matrix(hand, synergies)
-    qdot = _direction(S, np.atleast_1d(direction))
+    qdot = joint_direction(S, np.atleast_1d(direction))
     q0 = hand.as_configuration(hand.start if start is None else np.asarray(start, dtype=float))
     # far enough along the direction that every moving joint reaches a limit
     span = float(np.max(hand.upper - hand.lower))
@@ -63,7 +68,7 @@ def default_object_pose(
     closed = hand.clip(q0 + qdot * (span / scale if scale > 0 else 0.0))
     centroid = hand.positions(closed).mean(axis=0)
     out_of_palm = hand.hand_frame.T @ np.array([0.0, 0.0, -1.0])  # the palm faces -z (common)
-    scene = _Scene(hand, obj)
+    scene = ObjectScene(hand, obj)
     scene.place(q0)
     everything = np.arange(len(scene.objects))
     for s in np.arange(0.0, SEARCH_REACH, SEARCH_STEP):

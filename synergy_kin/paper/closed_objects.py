@@ -36,12 +36,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.grasp.closing import _Scene
+from synergy_kin.grasp.closing import ObjectScene
 from synergy_kin.grasp.object_pose import SEARCH_REACH, SEARCH_STEP
 from synergy_kin.grasp.shapes import ObjectShape
 from synergy_kin.hands import Hand
 from synergy_kin.objects import min_enclosing_sphere
-from synergy_kin.paper.setups import _cube_object
+from synergy_kin.paper.setups import cube_object
 
 __all__ = ["ClosingPath", "closing_object", "closing_path"]
 
@@ -105,7 +105,7 @@ def closing_path(hand: Hand, q0: np.ndarray, qdot: np.ndarray) -> ClosingPath:
 
 def _cube_shape(points: np.ndarray, thumb: Sequence[bool], side: float | None) -> ObjectShape:
     """The set-ups' cube on ``points`` as a coal box (its side: ``side`` or their own)."""
-    cube, _ = _cube_object(points, thumb, side, 0.0)
+    cube, _ = cube_object(points, thumb, side, 0.0)
     return ObjectShape("box", (cube.size,) * 3, (cube.axes, cube.center))
 
 
@@ -176,7 +176,7 @@ def _shrink_to_clear(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: fl
     for scale in np.arange(1.0, MIN_SCALE - 1e-12, -SHRINK_STEP):
         shrunk = _scaled(obj, float(scale))
         # a scene holds one coal shape: a new scene per size
-        trial = _Scene(hand, shrunk)
+        trial = ObjectScene(hand, shrunk)
         trial.place(q0)
         if trial.distances(np.arange(len(trial.objects)), tolerance).min() > tolerance:
             return shrunk
@@ -185,7 +185,7 @@ def _shrink_to_clear(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: fl
 
 def _clear_start(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: float) -> ObjectShape:
     """``obj`` moved out of the palm until no link at ``q0`` is within ``tolerance`` of it."""
-    scene = _Scene(hand, obj)
+    scene = ObjectScene(hand, obj)
     scene.place(q0)
     everything = np.arange(len(scene.objects))
     out_of_palm = hand.hand_frame.T @ np.array([0.0, 0.0, -1.0])  # the palm faces -z (common)

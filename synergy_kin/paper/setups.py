@@ -69,6 +69,7 @@ __all__ = [
     "ROBOT_CONTACTS",
     "HandGrasp",
     "GraspSetup",
+    "cube_object",
     "grasp_setup",
 ]
 
@@ -97,7 +98,7 @@ def _sphere_object(points: FloatArray, radius: float | None = None) -> GraspObje
     return GraspObject("sphere", centre, float(r if radius is None else radius), np.eye(3))
 
 
-def _cube_object(
+def cube_object(
     points: FloatArray, thumb: Sequence[bool], side: float | None, margin: float
 ) -> tuple[GraspObject, tuple[int, ...]]:
     """The cube recipe of the module docstring on one hand's contacts."""
@@ -373,8 +374,8 @@ def grasp_setup(
         faces_r = tuple(-1 for _ in range(r.n_points))
         angle = math.nan
     else:
-        obj_h, faces_h = _cube_object(ph0, human_thumb, None, params.face_margin)
-        obj_r, faces_r = _cube_object(pr0, robot_thumb, k_sc * obj_h.size, params.face_margin)
+        obj_h, faces_h = cube_object(ph0, human_thumb, None, params.face_margin)
+        obj_r, faces_r = cube_object(pr0, robot_thumb, k_sc * obj_h.size, params.face_margin)
         d_h = h.hand_frame @ obj_h.axes[:, 0]
         d_r = r.hand_frame @ obj_r.axes[:, 0]
         angle = math.degrees(math.acos(float(np.clip(d_h @ d_r, -1.0, 1.0))))
