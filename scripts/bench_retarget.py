@@ -61,19 +61,20 @@ METHODS: dict[str, dict] = {
 
 
 def real_set(paths: list[str]) -> list[tuple[str, sk.Recording]]:
-    """The real recordings: the files given, else the shared video tracked now."""
+    """The real recordings: the files given, else the shared video tracked now (by ``synergy-kin
+    track`` in a process of its own: after MediaPipe has run in a process, the retargeting in
+    that process runs about 1.8 times slower, which would bias every timing of ours)."""
     if paths:
         return [(Path(p).stem, read_keypoints(p)) for p in paths]
     video, model = SHARED / "human_hand_video.mp4", SHARED / "hand_landmarker.task"
     if not (video.is_file() and model.is_file()):
         return []
-    from synergy_kin.human.detection import HandDetector
-    from synergy_kin.human.sources.record import record
-    from synergy_kin.human.sources.video import VideoFile
-
-    with HandDetector(model) as detector:
-        tracked, _ = record(VideoFile(video), detector)
-    return [("human_hand_video", tracked.as_recording())]
+    with tempfile.TemporaryDirectory(prefix="bench_retarget_track_") as tmp:
+        out = Path(tmp) / "tracked.npz"
+        subprocess.run([sys.executable, "-m", "synergy_kin.cli", "track", "--video", str(video),
+                        "--hand-model", str(model), "--out", str(out), "--quiet"],
+                       check=True, capture_output=True)  # fmt: skip
+        return [("human_hand_video", read_keypoints(out))]
 
 
 def synthetic_set(seconds: float, seed: int) -> list[tuple[str, sk.Recording]]:
