@@ -11,6 +11,7 @@ from typing import Any
 from synergy_kin.paper._shared import ROBOT_TITLES
 from synergy_kin.paper.closed_tables import EPSILON_EDGES, ClosedResults, ClosedTable
 from synergy_kin.paper.objects import OBJECT_KINDS
+from synergy_kin.paper.table_csv import write_object_tables_csv
 from synergy_kin.paper.tables import TABLE_NAMES
 
 __all__ = ["closed_json", "closed_markdown", "write_closed_csv"]
@@ -78,22 +79,12 @@ def closed_markdown(closed: ClosedResults) -> list[str]:
 def write_closed_csv(closed: ClosedResults, out: Path) -> list[str]:
     """``closed_table_i_sphere.csv``, ``closed_table_ii_cube.csv`` (as printed, with the epsilon and
     contact rows) and ``closed_cells.csv`` (full precision) in ``out``; their names."""
-    names = []
-    for kind in OBJECT_KINDS:
-        tables = [t for t in closed.tables if t.kind == kind]
-        if not tables:
-            continue
-        name = f"closed_{TABLE_NAMES.get(kind, kind).replace(' ', '_').lower()}_{kind}.csv"
-        with open(out / name, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["hand", "synergies", *tables[0].columns])
-            for t in tables:
-                for label, row in zip(t.rows, t.cells, strict=True):
-                    w.writerow([t.robot, label, *[c.text for c in row]])
-                grasps = [t.grasps[c] for c in t.columns]
-                w.writerow([t.robot, "epsilon", *[f"{g.epsilon:.3g}" for g in grasps]])
-                w.writerow([t.robot, "contacts", *[g.n_contacts for g in grasps]])
-        names.append(name)
+    def quality_rows(t: ClosedTable) -> list[list[Any]]:
+        grasps = [t.grasps[c] for c in t.columns]
+        return [[t.robot, "epsilon", *[f"{g.epsilon:.3g}" for g in grasps]],
+                [t.robot, "contacts", *[g.n_contacts for g in grasps]]]  # fmt: skip
+
+    names = write_object_tables_csv(closed.tables, out, "closed_", quality_rows)
     with open(out / "closed_cells.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(

@@ -23,6 +23,7 @@ from synergy_kin.paper.objects import OBJECT_KINDS
 from synergy_kin.paper.parameters import QualityParameters
 from synergy_kin.paper.rigid_body import RigidBodyResults, rigid_body_experiment
 from synergy_kin.paper.setups import GraspSetup
+from synergy_kin.paper.table_csv import write_object_tables_csv
 from synergy_kin.paper.tables import TABLE_NAMES, QualityResults, quality_tables
 
 __all__ = ["write_quality_report"]
@@ -203,19 +204,7 @@ def _rigid_markdown(rigid: RigidBodyResults, image: str) -> list[str]:
 
 
 def _write_tables_csv(results: QualityResults, out: Path) -> list[str]:
-    names = []
-    for kind in OBJECT_KINDS:
-        tables = [t for t in results.tables if t.kind == kind]
-        if not tables:
-            continue
-        name = f"{TABLE_NAMES.get(kind, kind).replace(' ', '_').lower()}_{kind}.csv"
-        with open(out / name, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["hand", "synergies", *tables[0].columns])
-            for t in tables:
-                for label, row in zip(t.rows, t.cells, strict=True):
-                    w.writerow([t.robot, label, *[c.text for c in row]])
-        names.append(name)
+    names = write_object_tables_csv(results.tables, out)
     with open(out / "quality_cells.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(
