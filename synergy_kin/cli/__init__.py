@@ -8,9 +8,12 @@ command fails at once; each command imports what it uses.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING
 
 from synergy_kin._lazy import lazy_attributes
@@ -42,6 +45,30 @@ def _interrupted(exc: BaseException) -> bool:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``synergy-kin``; returns the exit code."""
+    with _ctrl_c_cannot_be_swallowed():
+        return _run(argv)
+
+
+@contextlib.contextmanager
+def _ctrl_c_cannot_be_swallowed() -> Iterator[None]:
+    """Ctrl-C through :func:`synergy_kin._signals.raising` (the command's own handler, put back
+    after it): swallowed on the way (a C callback, a guarded import), it arrives again."""
+    from synergy_kin import _signals
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _signals.quiet_swallowed()
+    previous = signal.signal(signal.SIGINT, _signals.raising(lambda signum: KeyboardInterrupt()))
+    try:
+        yield
+    finally:
+        if previous is not None:  # None: set outside Python, nothing to put back
+            signal.signal(signal.SIGINT, previous)
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    from synergy_kin._signals import acknowledge
     from synergy_kin.cli.console import error
 
     try:
@@ -61,6 +88,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (KeyboardInterrupt, SystemError) as exc:
         if not _interrupted(exc):
             raise
+        acknowledge()
         error("interrupted; nothing was written (outputs are replaced only by a finished run)")
         return INTERRUPTED
 

@@ -18,6 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from synergy_kin._signals import raising
 from synergy_kin.cli.console import PREFIX, note
 from synergy_kin.cli.detection import add_detection_options, smoothing
 from synergy_kin.cli.hands import add_package_dir_option
@@ -39,6 +40,8 @@ TERMINATED = 143
 class _Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the run is, to stop it as Ctrl-C does."""
 
+    signum = int(signal.SIGTERM)  # the signal it stands for (synergy_kin._signals)
+
 
 @contextlib.contextmanager
 def _sigterm_stops() -> Iterator[None]:
@@ -46,10 +49,7 @@ def _sigterm_stops() -> Iterator[None]:
         yield
         return
 
-    def handler(signum: int, frame: Any) -> None:
-        raise _Terminated()
-
-    previous = signal.signal(signal.SIGTERM, handler)
+    previous = signal.signal(signal.SIGTERM, raising(lambda signum: _Terminated()))
     try:
         yield
     finally:

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
+from synergy_kin._signals import SignalExit, acknowledge, quiet_swallowed, raising
 from synergy_kin.datasets.items import Item
 from synergy_kin.datasets.setup import WorkerSetup
 from synergy_kin.datasets.summary import PairResult
@@ -51,14 +52,19 @@ def default_workers() -> int:
     return os.cpu_count() or 1
 
 
-def _on_sigterm(signum: int, frame: Any) -> None:
-    raise SystemExit(128 + signum)
-
-
 def _serve(conn: Connection, setup: WorkerSetup) -> None:
     """A worker process: set up, then run each pair it is sent until it is sent None."""
-    signal.signal(signal.SIGTERM, _on_sigterm)
+    quiet_swallowed()
+    signal.signal(signal.SIGTERM, raising(SignalExit))
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        _work(conn, setup)
+    except SystemExit:
+        acknowledge()  # stopped (a pair's temporary directory already gone): now exit
+        raise
+
+
+def _work(conn: Connection, setup: WorkerSetup) -> None:
     from synergy_kin.datasets.worker import Worker
 
     try:
@@ -191,6 +197,9 @@ def run_pool(
                 closed = slot.conn in ready and not _receive(slot, on_result)
                 if closed or (slot.process.sentinel in ready and not slot.process.is_alive()):
                     slots[i] = _replace_dead(context, setup, slot, on_result)
+    except KeyboardInterrupt:
+        acknowledge()  # reached the run that stops: no second one while the workers stop
+        raise
     finally:
         _stop(slots)
 

@@ -23,6 +23,7 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from synergy_kin._signals import acknowledge
 from synergy_kin.datasets.items import Item
 from synergy_kin.datasets.setup import WorkerSetup
 from synergy_kin.datasets.summary import PairResult
@@ -153,6 +154,9 @@ def run_ray(
                 result = _died(item, exc)
             on_result(index, result)
             submit(k)
+    except KeyboardInterrupt:
+        acknowledge()  # reached the run that stops: no second one while Ray shuts down
+        raise
     finally:
         for actor in actors:
             with contextlib.suppress(Exception):

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._signals import raise_pending
 from synergy_kin.errors import OutputError
 
 __all__ = [
@@ -361,6 +362,7 @@ def atomic_directory(out: str | Path, command: str, *, force: bool = False) -> I
     try:
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for a temporary, not an output
         yield tmp
+        raise_pending()  # an interruption a C callback swallowed stops the run before its swap
         files = sorted(os.listdir(tmp))
         (tmp / MARKER).write_text(_marker_text(command, files))
         _swap(tmp, target, shown, command, force)
@@ -411,6 +413,7 @@ def write_atomic(
             fh.write(data.encode() if isinstance(data, str) else data)
         os.chmod(tmp, 0o666 & ~_umask())
         prepare_output_file(path, kind, force=force)  # it may have changed while we wrote
+        raise_pending()
         os.replace(tmp, target)
     except OSError as exc:
         if tmp is not None:
