@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from synergy_kin._kernels.jit import kernel
@@ -39,27 +37,21 @@ def distance_rows(J6, supports_a, supports_b, points_a, points_b, normals):
 
 
 @kernel
-def unsure_pairs(q, ref_q, centres, ref_centres, last, first, second, turns, radius, reach):
+def unsure_pairs(q, ref_q, last, first, second, sweep, reach):
     """Indices of the pairs that may be within ``reach`` [m] now: those whose distance when last
-    computed (``last``, at joints ``ref_q`` (P, nq) and geometry centres ``ref_centres``
-    (P, 2, 3)) less the most their geometries can have moved since is below ``reach``. A
-    geometry moves no more than its centre did (``centres`` (G, 3) now) plus its radius times
-    the angle it turned, which is at most the sum of its revolute joints' changes (``turns``
-    (G, nq): 1 where joint j turns geometry g, through the coupling's gains)."""
+    computed (``last``, at joints ``ref_q`` (P, nq)) less the most their geometries can have
+    moved since is below ``reach``. No point of geometry g moves more than ``sum_j sweep[g, j]
+    |q_j - ref_q_j|`` (``sweep`` (G, nq), inf where it cannot be bounded)."""
     out = np.empty(first.shape[0], dtype=np.int64)
     n = 0
     for k in range(first.shape[0]):
+        a, b = first[k], second[k]
         moved = 0.0
-        for side in range(2):
-            g = first[k] if side == 0 else second[k]
-            dx = centres[g, 0] - ref_centres[k, side, 0]
-            dy = centres[g, 1] - ref_centres[k, side, 1]
-            dz = centres[g, 2] - ref_centres[k, side, 2]
-            angle = 0.0
-            for j in range(q.shape[0]):
-                angle += turns[g, j] * abs(q[j] - ref_q[k, j])
-            moved += math.sqrt(dx * dx + dy * dy + dz * dz) + radius[g] * angle
-        if last[k] - moved < reach:
+        for j in range(q.shape[0]):
+            change = abs(q[j] - ref_q[k, j])
+            if change > 0.0:  # an unbounded sweep (inf) counts only when its joint moved
+                moved += (sweep[a, j] + sweep[b, j]) * change
+        if not last[k] - moved >= reach:
             out[n] = k
             n += 1
     return out[:n]

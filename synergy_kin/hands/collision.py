@@ -11,7 +11,7 @@ that a URDF gives no collision geometry gets a capsule fitted to its visual geom
 
 Distances are coal's (GJK/EPA, negative when the geometries overlap: their penetration depth),
 through Pinocchio; a loop's :class:`~synergy_kin.hands.state.HandState` computes them only for the
-pairs that may have come within reach since it last did (:attr:`CollisionModel.motion_bound`).
+pairs that may have come within reach since it last did (:attr:`CollisionModel.sweep`).
 """
 
 from __future__ import annotations
@@ -117,25 +117,51 @@ class CollisionModel:
                 joint = model.joints[j]
                 if j > 0 and joint.nv > 0:
                     self.supports[g, joint.idx_v : joint.idx_v + joint.nv] = True
-        #: how far each geometry can turn for a change of the joints (the broad phase's bound)
-        self.turns = self._turns()
+        #: how far each geometry can move for a change of the joints (the broad phase's bound)
+        self.sweep = self._sweep()
         objects = self.geometry.geometryObjects
         round_ = [isinstance(g.geometry, coal.Sphere | coal.Capsule) for g in objects]
         #: whether both shapes of each pair are round (spheres, capsules): a smooth distance
         self.smooth_pairs = np.array([round_[a] and round_[b] for a, b in self.pairs], dtype=bool)
 
-    def _turns(self) -> np.ndarray:
-        """T (G, nq): geometry g turns by no more than ``sum_j T[g, j] |Δq_j|`` [rad] for a
-        change Δq of the hand's joints (the revolute joints that move it, through the coupling's
-        gains; a prismatic joint turns nothing)."""
+    def _sweep(self) -> np.ndarray:
+        """S (G, nq): no point of geometry g moves more than ``sum_j S[g, j] |Δq_j|`` [m] for a
+        change Δq of the hand's joints, whatever the configuration (the broad phase's bound).
+
+        A revolute joint moves a point by at most its distance from the joint's origin times
+        the angle; that distance is at most the geometry's radius plus the lengths of the
+        links between the joint and the geometry (and the travel of the prismatic joints
+        between). A prismatic joint moves it by its own travel; a joint of any other kind is
+        not bounded (inf: the pair is computed whenever it moves).
+        """
         model = self.hand.model
-        T = np.zeros((len(self.finger), model.nv))
+        lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+        sweep = np.zeros((len(self.finger), model.nv))
         for g, obj in enumerate(self.geometry.geometryObjects):
-            for j in model.supports[obj.parentJoint]:
+            chain = [j for j in model.supports[obj.parentJoint] if j > 0]
+            lever = float(np.linalg.norm(obj.placement.translation)) + self.radius[g]
+            for j in reversed(chain):  # from the geometry's own joint toward the palm
                 joint = model.joints[j]
-                if j > 0 and joint.nv > 0 and "Prismatic" not in joint.shortname():
-                    T[g, joint.idx_v : joint.idx_v + joint.nv] = 1.0
-        return np.ascontiguousarray(T @ np.abs(self.hand.velocity_coupling))
+                kind = joint.shortname()
+                slides = kind.startswith("JointModelP") and not kind.startswith("JointModelPlanar")
+                columns = slice(joint.idx_v, joint.idx_v + joint.nv)
+                if slides:
+                    sweep[g, columns] = 1.0
+                elif kind.startswith("JointModelR"):  # revolute: bounded, unbounded, any axis
+                    sweep[g, columns] = lever
+                else:
+                    sweep[g, columns] = np.inf
+                # the joints nearer the palm turn this link too: its length, and the joint's
+                # travel if it slides
+                lever += float(np.linalg.norm(model.jointPlacements[j].translation))
+                if slides:
+                    span = slice(joint.idx_q, joint.idx_q + joint.nq)
+                    lever += float(np.max(np.maximum(np.abs(lower[span]), np.abs(upper[span]))))
+        coupling = np.abs(self.hand.velocity_coupling)
+        out = np.zeros((len(self.finger), coupling.shape[1]))
+        for v, i in zip(*np.nonzero(coupling), strict=True):  # inf x 0 stays out
+            out[:, i] += sweep[:, v] * coupling[v, i]
+        return out
 
     @property
     def names(self) -> tuple[str, ...]:

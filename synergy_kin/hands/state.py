@@ -54,7 +54,6 @@ class HandState:
             n_pairs = len(self.collision.pairs)
             self._last = np.full(n_pairs, -np.inf)
             self._ref_q = np.zeros((n_pairs, self.hand.nq))
-            self._ref_centres = np.zeros((n_pairs, 2, 3))
             self._first = np.array([a for a, _ in self.collision.pairs], dtype=np.int64)
             self._second = np.array([b for _, b in self.collision.pairs], dtype=np.int64)
 
@@ -73,23 +72,18 @@ class HandState:
     def distances(self, reach: float) -> list[PairDistance]:
         """The self-collision pairs within ``reach`` [m] now, with their signed distances and
         witness points. Only the pairs that may be within it are computed: those whose distance,
-        when last computed, less the most their links can have moved since (their centres'
-        travel and their radii times the angle they can have turned,
-        :attr:`CollisionModel.turns`), is under ``reach``; so no pair closer than ``reach`` is
-        left out."""
+        when last computed, less the most their links can have moved since (a bound from the
+        joints' changes, :attr:`CollisionModel.sweep`), is under ``reach``; so no pair closer
+        than ``reach`` is left out."""
         if self.collision is None or self.geometry_data is None:
             return []
         model = self.collision
-        centres = np.array([m.translation for m in self.geometry_data.oMg])
         unsure = kernels.unsure_pairs(
-            self.q, self._ref_q, centres, self._ref_centres, self._last, self._first,
-            self._second, model.turns, model.radius, float(reach),
-        )  # fmt: skip
+            self.q, self._ref_q, self._last, self._first, self._second, model.sweep, float(reach)
+        )
         d = model.distance_values(self.geometry_data, unsure)
         self._last[unsure] = d
         self._ref_q[unsure] = self.q
-        self._ref_centres[unsure, 0] = centres[self._first[unsure]]
-        self._ref_centres[unsure, 1] = centres[self._second[unsure]]
         # the witness points only for the pairs within reach: the others need none
         return model.last_results(self.geometry_data, unsure[d < reach])
 

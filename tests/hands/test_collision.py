@@ -96,3 +96,60 @@ def test_links_without_collision_geometry_get_capsules_from_their_visuals(tmp_pa
     assert (model.finger >= 0).sum() >= 3 and model.pairs
     state = HandState(hand, hand.start, collisions=True)
     assert all(pd.distance > 0 for pd in state.distances(1.0))
+
+
+@pytest.mark.parametrize("name", HANDS)
+def test_the_sweep_bounds_how_far_every_geometry_moves(name):
+    """No point within a geometry's bounding sphere moves farther than ``sweep @ |Δq|``, for
+    small and large changes of the joints."""
+    hand = sk.load_hand(name)
+    model = hand.collision_model()
+    rng = np.random.default_rng(2)
+    directions = rng.normal(size=(24, 3))
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    worst = 0.0
+    for size in (1e-3, 0.05, 1.0):
+        for _ in range(6):
+            q1 = rng.uniform(hand.lower, hand.upper)
+            q2 = np.clip(q1 + size * rng.normal(size=hand.nq), hand.lower, hand.upper)
+            placements = []
+            for q in (q1, q2):
+                state = HandState(hand, q, collisions=True)
+                placements.append(list(state.geometry_data.oMg))
+            bound = model.sweep @ np.abs(q2 - q1)
+            for g in range(len(model.names)):
+                local = np.vstack([np.zeros(3), model.radius[g] * directions])
+                a = np.array([placements[0][g].act(p) for p in local])
+                b = np.array([placements[1][g].act(p) for p in local])
+                moved = np.linalg.norm(b - a, axis=1).max()
+                # 1e-12 m: rounding of placements of order 0.1 m
+                assert moved <= bound[g] + 1e-12, (g, moved, bound[g])
+                worst = max(worst, moved / bound[g] if bound[g] > 0 else 0.0)
+    assert worst > 0.1, "the bound is never approached: the test checks nothing"
+
+
+@pytest.mark.parametrize("name", HANDS)
+def test_the_broad_phase_leaves_out_no_pair_within_reach(name):
+    """Along a motion, the pairs :meth:`HandState.distances` returns are exactly those that
+    computing every pair finds within reach, at the same distances."""
+    hand = sk.load_hand(name)
+    rng = np.random.default_rng(3)
+    state = HandState(hand, hand.start, collisions=True)
+    model = state.collision
+    everything = list(range(len(model.pairs)))
+    reach, found, q = 0.02, 0, hand.start.copy()
+    for _ in range(60):
+        q = np.clip(q + 0.08 * rng.normal(size=hand.nq), hand.lower, hand.upper)
+        state.update(q)
+        near = {pd.pair: pd.distance for pd in state.distances(reach)}
+        fresh = HandState(hand, q, collisions=True)
+        full = {pd.pair: pd.distance for pd in fresh.pair_distances(everything)}
+        # a pair within 1e-6 m of the reach may fall either side (GJK's own tolerance and
+        # warm start)
+        sure = {k for k, d in full.items() if d < reach - 1e-6}
+        assert sure <= set(near), sorted(sure - set(near))
+        assert all(full[k] < reach + 1e-6 for k in near)
+        for k, d in near.items():
+            assert abs(d - full[k]) < 1e-6
+        found += len(sure)
+    assert found, "no pair ever came within reach: the test checks nothing"
