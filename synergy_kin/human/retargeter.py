@@ -42,7 +42,7 @@ from synergy_kin.human.calibration import (
 )
 from synergy_kin.human.config import TRACKING_DAMPING, RetargetConfig
 from synergy_kin.human.fidelity import thumb_and_index
-from synergy_kin.human.frames import check_hand_size, hand_size
+from synergy_kin.human.frames import HAND_SIZE_RANGE, check_hand_size, hand_size
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.human.landmarks import (
     INDEX_TIP,
@@ -510,6 +510,10 @@ class Retargeter:
         dt = 1.0 / self.fps if dt is None else float(dt)
         if not (np.isfinite(dt) and dt > 0.0):
             raise MappingError(f"dt must be a positive time [s], got {dt!r}")
+        return self._step(frame, dt)
+
+    def _step(self, frame: np.ndarray, dt: float) -> StepResult:
+        """:meth:`step_result` of a frame and a time step already checked."""
         points = self._human_points(frame)
         self.human_points = points
         if points is None:
@@ -536,9 +540,7 @@ class Retargeter:
                 f"{self.fit.hand.nq} joint angles [rad]"
             )
         if arr.shape == (N_LANDMARKS, 3):
-            size = float(hand_size(arr))
-            if np.isfinite(size):
-                check_hand_size(size, "a keypoint frame")
+            _check_frame_sizes(arr[None], "a keypoint frame")
         return arr
 
     def _move_along_synergies(self, dt: float) -> None:
@@ -590,7 +592,11 @@ class Retargeter:
             frames = frames.frames if isinstance(frames, Recording) else frames.keypoints
         arr = np.asarray(frames, dtype=float)
         keypoints = arr.ndim == 3 or (arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS)
-        arr = check_keypoints(arr) if keypoints else check_angles(arr, self.fit.hand.nq)
+        if keypoints:
+            arr = check_keypoints(arr)
+            _check_frame_sizes(arr, "keypoint frame")  # each frame, as step_result checks one
+        else:
+            arr = check_angles(arr, self.fit.hand.nq)
         times = frame_times(
             len(arr), fps if fps is not None or t is not None else self.fps, t, "frames"
         )
@@ -642,7 +648,7 @@ class Retargeter:
         human = np.full((n, self.human_keypoints.size, 3), np.nan)
         for i in range(n):
             start = perf_counter_ns()
-            result = self.step_result(arr[i], times[i] - times[i - 1] if i else 1.0 / self.fps)
+            result = self._step(arr[i], times[i] - times[i - 1] if i else 1.0 / self.fps)
             ns[i] = perf_counter_ns() - start
             q_r[i], held[i] = result.q_r, result.held
             if progress is not None and (i % 64 == 63 or i == n - 1):
@@ -712,3 +718,14 @@ class Retargeter:
                 semi,
             )
         return out
+
+
+def _check_frame_sizes(frames: np.ndarray, source: str) -> None:
+    """The units of every keypoint frame (T, 21, 3) that has the points that size a hand: the
+    first outside the range raises (named by its index when there are several)."""
+    sizes = hand_size(frames)
+    lo, hi = HAND_SIZE_RANGE
+    bad = np.flatnonzero(np.isfinite(sizes) & ((sizes < lo) | (sizes > hi)))
+    if bad.size:
+        i = int(bad[0])
+        check_hand_size(float(sizes[i]), source if len(frames) == 1 else f"{source} {i}")

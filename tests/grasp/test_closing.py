@@ -257,3 +257,26 @@ def test_a_rate_at_round_off_level_does_not_move_its_joint(allegro):
     closure = close_hand(hand, obj, S, 1.0)
     assert closure.q[1] == hand.upper[1] and closure.q[5] == hand.start[5]
     assert not closure.formed and closure.contacts.n == 0
+
+
+def test_a_hand_without_collision_geometry_closes_with_capsules_of_its_visuals(tmp_path):
+    """A URDF with visual geometry only: the closure stops its links on the object with the
+    capsules fitted to their visuals, the contacts on the object, none inside it."""
+    import re
+
+    text = sk.load_hand("modular").source.read_text()
+    urdf = tmp_path / "visual_only.urdf"
+    urdf.write_text(re.sub(r"<collision>.*?</collision>", "", text, flags=re.S))
+    hand = sk.load_hand(urdf)
+    names = hand.collision_model().names
+    assert names and all(n.endswith("_capsule") for n in names)
+    human = sk.load_hand("paradigmatic")
+    mapper = sk.Mapper(human, hand, "ellipsoid", "pinv", default_synergies(), synergy_indices=[0])
+    obj, closure = _sphere_closure(hand, mapper.synergy_matrix(), 0.03)
+    c = closure.contacts
+    assert c.n >= 1 and sum(closure.touched) >= 1
+    assert set(c.links) <= set(hand.model.names[1:]) | {f.name for f in hand.model.frames}
+    rel = np.linalg.norm(c.points - obj.center, axis=1)
+    np.testing.assert_array_less(np.abs(rel - 0.03), COAL_PRECISION)
+    assert np.all(c.distances >= 0.0) and np.all(c.distances <= TOL)
+    assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION

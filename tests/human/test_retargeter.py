@@ -577,6 +577,12 @@ def test_bad_frames_raise_with_clear_messages(robots, recording):
     _raises(sk.MappingError, "calibrates on keypoints", Retargeter, robot,
             calibration=angles.frames[0])  # fmt: skip
     _raises(sk.ConfigurationError, "millimetres", Retargeter(robot).run, kp.frames * 1000.0)
+    # one frame in millimetres among frames in metres: named, before any frame is retargeted
+    mixed = kp.frames.copy()
+    sized = np.flatnonzero(np.isfinite(mixed[:, [0, 9]]).all(axis=(1, 2)))
+    mixed[sized[3]] *= 1000.0
+    _raises(sk.ConfigurationError, rf"keypoint frame {sized[3]}: .*millimetres",
+            Retargeter(robot).run, mixed)  # fmt: skip
     _raises(sk.ConfigurationError, "strictly increasing", Retargeter(robot).run, kp.frames,
             t=np.zeros(len(kp)))  # fmt: skip
     _raises(sk.ConfigurationError, r"have shape \(45, 19\)",
