@@ -23,8 +23,12 @@ __all__ = ["register"]
 _SYNERGIES = "human | mapped:METHOD | FILE"
 
 
-def _synergy_matrix(args: argparse.Namespace, hand: Hand, k: int) -> tuple[np.ndarray, str]:
-    """S (nq, k) of ``hand`` for ``--synergies``, and how it was chosen."""
+def _synergy_matrix(
+    args: argparse.Namespace, hand: Hand, k: int
+) -> tuple[np.ndarray, str, Any]:
+    """S (nq, k) of ``hand`` for ``--synergies`` (at the start, for a mapped one), how it was
+    chosen, and what the closure follows (S itself, or with ``--remap`` the map recomputed
+    along it)."""
     from synergy_kin.synergies import SynergyBasis, default_synergies
 
     spec = args.synergies
@@ -48,13 +52,23 @@ def _synergy_matrix(args: argparse.Namespace, hand: Hand, k: int) -> tuple[np.nd
                 raise UsageError(f"--direction has {k} values; the basis has {basis.nz}")
             human = load(args.human, args, None, None, True, xacro=False)
             mapper = Mapper(human, hand, method, "pinv", basis, synergy_indices=list(range(k)))
-            return np.asarray(mapper.synergy_matrix()), spec
+            S = np.asarray(mapper.synergy_matrix())
+            if not args.remap:
+                return S, spec, S
+            from synergy_kin.grasp.remapped import RemappedSynergies
+
+            return S, f"{spec}, remapped along the closure", RemappedSynergies(mapper)
+        if args.remap:
+            raise UsageError(
+                f"--remap recomputes a mapped synergy; --synergies {spec} is not one (use "
+                "mapped:METHOD)"
+            )
         if spec != "human":
             basis = SynergyBasis.load(spec)
         S = basis.for_hand(hand).S
     if k > S.shape[1]:
         raise UsageError(f"--direction has {k} values; the synergy basis has {S.shape[1]}")
-    return np.asarray(S[:, :k]), spec
+    return np.asarray(S[:, :k]), spec, np.asarray(S[:, :k])
 
 
 def _object_pose(text: str | None) -> np.ndarray | None:
@@ -87,13 +101,15 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     obj = parse_object(args.object, pose)  # a mesh is read here: before the hand
     direction = floats(args.direction, "--direction")
     hand = load(source, args, None, None, args.quiet)
-    S, spec = _synergy_matrix(args, hand, direction.size)
+    S, spec, along = _synergy_matrix(args, hand, direction.size)
     options = {"step": args.step, "tolerance": args.tolerance}
     if pose is None:
         obj, where = default_object_pose(hand, obj, S, direction, tolerance=args.tolerance)
         if not args.quiet:
             note(where)
-    closure = close_hand(hand, obj, S, direction, **options)
+    closure = close_hand(hand, obj, along, direction, **options)
+    if not isinstance(along, np.ndarray):  # the grasp's synergies: those mapped where it is
+        S = along.matrix(closure.q)
     quality = None
     if closure.contacts.n:
         c = closure.contacts
@@ -150,6 +166,12 @@ def register(sub: Any) -> None:
         metavar="SPEC",
         help=f"{_SYNERGIES}: the human basis (the human hand), mapped onto the hand by a "
         "method (default mapped:ellipsoid), or a basis file for the hand",
+    )
+    p.add_argument(
+        "--remap",
+        action="store_true",
+        help="with mapped: synergies, map them anew at every step of the closure (the paper's "
+        "eq. 19 along the motion, the human hand closing too) instead of once at the start",
     )
     p.add_argument(
         "--human", default="paradigmatic", help="human-like hand of mapped: (default: paradigmatic)"

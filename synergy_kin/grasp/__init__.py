@@ -29,7 +29,8 @@ Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian)
 
 Grasps made by closing a hand on an object: ``shapes`` (:class:`ObjectShape`, the object as a
 coal geometry), ``closing`` (:func:`close_hand` along a synergy direction, contacts from the
-geometry), ``object_pose`` (a default pose where the fingers close), ``epsilon`` (the
+geometry; ``remapped``: the mapped synergies recomputed along it), ``object_pose`` (a default
+pose where the fingers close), ``epsilon`` (the
 Ferrari–Canny ε) and ``closure_analysis`` (the analysis above on a closure's contacts).
 """
 
@@ -83,6 +84,9 @@ if TYPE_CHECKING:
         QuasistaticMaps,
         quasistatic_maps,
     )
+    from synergy_kin.grasp.remapped import (
+        RemappedSynergies,
+    )
     from synergy_kin.grasp.shapes import (
         ObjectShape,
         parse_object,
@@ -122,6 +126,7 @@ __getattr__, __dir__ = lazy_attributes(
         "penalty": "synergy_kin.grasp.force_closure",
         "ForceClosureResult": "synergy_kin.grasp.internal_forces",
         "optimise_internal_forces": "synergy_kin.grasp.internal_forces",
+        "RemappedSynergies": "synergy_kin.grasp.remapped",
         "QuasistaticMaps": "synergy_kin.grasp.quasistatic",
         "quasistatic_maps": "synergy_kin.grasp.quasistatic",
         "stiffness_matrix": "synergy_kin.grasp.stiffness",
@@ -136,6 +141,7 @@ __all__ = [
     "RANK_RTOL",
     "Contacts",
     "QuasistaticMaps",
+    "RemappedSynergies",
     "RigidBodyMotions",
     "ForceClosureResult",
     "GraspAnalysis",

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import coal
 import numpy as np
@@ -44,6 +44,8 @@ if TYPE_CHECKING:
 __all__ = [
     "CONTACT_TOLERANCE",
     "Closure",
+    "FixedSynergies",
+    "SynergyField",
     "GeometricContacts",
     "ObjectScene",
     "close_hand",
@@ -164,6 +166,35 @@ def joint_direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
     return S @ d
 
 
+@runtime_checkable
+class SynergyField(Protocol):
+    """What a closure moves along: joint rates for a synergy direction at each configuration
+    (a fixed matrix, :class:`FixedSynergies`; or one mapped anew at every step,
+    :class:`synergy_kin.grasp.remapped.RemappedSynergies`)."""
+
+    def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
+        """The joint rates (nq,) for ``direction`` (k,) with the hand at ``q``."""
+        ...
+
+    def advance(self, amount: float, direction: np.ndarray) -> None:
+        """The hand moved by ``amount`` along ``direction`` (in synergy units)."""
+        ...
+
+
+class FixedSynergies:
+    """A synergy matrix S (nq, k) that is the same at every configuration."""
+
+    def __init__(self, S: np.ndarray) -> None:
+        self.S = S
+
+    def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
+        """``S @ direction``, checked."""
+        return joint_direction(self.S, direction)
+
+    def advance(self, amount: float, direction: np.ndarray) -> None:
+        """Nothing to follow."""
+
+
 class ObjectScene:
     """The hand's collision geometries and the object in Pinocchio's world frame, with the
     signed distances of coal."""
@@ -259,8 +290,9 @@ def close_hand(
     obj
         The object, posed in the hand's base frame.
     synergies
-        S (nq, k) in the hand's joint order, or a :class:`~synergy_kin.SynergyBasis` (its rows
-        are matched to the hand's joints).
+        S (nq, k) in the hand's joint order, a :class:`~synergy_kin.SynergyBasis` (its rows
+        are matched to the hand's joints), or a :class:`SynergyField` whose joint rates change
+        along the closure (:class:`~synergy_kin.grasp.remapped.RemappedSynergies`).
     direction
         The direction in synergy space (k,) (a number for one synergy): ``q̇ = S @ direction``.
     start
@@ -289,17 +321,20 @@ def close_hand(
         raise ConfigurationError(
             f"step {step!r} and tolerance {tolerance!r} must be finite and > 0 (rad, m)"
         )
-    S = synergy_matrix(hand, synergies)
-    qdot = joint_direction(S, np.atleast_1d(direction))
+    field = (
+        synergies
+        if isinstance(synergies, SynergyField)
+        else FixedSynergies(synergy_matrix(hand, synergies))
+    )
+    direction = np.atleast_1d(np.asarray(direction, dtype=float))
     q0 = hand.start if start is None else np.asarray(start, dtype=float)
     q = hand.as_configuration(q0, check_limits=True, what="start configuration").copy()
     q = hand.clip(q)
     scene = ObjectScene(hand, obj)
     n_geometries = len(scene.objects)
     lower, upper = hand.lower, hand.upper
-    # joints that still move; a component at round-off level (a mapped synergy's numerical
-    # zero) is none: once the others stop, the normalised step would drive it to its limit
-    free = np.abs(qdot) > ZERO_RTOL * np.abs(qdot).max(initial=0.0)
+    qdot = field.joint_rates(q, direction)
+    free = np.ones(hand.nq, dtype=bool)  # the joints no touch has frozen
     touched = np.zeros(n_geometries, dtype=bool)
     found: list[tuple[int, float, np.ndarray, np.ndarray]] = []
 
@@ -324,11 +359,17 @@ def close_hand(
 
     steps = 0
     while steps < max_steps:
-        active = free & ~((q >= upper) & (qdot > 0)) & ~((q <= lower) & (qdot < 0))
+        if steps:
+            qdot = field.joint_rates(q, direction)
+        # a component at round-off level (a mapped synergy's numerical zero) does not move:
+        # once the others stop, the normalised step would drive it to its limit
+        moves = np.abs(qdot) > ZERO_RTOL * np.abs(qdot).max(initial=0.0)
+        active = free & moves & ~((q >= upper) & (qdot > 0)) & ~((q <= lower) & (qdot < 0))
         if not active.any():
             break
         v = np.where(active, qdot, 0.0)
-        target = np.clip(q + step * v / np.abs(v).max(), lower, upper)
+        amount = step / np.abs(v).max()  # along the direction, in synergy units
+        target = np.clip(q + amount * v, lower, upper)
         # the geometries this step moves and that have not touched (the others stay put)
         moving = everything[~touched & scene.moved_by[:, active].any(axis=1)]
         steps += 1
@@ -336,6 +377,7 @@ def close_hand(
         d = scene.distances(moving, tolerance)
         if not np.any(d <= tolerance):
             q = target
+            field.advance(amount, direction)
             continue
         # bisect the step: t = 1 touches (some d <= tolerance); look for a t at which the
         # closest moving geometry lies in [0, tolerance]
@@ -357,6 +399,7 @@ def close_hand(
                 f"{tolerance} m; give a smaller step"
             )
         q = q + hi * (target - q)
+        field.advance(hi * amount, direction)
         scene.place(q)
         touch([int(g) for g in moving[d_hi <= tolerance]])
     q = hand.clip(q)

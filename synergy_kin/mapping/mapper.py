@@ -229,11 +229,17 @@ class Mapper:
         For a solver that enforces limits this is the unconstrained map: limits depend on ż and
         dt.
         """
+        return self.joint_velocity_map() @ self.S_h
+
+    def joint_velocity_map(self) -> np.ndarray:
+        """(robot nq x human nq): human joint velocity -> robot joint velocity at the current
+        configurations (eq. 19 without ``S_h``; the unconstrained map, as
+        :meth:`synergy_matrix`)."""
         st = self.state()
         M = self.method.velocity_map(st)
         if self._joint_target:
-            return M @ self.S_h
-        return self.solver.matrix(st.J_r, self._rank_r) @ M @ self.S_h
+            return np.asarray(M)
+        return self.solver.matrix(st.J_r, self._rank_r) @ M
 
     def object_velocity_matrix(self) -> np.ndarray:
         """``R K_c A_h^# J_h S_h``: the robot object's commanded parameter rates per unit ż.

@@ -68,6 +68,16 @@ def test_a_robot_hand_closes_along_mapped_synergies(capsys, tmp_path):
         assert "contact" in record["analysis_note"]
 
 
+def test_remap_closes_along_the_synergies_mapped_at_every_step(capsys, tmp_path):
+    out = tmp_path / "grasp"
+    code, _, err = run(capsys, "grasp", "--robot", "allegro_right", "--object", "sphere:0.03",
+                       "--synergies", "mapped:ellipsoid", "--remap", "--out", out)  # fmt: skip
+    assert code == 0, err
+    record = json.loads((out / "grasp.json").read_text())
+    assert record["inputs"]["synergies"] == "mapped:ellipsoid, remapped along the closure"
+    assert len(record["q"]) == 16 and record["contacts"]["n"] >= 1
+
+
 BAD = {
     "negative size": (["--object", "sphere:-0.03"], "sphere:R"),
     "unknown kind": (["--object", "cone:0.03"], "sphere:R"),
@@ -84,6 +94,7 @@ BAD = {
         "starts inside the hand",
     ),
     "two edges": (["--object", "sphere:0.03", "--edges", "2"], "3 edges"),
+    "remap of no mapping": (["--object", "sphere:0.03", "--remap"], "--remap recomputes"),
     "no hand": (["--object", "sphere:0.03"], "no robot hand"),
 }
 

@@ -280,3 +280,52 @@ def test_a_hand_without_collision_geometry_closes_with_capsules_of_its_visuals(t
     np.testing.assert_array_less(np.abs(rel - 0.03), COAL_PRECISION)
     assert np.all(c.distances >= 0.0) and np.all(c.distances <= TOL)
     assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION
+
+
+def test_a_remapped_closure_integrates_the_papers_map_along_the_motion():
+    """Away from the object and the limits, closing along the synergies mapped anew at every
+    step is the Mapper's own integration of eq. 19 (Euler, the closure's step sizes): the
+    robot's path and the human's are the Mapper's."""
+    from synergy_kin.grasp.closing import STEP
+    from synergy_kin.grasp.remapped import RemappedSynergies
+
+    human, robot = sk.load_hand("paradigmatic"), sk.load_hand("allegro_right")
+    basis = default_synergies()
+
+    def mapper():  # the virtual sphere: an exact fit, no iteration tolerance in the comparison
+        return sk.Mapper(human, robot, "sphere", "pinv", basis, synergy_indices=[0])
+
+    field = RemappedSynergies(mapper())
+    far = ObjectShape("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
+    n = 8
+    closure = close_hand(robot, far, field, 1.0, start=mapper().q_r, max_steps=n)
+    assert closure.steps == n and closure.contacts.n == 0
+    reference = mapper()
+    for _ in range(n):
+        rates = reference.synergy_matrix()[:, 0]
+        reference.step([1.0], STEP / np.abs(rates).max())
+    # n steps of the same arithmetic, each from the same state to round-off
+    np.testing.assert_allclose(closure.q, reference.q_r, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(field.q_h, reference.q_h, rtol=0, atol=1e-12)
+    # and not the fixed matrix's path: the map changes along the motion
+    fixed = close_hand(robot, far, mapper().synergy_matrix(), 1.0, start=mapper().q_r,
+                       max_steps=n)  # fmt: skip
+    assert np.abs(fixed.q - closure.q).max() > 1e-6
+
+
+def test_a_remapped_closure_ends_when_the_human_hand_has_stopped():
+    """Nothing touched: the human hand closes to the limits it moves toward, and there the
+    robot's rates, its map, are nil: the closure ends without its step cap."""
+    from synergy_kin.grasp.remapped import RemappedSynergies
+
+    human, robot = sk.load_hand("paradigmatic"), sk.load_hand("allegro_right")
+    mapper = sk.Mapper(human, robot, "sphere", "pinv", default_synergies(), synergy_indices=[0])
+    field = RemappedSynergies(mapper)
+    far = ObjectShape("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
+    closure = close_hand(robot, far, field, 1.0, start=mapper.q_r, max_steps=5000)
+    assert closure.steps < 5000 and closure.contacts.n == 0
+    np.testing.assert_array_equal(field.human_rates(np.array([1.0])), 0.0)
+    rates = mapper.S_h[:, 0]
+    moving = rates != 0
+    at_limit = np.where(rates > 0, field.q_h >= human.upper, field.q_h <= human.lower)
+    assert at_limit[moving].all()
