@@ -96,6 +96,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     check_run_outputs(args.out, args.html, "grasp", args.force)  # before any work
     if args.edges < 3:
         raise UsageError(f"--edges {args.edges}: a friction cone needs at least 3 edges")
+    if args.search is not None and args.object_pose is not None:
+        raise UsageError("--search looks for the object's pose; give it or --object-pose, not both")
     source = robot_source_of(args)
     pose = _object_pose(args.object_pose)
     obj = parse_object(args.object, pose)  # a mesh is read here: before the hand
@@ -103,11 +105,25 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     hand = load(source, args, None, None, args.quiet)
     S, spec, along = _synergy_matrix(args, hand, direction.size)
     options = {"step": args.step, "tolerance": args.tolerance}
-    if pose is None:
-        obj, where = default_object_pose(hand, obj, S, direction, tolerance=args.tolerance)
+    if args.search is not None:
+        from synergy_kin.grasp.pose_search import search_object_pose
+
+        found = search_object_pose(hand, obj, along, direction, args.search, mu=args.mu,
+                                   edges=args.edges, **options)  # fmt: skip
+        obj, closure = found.object, found.closure
         if not args.quiet:
-            note(where)
-    closure = close_hand(hand, obj, along, direction, **options)
+            at = obj.center
+            note(
+                f"searched {found.tried} object poses: the best at ({at[0]:.3f}, {at[1]:.3f}, "
+                f"{at[2]:.3f}) m, epsilon {found.epsilon:.4g} (at the default pose "
+                f"{found.default_epsilon:.4g})"
+            )
+    else:
+        if pose is None:
+            obj, where = default_object_pose(hand, obj, S, direction, tolerance=args.tolerance)
+            if not args.quiet:
+                note(where)
+        closure = close_hand(hand, obj, along, direction, **options)
     if not isinstance(along, np.ndarray):  # the grasp's synergies: those mapped where it is
         S = along.matrix(closure.q)
     quality = None
@@ -123,6 +139,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     inputs: dict[str, Any] = {
         "robot": source, "object": args.object, "object_pose": args.object_pose or "default",
         "synergies": spec, "direction": direction.tolist(), "step_rad": args.step,
+        "search": args.search,
         "tolerance_m": args.tolerance,
         "epsilon": {"metric": "L1", "mu": args.mu, "edges": args.edges, "length_m": obj.radius},
     }  # fmt: skip
@@ -178,6 +195,13 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--direction", default="1", help="direction in synergy space, e.g. 1 or 1,0.3 (default 1)"
+    )
+    p.add_argument(
+        "--search",
+        type=positive_int,
+        metavar="N",
+        help="close on N object poses about the default one and keep the best grasp (force "
+        "closure by epsilon, then fingers, then contacts); not with --object-pose",
     )
     p.add_argument("--step", type=positive_float, default=0.02, help="joint step [rad]")
     p.add_argument("--tolerance", type=positive_float, default=1e-3, help="contact [m]")

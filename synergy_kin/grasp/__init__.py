@@ -30,7 +30,7 @@ Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian)
 Grasps made by closing a hand on an object: ``shapes`` (:class:`ObjectShape`, the object as a
 coal geometry), ``closing`` (:func:`close_hand` along a synergy direction, contacts from the
 geometry; ``remapped``: the mapped synergies recomputed along it), ``object_pose`` (a default
-pose where the fingers close), ``epsilon`` (the
+pose where the fingers close; ``pose_search``: the best of several), ``epsilon`` (the
 Ferrari–Canny ε) and ``closure_analysis`` (the analysis above on a closure's contacts).
 """
 
@@ -80,6 +80,10 @@ if TYPE_CHECKING:
     from synergy_kin.grasp.object_pose import (
         default_object_pose,
     )
+    from synergy_kin.grasp.pose_search import (
+        PoseSearch,
+        search_object_pose,
+    )
     from synergy_kin.grasp.quasistatic import (
         QuasistaticMaps,
         quasistatic_maps,
@@ -127,6 +131,8 @@ __getattr__, __dir__ = lazy_attributes(
         "ForceClosureResult": "synergy_kin.grasp.internal_forces",
         "optimise_internal_forces": "synergy_kin.grasp.internal_forces",
         "RemappedSynergies": "synergy_kin.grasp.remapped",
+        "PoseSearch": "synergy_kin.grasp.pose_search",
+        "search_object_pose": "synergy_kin.grasp.pose_search",
         "QuasistaticMaps": "synergy_kin.grasp.quasistatic",
         "quasistatic_maps": "synergy_kin.grasp.quasistatic",
         "stiffness_matrix": "synergy_kin.grasp.stiffness",
@@ -142,6 +148,8 @@ __all__ = [
     "Contacts",
     "QuasistaticMaps",
     "RemappedSynergies",
+    "PoseSearch",
+    "search_object_pose",
     "RigidBodyMotions",
     "ForceClosureResult",
     "GraspAnalysis",

@@ -50,6 +50,7 @@ __all__ = [
     "ObjectScene",
     "close_hand",
     "joint_direction",
+    "synergy_field",
     "synergy_matrix",
 ]
 
@@ -172,12 +173,20 @@ class SynergyField(Protocol):
     (a fixed matrix, :class:`FixedSynergies`; or one mapped anew at every step,
     :class:`synergy_kin.grasp.remapped.RemappedSynergies`)."""
 
+    def matrix(self, q: np.ndarray) -> np.ndarray:
+        """The synergy matrix (nq, k) with the hand at ``q`` (at the closure's start)."""
+        ...
+
     def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
         """The joint rates (nq,) for ``direction`` (k,) with the hand at ``q``."""
         ...
 
     def advance(self, amount: float, direction: np.ndarray) -> None:
         """The hand moved by ``amount`` along ``direction`` (in synergy units)."""
+        ...
+
+    def reset(self) -> None:
+        """Back to the start: a closure begins with it, so a field can close again."""
         ...
 
 
@@ -187,12 +196,27 @@ class FixedSynergies:
     def __init__(self, S: np.ndarray) -> None:
         self.S = S
 
+    def matrix(self, q: np.ndarray) -> np.ndarray:
+        """S."""
+        return self.S
+
     def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
         """``S @ direction``, checked."""
         return joint_direction(self.S, direction)
 
     def advance(self, amount: float, direction: np.ndarray) -> None:
         """Nothing to follow."""
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+
+def synergy_field(hand: Hand, synergies: Any) -> SynergyField:
+    """``synergies`` as a :class:`SynergyField`: a field itself, else a fixed matrix (an
+    array or a basis, :func:`synergy_matrix`)."""
+    if isinstance(synergies, SynergyField):
+        return synergies
+    return FixedSynergies(synergy_matrix(hand, synergies))
 
 
 class ObjectScene:
@@ -321,11 +345,8 @@ def close_hand(
         raise ConfigurationError(
             f"step {step!r} and tolerance {tolerance!r} must be finite and > 0 (rad, m)"
         )
-    field = (
-        synergies
-        if isinstance(synergies, SynergyField)
-        else FixedSynergies(synergy_matrix(hand, synergies))
-    )
+    field = synergy_field(hand, synergies)
+    field.reset()
     direction = np.atleast_1d(np.asarray(direction, dtype=float))
     q0 = hand.start if start is None else np.asarray(start, dtype=float)
     q = hand.as_configuration(q0, check_limits=True, what="start configuration").copy()

@@ -34,9 +34,13 @@ class RemappedSynergies:
 
     def __init__(self, mapper: Mapper) -> None:
         self.mapper = mapper
-        self.q_h = np.array(mapper.q_h, dtype=float)
-        self.q_r0 = np.array(mapper.q_r, dtype=float)
+        self.q_h0 = np.array(mapper.q_h, dtype=float)
+        self.q_h = self.q_h0.copy()
         self.human = mapper.human
+
+    def reset(self) -> None:
+        """The human hand back at its start (a closure begins with it)."""
+        self.q_h = self.q_h0.copy()
 
     @property
     def nz(self) -> int:

@@ -78,6 +78,17 @@ def test_remap_closes_along_the_synergies_mapped_at_every_step(capsys, tmp_path)
     assert len(record["q"]) == 16 and record["contacts"]["n"] >= 1
 
 
+def test_search_keeps_the_best_of_several_poses(capsys, tmp_path):
+    out = tmp_path / "grasp"
+    code, _, err = run(capsys, "grasp", "--robot", "modular", "--object", "sphere:0.03",
+                       "--search", "6", "--out", out)  # fmt: skip
+    assert code == 0, err
+    assert "object poses: the best at" in err
+    record = json.loads((out / "grasp.json").read_text())
+    assert record["inputs"]["search"] == 6 and len(record["q"]) == len(record["joints"])
+    assert record["contacts"]["n"] >= 1
+
+
 BAD = {
     "negative size": (["--object", "sphere:-0.03"], "sphere:R"),
     "unknown kind": (["--object", "cone:0.03"], "sphere:R"),
@@ -95,6 +106,11 @@ BAD = {
     ),
     "two edges": (["--object", "sphere:0.03", "--edges", "2"], "3 edges"),
     "remap of no mapping": (["--object", "sphere:0.03", "--remap"], "--remap recomputes"),
+    "search and a pose": (
+        ["--object", "sphere:0.03", "--search", "4", "--object-pose", "0,0,0.1,0,0,0"],
+        "not both",
+    ),
+    "search of none": (["--object", "sphere:0.03", "--search", "0"], "--search"),
     "no hand": (["--object", "sphere:0.03"], "no robot hand"),
 }
 
