@@ -98,7 +98,8 @@ def search_object_pose(
     ----------
     hand, obj, synergies, direction, start, step, tolerance
         As :func:`synergy_kin.grasp.closing.close_hand` (``synergies`` as there, a field
-        included; the default pose is placed with it).
+        included: the default pose is placed with its matrix at the start, and it is left at
+        the end of the closure returned).
     n
         Poses to try, the default one included (>= 1).
     mu, edges
@@ -135,6 +136,7 @@ def search_object_pose(
     scene = ObjectScene(hand, obj)
     scene.place(q0)
     everything = np.arange(len(scene.objects))
+    last = first
     for _ in range(int(n) - 1):
         offset = rng.uniform(-1.0, 1.0, 3) * reach
         offset[2] = -abs(offset[2])  # out of the palm: the common frame's -z
@@ -144,6 +146,9 @@ def search_object_pose(
             continue  # it overlaps the hand at the start
         closure, eps = close(candidate)
         tried += 1
+        last = candidate
         if _score(closure, eps) > _score(best_closure, best_eps):
             best, best_closure, best_eps = candidate, closure, eps
+    if last is not best:  # a field that follows the closure ends where the returned one does
+        best_closure, best_eps = close(best)
     return PoseSearch(best, best_closure, best_eps, tried, default_eps)

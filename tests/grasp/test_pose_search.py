@@ -54,12 +54,15 @@ def test_the_best_pose_is_no_worse_than_the_default_and_closes_as_found(modular,
     S = mapper.synergy_matrix()
     along = RemappedSynergies(mapper) if remapped else S
     found = search_object_pose(hand, SPHERE, along, 1.0, n=12)
+    end = along.q_h.copy() if remapped else None  # where the search left the field
     obj, _ = default_object_pose(hand, SPHERE, S, 1.0)
     default = close_hand(hand, obj, along, 1.0)
     assert _rank(found.closure, found.epsilon) >= _rank(default, _eps(default))
     assert found.default_epsilon == pytest.approx(_eps(default), abs=1e-12)
     # the closure it returns is the one closing at its pose gives, and its epsilon that one's
     again = close_hand(hand, found.object, along, 1.0)
+    if remapped:  # the field was left at the end of the closure returned
+        np.testing.assert_array_equal(along.q_h, end)
     np.testing.assert_array_equal(again.q, found.closure.q)
     assert found.epsilon == pytest.approx(_eps(again), abs=1e-12)
     assert 1 <= found.tried <= 12
