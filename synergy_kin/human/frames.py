@@ -27,6 +27,7 @@ __all__ = [
     "Frame",
     "hand_size",
     "check_hand_size",
+    "check_frame_sizes",
     "keypoint_frames",
     "check_frame",
 ]
@@ -122,6 +123,18 @@ def check_hand_size(size: float, source: str) -> None:
             f"{source}: the hand is {size:.3g} m from wrist to middle knuckle, expected "
             f"{lo}-{hi} m; the keypoints look like {hint}"
         )
+
+
+def check_frame_sizes(frames: np.ndarray, source: str) -> None:
+    """:func:`check_hand_size` of every keypoint frame (T, 21, 3) that has the points that size
+    a hand, at once: the first outside :data:`HAND_SIZE_RANGE` raises, named by its index when
+    there are several."""
+    sizes = hand_size(frames)
+    lo, hi = HAND_SIZE_RANGE
+    bad = np.flatnonzero(np.isfinite(sizes) & ((sizes < lo) | (sizes > hi)))
+    if bad.size:
+        i = int(bad[0])
+        check_hand_size(float(sizes[i]), source if len(frames) == 1 else f"{source} {i}")
 
 
 def keypoint_frames(values: object, source: str = "keypoints") -> np.ndarray:

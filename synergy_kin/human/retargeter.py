@@ -42,7 +42,7 @@ from synergy_kin.human.calibration import (
 )
 from synergy_kin.human.config import TRACKING_DAMPING, RetargetConfig
 from synergy_kin.human.fidelity import thumb_and_index
-from synergy_kin.human.frames import HAND_SIZE_RANGE, check_hand_size, hand_size
+from synergy_kin.human.frames import check_frame_sizes
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.human.landmarks import (
     INDEX_TIP,
@@ -540,7 +540,7 @@ class Retargeter:
                 f"{self.fit.hand.nq} joint angles [rad]"
             )
         if arr.shape == (N_LANDMARKS, 3):
-            _check_frame_sizes(arr[None], "a keypoint frame")
+            check_frame_sizes(arr[None], "a keypoint frame")
         return arr
 
     def _move_along_synergies(self, dt: float) -> None:
@@ -594,7 +594,7 @@ class Retargeter:
         keypoints = arr.ndim == 3 or (arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS)
         if keypoints:
             arr = check_keypoints(arr)
-            _check_frame_sizes(arr, "keypoint frame")  # each frame, as step_result checks one
+            check_frame_sizes(arr, "keypoint frame")  # each frame, as step_result checks one
         else:
             arr = check_angles(arr, self.fit.hand.nq)
         times = frame_times(
@@ -719,13 +719,3 @@ class Retargeter:
             )
         return out
 
-
-def _check_frame_sizes(frames: np.ndarray, source: str) -> None:
-    """The units of every keypoint frame (T, 21, 3) that has the points that size a hand: the
-    first outside the range raises (named by its index when there are several)."""
-    sizes = hand_size(frames)
-    lo, hi = HAND_SIZE_RANGE
-    bad = np.flatnonzero(np.isfinite(sizes) & ((sizes < lo) | (sizes > hi)))
-    if bad.size:
-        i = int(bad[0])
-        check_hand_size(float(sizes[i]), source if len(frames) == 1 else f"{source} {i}")

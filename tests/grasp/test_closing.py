@@ -304,7 +304,9 @@ def test_a_remapped_closure_integrates_the_papers_map_along_the_motion():
     for _ in range(n):
         rates = reference.synergy_matrix()[:, 0]
         reference.step([1.0], STEP / np.abs(rates).max())
-    # n steps of the same arithmetic, each from the same state to round-off
+    # the same Euler steps, computed in another order (the map times S_h d against the solve
+    # of its target): round-off of 1e-16 relative per step, times the map's conditioning and
+    # 8 steps, far below 1e-12 rad
     np.testing.assert_allclose(closure.q, reference.q_r, rtol=0, atol=1e-12)
     np.testing.assert_allclose(field.q_h, reference.q_h, rtol=0, atol=1e-12)
     # and not the fixed matrix's path: the map changes along the motion
