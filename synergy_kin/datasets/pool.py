@@ -82,7 +82,15 @@ def _work(conn: Connection, setup: WorkerSetup) -> None:
             if message is None:
                 return
             index, item = message
-            result = worker.process(item)
+            try:
+                result = worker.process(item)
+            except SystemExit:  # stopped: a pair already written still gets its row
+                acknowledge()
+                written = worker.written(item)
+                if written is not None:
+                    with contextlib.suppress(OSError):
+                        conn.send(("result", (index, written)))
+                raise
             try:
                 conn.send(("result", (index, result)))
             except (BrokenPipeError, OSError):
@@ -144,8 +152,9 @@ def _died(item: Item, code: int | None) -> PairResult:
     )
 
 
-def _stop(slots: Sequence[_Slot]) -> None:
-    """End every worker: None to the idle ones, SIGTERM to the busy ones; kill what lingers."""
+def _stop(slots: Sequence[_Slot], on_result: Callable[[int, PairResult], None]) -> None:
+    """End every worker: None to the idle ones, SIGTERM to the busy ones; kill what lingers;
+    then the results they sent before they ended (a pair written as the run stopped)."""
     for slot in slots:
         if not slot.process.is_alive():
             continue
@@ -159,6 +168,9 @@ def _stop(slots: Sequence[_Slot]) -> None:
         if slot.process.is_alive():
             slot.process.kill()
             slot.process.join()
+        with contextlib.suppress(Exception):  # a message cut short by the kill: no row
+            while slot.busy is not None and slot.conn.poll() and _receive(slot, on_result):
+                pass
         slot.conn.close()
 
 
@@ -201,7 +213,7 @@ def run_pool(
         acknowledge()  # reached the run that stops: no second one while the workers stop
         raise
     finally:
-        _stop(slots)
+        _stop(slots, on_result)
 
 
 def _replace_dead(

@@ -202,10 +202,7 @@ class Worker:
         config = effective_config(item, kind)
         fingerprint = self.fingerprint(item, kind)
         out = item.out_dir(self.setup.out)
-        files = [*REQUIRED_FILES]
-        files += ["trajectory.png"] if self.setup.plots else []
-        files += ["keypoints.npz"] if kind == "video" else []
-        done = completed_record(out, config.as_dict(), fingerprint, files)
+        done = self._completed(item, kind, config, fingerprint)
         if done is not None:
             return self._row(base, "skipped", done, kind, start, None)
         recording, extra = self._read(item, kind)
@@ -217,6 +214,31 @@ class Worker:
             retargeter, recording, out, inputs, extra=extra, plot=self.setup.plots
         )
         return self._row(base, "ok", record, kind, start, float(traj.ns.sum()) / 1e9)
+
+    def _completed(
+        self, item: Item, kind: str, config: RetargetConfig, fingerprint: dict[str, Any]
+    ) -> dict[str, Any] | None:
+        """The record of the pair's output when it is complete (else None)."""
+        files = [*REQUIRED_FILES]
+        files += ["trajectory.png"] if self.setup.plots else []
+        files += ["keypoints.npz"] if kind == "video" else []
+        out = item.out_dir(self.setup.out)
+        return completed_record(out, config.as_dict(), fingerprint, files)
+
+    def written(self, item: Item) -> PairResult | None:
+        """The ``ok`` row of a pair whose output is complete, for a worker stopped while it
+        held the pair: a stop that came after the output was written (it is kept) must not
+        lose the pair's row. None when the output is not complete, or cannot be checked."""
+        start = time.perf_counter()
+        base = PairResult(item.name, item.robot_name, "failed", output=item.output,
+                          source=str(item.recording))  # fmt: skip
+        try:
+            kind = item.kind or recording_kind(item.recording)
+            config = effective_config(item, kind)
+            done = self._completed(item, kind, config, self.fingerprint(item, kind))
+        except Exception:  # noqa: BLE001 - unreadable now: the rerun decides
+            return None
+        return None if done is None else self._row(base, "ok", done, kind, start, None)
 
     def _row(
         self,
