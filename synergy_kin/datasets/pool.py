@@ -84,17 +84,16 @@ def _work(conn: Connection, setup: WorkerSetup) -> None:
             index, item = message
             try:
                 result = worker.process(item)
-            except SystemExit:  # stopped: a pair already written still gets its row
+                conn.send(("result", (index, result)))
+            except (BrokenPipeError, OSError):
+                return
+            except SystemExit:  # stopped: a pair already written (or sent) still gets its row
                 acknowledge()
                 written = worker.written(item)
                 if written is not None:
                     with contextlib.suppress(OSError):
                         conn.send(("result", (index, written)))
                 raise
-            try:
-                conn.send(("result", (index, result)))
-            except (BrokenPipeError, OSError):
-                return
     finally:
         worker.close()
 
