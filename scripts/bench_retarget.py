@@ -19,6 +19,8 @@ and p90 time per frame [µs]; frames held; whether every joint stayed inside its
 of frames with three or more joints at a position limit. A last row per robot, ``per-frame shape
 fit``, is no method but the robot's kinematic ceiling: each frame's posture fitted on its own to
 the human's tips at the same scale (the best shape within the joint limits, no smoothness).
+After the real table, the synergies route's loss is split in two: the paradigmatic hand rebuilt
+from K synergies (the robot's input) against the human, and the robot against that input.
 
 With ``--peer-python`` (a venv with ``pip install dex-retargeting``, not a dependency of this
 project), dex-retargeting runs in the same run on the same keypoints with the configs it ships
@@ -157,6 +159,37 @@ def shape_ceiling(robot: sk.Hand, data: list) -> dict:
     return tally.result()
 
 
+def synergy_split(robot: sk.Hand, data: list, k: int) -> tuple[dict, dict]:
+    """Where the synergies route loses: the hand it rebuilds from K synergies (the paradigmatic
+    hand's landmarks, the robot's input) against the human, and the robot against that input."""
+    thumb, index = fd.thumb_and_index(robot)
+    human, rebuilt, points, q = [], [], [], []
+    for _, rec in data:
+        traj = Retargeter(robot, "synergies", synergies_k=k).run(rec)
+        human.append(rec.frames.reshape(len(rec.frames), -1, 3))
+        rebuilt.append(traj.landmarks)
+        points.append(traj.p_r)
+        q.append(traj.q_r)
+    lm, rb, pr = np.concatenate(human), np.concatenate(rebuilt), np.concatenate(points)
+    tips = rb[:, list(TIPS)]  # the rebuilt hand's tips, as a robot's points (thumb first)
+    return (fd.fidelity(lm, tips, np.concatenate(q), 0, 1),
+            fd.fidelity(rb, pr, np.concatenate(q), thumb, index))  # fmt: skip
+
+
+def split_table(data: list, robots: list[str]) -> None:
+    print("\nthe synergies route's loss, split (real recordings): the hand rebuilt from K "
+          "synergies against the human, and the robot against that hand (its input)\n")
+    print("| robot | K | rebuilt hand vs human: aperture r | spread r "
+          "| robot vs rebuilt hand: aperture r | spread r |")
+    print("|---|---|---|---|---|---|")
+    for name in robots:
+        robot = sk.load_hand(name)
+        for k in (5, 20):
+            given, followed = synergy_split(robot, data, k)
+            print(f"| {name} | {k} | {given['aperture_r']:.3f} | {given['spread_r']:.3f} "
+                  f"| {followed['aperture_r']:.3f} | {followed['spread_r']:.3f} |", flush=True)
+
+
 def _root_link(urdf_xml: str) -> str:
     root = ET.fromstring(urdf_xml)
     children = {
@@ -250,6 +283,7 @@ def main() -> None:
     real = real_set(args.recordings)
     if real:
         table("real recordings", real, robots, args.peer_python)
+        split_table(real, robots)
     else:
         print("no real recording (give --recordings, or put ../shared/video next to the checkout)")
     if not args.no_synthetic:

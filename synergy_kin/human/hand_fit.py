@@ -2,12 +2,16 @@
 
 The keypoints are expressed in the model's base frame through the model's own keypoint frame
 (:func:`synergy_kin.human.landmarks.keypoint_frame` of its landmarks) and given the model's
-proportions: each finger's landmarks are rebuilt from the wrist outward along the person's bone
-directions with the model's bone lengths (a person's fingers are not the model's fingers scaled,
-and MediaPipe's depth varies their lengths frame to frame; the directions are what the joint
-angles set). The joint angles then minimise the distance of all 21 landmarks by damped least
-squares, a few Gauss-Newton steps per frame warm-started from the last frame's angles (the first
-frame, from the open hand, many more), each step kept inside the joint limits.
+proportions: each finger's landmarks are rebuilt from the model's own root of that finger (the
+landmark its chain starts from, on the palm) outward along the person's bone directions with the
+model's bone lengths. A person's fingers are not the model's fingers scaled, and MediaPipe's depth
+varies their lengths frame to frame; the directions are what the joint angles set. Nor is a
+person's palm the model's: on the shared video MediaPipe's thumb CMC lies 28 mm (median) from
+where the model's thumb chain starts, and a finger rebuilt from the person's root hangs its every
+landmark about that far from any the model can reach (the thumb's joints then run to their limits
+trying). The joint angles then minimise the distance of all 21 landmarks by damped least squares,
+a few Gauss-Newton steps per frame warm-started from the last frame's angles (the first frame,
+from the open hand, many more), each step kept inside the joint limits.
 
 The person's size against the model's (the median ratio of their bone lengths, fixed at the
 first frame) is kept as :attr:`HandFit.scale`, for the points that are compared at the person's
@@ -56,12 +60,10 @@ class HandFit:
         self._bones = np.array(
             [np.linalg.norm(model_points[b] - model_points[a]) for a, b in BONES]
         )
-        # each finger's chain of bones from the wrist, and the model's lengths of them
-        self._chains = [
-            (chain, [float(np.linalg.norm(model_points[b] - model_points[a])) for a, b in chain])
-            for chain in ([(0, base), (base, base + 1), (base + 1, base + 2), (base + 2, base + 3)]
-                          for base in (1, 5, 9, 13, 17))
-        ]  # fmt: skip
+        # each finger's root (on the palm) and its bones outward: landmarks (5, 4), the model's
+        # lengths of the bones (5, 3)
+        self._fingers = np.array([[base + k for k in range(4)] for base in (1, 5, 9, 13, 17)])
+        self._lengths = np.linalg.norm(np.diff(model_points[self._fingers], axis=1), axis=2)
         self.scale: float | None = None
         self.q = q_open
         self._q_open = q_open
@@ -83,17 +85,24 @@ class HandFit:
             self.scale = ratio
         return (keypoints @ self.frame) / self.scale
 
-    def proportioned(self, keypoints: np.ndarray) -> np.ndarray:
+    def proportioned(
+        self, keypoints: np.ndarray, model_points: np.ndarray | None = None
+    ) -> np.ndarray:
         """Keypoints (21, 3) in the model's base frame at the model's proportions: each finger
-        rebuilt from the wrist along its bone directions with the model's bone lengths (a bone
-        with a lost end keeps the person's)."""
+        rebuilt from the model's root of it (``model_points``: the model's landmarks now,
+        default at the last fitted posture) along the person's bone directions with the model's
+        bone lengths (a bone with a lost end keeps the person's)."""
         points = self.to_model(keypoints)
+        if model_points is None:
+            model_points = self.hand.positions(self.q)
+        fingers = self._fingers
+        bones = np.diff(points[fingers], axis=1)  # (5, 3, 3)
+        norms = np.linalg.norm(bones, axis=2, keepdims=True)
+        safe = np.where(norms > 0, norms, 1.0)
+        scaled = np.where(norms > 0, bones * (self._lengths[..., None] / safe), bones)
         out = points.copy()
-        for chain, lengths in self._chains:
-            for (a, b), length in zip(chain, lengths, strict=True):
-                bone = points[b] - points[a]
-                norm = float(np.linalg.norm(bone))
-                out[b] = out[a] + (bone * (length / norm) if norm > 0 else bone)
+        out[fingers[:, 0]] = model_points[fingers[:, 0]]
+        out[fingers[:, 1:]] = model_points[fingers[:, :1]] + np.cumsum(scaled, axis=1)
         return out
 
     def fit_posture(self, keypoints: np.ndarray) -> np.ndarray:
@@ -110,11 +119,13 @@ class HandFit:
         """Joint angles [rad] of the paradigmatic hand fitted to ``keypoints`` (21, 3), and the
         RMS landmark distance left [m, model size] (by the last step's linear model: one
         kinematics call fewer per frame)."""
-        target = self.proportioned(keypoints).reshape(-1)
         hand, q = self.hand, self.q
+        points, J = hand.kinematics(q, check=False)
+        target = self.proportioned(keypoints, points).reshape(-1)
         error = np.zeros_like(target)
-        for _ in range(self.iterations if self._warm else self.cold_iterations):
-            points, J = hand.kinematics(q, check=False)
+        for step in range(self.iterations if self._warm else self.cold_iterations):
+            if step:
+                points, J = hand.kinematics(q, check=False)
             error = target - points.reshape(-1)
             q_next = np.clip(q + self._solver.solve(J, error), hand.lower, hand.upper)
             error = error - J @ (q_next - q)

@@ -6,10 +6,12 @@ Two routes (see the README):
   default the five fingertips) and the robot's reference points track where its motion since
   the calibration carries them (:mod:`synergy_kin.human.tracking`);
 - ``"synergies"`` (the paper's pipeline): the paradigmatic hand is fitted to the keypoints
-  (:mod:`synergy_kin.human.hand_fit`; joint-angle input skips the fit), its posture projected on
-  the first K synergies ``z = S_K^+ (q_h - q̄)`` and rebuilt ``q̄ + S_K z``; the rebuilt hand's
-  landmarks give the human object, tracked as in the object route (optionally with the paper's
-  rate map, eq. 19, as a feed-forward term for the change of z since the last frame).
+  (:mod:`synergy_kin.human.hand_fit`, the posture ``q_h``) and, within its first K synergies, the
+  posture ``q̄ + S_K z`` whose landmarks are nearest the keypoints (``z`` fitted inside the joint
+  limits, :mod:`synergy_kin.human.synergy_fit`); joint angles skip the fits and are projected,
+  ``z = S_K^+ (q_h - q̄)``. The rebuilt hand's landmarks give the human object, tracked as in the
+  object route (optionally with the paper's rate map, eq. 19, as a feed-forward term for the
+  change of z since the last frame).
 
 Calibration (when the two objects are made to coincide): ``"reference"`` (default) the human
 hand at the synergies' mean posture q̄, scaled to the person by bone lengths, with the robot at
@@ -57,6 +59,7 @@ from synergy_kin.human.pinch import PinchTask
 from synergy_kin.human.recording import Recording, check_angles, check_keypoints, frame_times
 from synergy_kin.human.routes import CALIBRATIONS, ROUTES
 from synergy_kin.human.sources.tracked import TrackedRecording
+from synergy_kin.human.synergy_fit import SynergyFit
 from synergy_kin.human.tracking import ObjectTracker
 from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import fit_virtual_object
@@ -329,6 +332,7 @@ class Retargeter:
         self.S_k = S[:, : int(k)]
         self.mean = np.clip(np.asarray(mean, dtype=float), model.lower, model.upper)
         self._S_pinv = np.linalg.pinv(self.S_k)
+        self._synergy_fit = SynergyFit(self.fit, self.S_k, self.mean)
         self._mapper: Mapper | None = None
         if self.route == "synergies" and self.feed_forward:
             # the paper's rate map S_r (eq. 19) between the same hands' tips
@@ -347,6 +351,7 @@ class Retargeter:
         self._robot_lengths: np.ndarray | None = getattr(self, "_robot_lengths", None)
         self.tracker.reset()
         self.fit.reset()
+        self._synergy_fit.reset()
         if self._mapper is not None:
             self._mapper.reset()
         self._targets: np.ndarray | None = None
@@ -397,8 +402,11 @@ class Retargeter:
                 self.fit.to_model(self._keypoints(frame))  # the person's size, for a model posture
             return np.ascontiguousarray(points @ self._to_common)
         self.q_h = self._posture(frame)
-        self.z = self._S_pinv @ (self.q_h - self.mean)
-        q_k = self._rebuilt(self.q_h)
+        if frame.shape == (N_LANDMARKS, 3):  # the synergy posture nearest the hand seen
+            q_k, self.z = self._synergy_fit.fit_frame(self._keypoints(frame))
+        else:  # angles: the synergy posture nearest them
+            self.z = self._S_pinv @ (self.q_h - self.mean)
+            q_k = self._rebuilt(self.q_h)
         self.reconstruction_error = float(np.sqrt(np.mean((q_k - self.q_h) ** 2)))
         self._q_k = q_k
         return self._model_points(q_k, 1.0)
@@ -421,9 +429,11 @@ class Retargeter:
                 return np.ascontiguousarray(
                     self._keypoints(cal)[self.human_keypoints] @ self._to_common
                 )
-            keypoints = cal.shape == (N_LANDMARKS, 3)
-            q = self.fit.fit_posture(self._keypoints(cal)) if keypoints else cal
-            return self._model_points(self._rebuilt(q), 1.0)  # as every frame's posture
+            if cal.shape == (N_LANDMARKS, 3):  # as every frame's posture
+                q, _ = self._synergy_fit.fit_posture(self._keypoints(cal))
+            else:
+                q = self._rebuilt(cal)
+            return self._model_points(q, 1.0)
         if cal == "first":
             return points
         q = self.mean if cal == "reference" else self.fit._q_open

@@ -29,7 +29,7 @@ from synergy_kin.solvers.limits import JointLimits
 from synergy_kin.solvers.problem import Constraint
 from synergy_kin.solvers.solver import register_solver
 
-__all__ = ["QP_BACKENDS", "qp_backends", "QpSolver"]
+__all__ = ["QP_BACKENDS", "Daqp", "qp_backends", "QpSolver"]
 
 #: The QP backends the project tests; the first is the default (fastest, exact on boxes).
 QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
@@ -53,7 +53,7 @@ def qp_backends() -> tuple[str, ...]:
     )
 
 
-class _Daqp:
+class Daqp:
     """A box-constrained QP through daqp's own interface: the first ``len(ub)`` constraints of
     daqp are simple bounds when its constraint matrix has no rows. The empty matrix and the
     constraint senses are made once per problem size."""
@@ -119,7 +119,7 @@ class QpSolver(DlsSolver):
             raise SolverError(f"unknown QP backend {backend!r}; choose one of {known}")
         self.backend = backend
         self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
-        self._daqp = _Daqp() if backend == "daqp" else None
+        self._daqp = Daqp() if backend == "daqp" else None
         #: Steps whose constraint rows could not be kept with the box (solved without them).
         self.infeasible = 0
 

@@ -185,20 +185,25 @@ def test_object_route_from_keypoints_writes_the_documented_outputs(capsys, tmp_p
     assert "modular" in stdout and "object" in stdout
 
 
-def _check_synergy_arrays(a: dict[str, np.ndarray], k: int) -> None:
+def _check_synergy_arrays(a: dict[str, np.ndarray], k: int, angles: bool = False) -> None:
     held = _lost_mask()
     np.testing.assert_array_equal(a["held"], held)
     assert a["q_h"].shape == (T, 20) and a["z"].shape == (T, k)
     assert np.isnan(a["q_h"][held]).all() and np.isfinite(a["q_h"][~held]).all()
     assert np.isnan(a["z"][held]).all() and np.isfinite(a["z"][~held]).all()
-    # z is the projection of the posture on the first k synergies: the residual of
-    # q_h - mean - S_k z is orthogonal to every one of them
     model = HandFit().hand
     basis = default_synergies().for_hand(model)
     S_k = basis.S[:, :k]
     mean = np.clip(basis.mean, model.lower, model.upper)
-    residual = a["q_h"][~held] - mean - a["z"][~held] @ S_k.T
-    np.testing.assert_allclose(residual @ S_k, 0.0, atol=1e-8)
+    if angles:
+        # z is the projection of the posture on the first k synergies: the residual of
+        # q_h - mean - S_k z is orthogonal to every one of them
+        residual = a["q_h"][~held] - mean - a["z"][~held] @ S_k.T
+        np.testing.assert_allclose(residual @ S_k, 0.0, atol=1e-8)
+    else:
+        # z is fitted to the keypoints inside the joint limits
+        q = mean + a["z"][~held] @ S_k.T
+        assert np.all(q >= model.lower - 1e-9) and np.all(q <= model.upper + 1e-9)
 
 
 def test_synergies_route_from_keypoints(capsys, tmp_path, data):
@@ -232,7 +237,7 @@ def test_joint_angles_take_the_synergies_route_on_allegro(capsys, tmp_path, data
     assert tuple(a["robot_joints"]) == tuple(load_hand("allegro_right").joint_names)
     np.testing.assert_array_equal(a["angles"], data.angles)
     assert "keypoints" not in a
-    _check_synergy_arrays(a, 5)
+    _check_synergy_arrays(a, 5, angles=True)
     held = _lost_mask()
     np.testing.assert_array_equal(a["q_h"][~held], data.angles[~held])  # no fit for angles
     rec = record(out)

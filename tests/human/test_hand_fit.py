@@ -58,6 +58,23 @@ def test_fit_recovers_a_known_posture_and_scale(fit, rng, scale):
     assert np.all(q_fit >= fit.hand.lower) and np.all(q_fit <= fit.hand.upper)
 
 
+def test_a_palm_unlike_the_model_s_does_not_move_the_fingers(fit, rng):
+    """A person whose finger roots sit elsewhere on the palm (MediaPipe's thumb CMC lies some
+    25 mm from the model's) with the same finger postures: each finger is fitted from the
+    model's own root, so the posture is recovered exactly."""
+    fit.reset()
+    q = _posture(fit, rng)
+    model = fit.hand.positions(q)
+    for root in (1, 5, 13, 17):  # each finger's landmarks: root .. root + 3
+        model[root : root + 4] += rng.uniform(-0.02, 0.02, size=3)  # the whole finger moves
+    kp = model @ fit.frame.T
+    fit.scale = 1.0  # the moved roots change the bone lengths the scale is taken from
+    for _ in range(10):
+        q_fit, rms = fit.fit(kp)
+    assert np.allclose(q_fit, q, atol=1e-3)
+    assert rms < 1e-5
+
+
 def test_fit_reports_the_distance_left(rng):
     """Two steps from the open hand to a far posture leave a distance; it falls call by call."""
     fit = HandFit(cold_iterations=2)

@@ -380,14 +380,32 @@ def test_postures_in_the_span_of_k_synergies_are_rebuilt_exactly(robots, basis, 
         done += 1
 
 
-def test_synergies_route_on_keypoints_fits_the_posture(robots, clean, basis):
-    """Keypoints of the paradigmatic hand: the fitted q_h follows the true angles, and z is the
-    projection of the fitted posture."""
+def test_synergies_route_on_keypoints_fits_the_posture(robots, clean, basis, model):
+    """Keypoints of the paradigmatic hand: the fitted q_h follows the true angles, and z is
+    fitted to the keypoints inside the joint limits: off the synergies' span (single fingers
+    moving), once converged (each frame held a few frames), the hand it rebuilds is nearer the
+    true hand than the projection of the fitted posture onto the same synergies."""
     S, mean = basis
     kp, angles = clean
     traj = Retargeter(robots["modular"], "synergies", synergies_k=3).run(kp.frames)
     assert np.abs(traj.q_h[10:] - angles.frames[10:]).max() < 0.05
-    assert np.allclose(traj.z, (traj.q_h - mean) @ S[:, :3], atol=1e-12)  # S orthonormal
+    kp, angles = synthetic_recording("fingers", seconds=1.5, fps=30.0, noise=0.0, dropped=0.0)
+    held = 6
+    frames, truth = kp.frames[::5].repeat(held, axis=0), angles.frames[::5]
+    traj = Retargeter(robots["modular"], "synergies", synergies_k=3).run(frames, fps=30.0)
+    hand, S3 = model.hand, S[:, :3]
+    z, q_h = traj.z[held - 1 :: held], traj.q_h[held - 1 :: held]
+    inside = mean + z @ S3.T
+    assert np.all(inside >= hand.lower - 1e-9) and np.all(inside <= hand.upper + 1e-9)
+    projected = np.clip(mean + (q_h - mean) @ S3 @ S3.T, hand.lower, hand.upper)
+
+    def distance(postures):  # mean landmark distance from the true hand's [m]
+        pairs = zip(postures, truth, strict=True)
+        return np.mean(
+            [np.linalg.norm(hand.positions(q) - hand.positions(a), axis=1).mean() for q, a in pairs]
+        )
+
+    assert distance(inside) < distance(projected)
 
 
 def test_a_given_synergy_matrix_acts_about_the_models_start(robots, model, rng):
