@@ -198,13 +198,17 @@ class CollisionModel:
         self.distance_values(data, pairs)
         return self.last_results(data, pairs)
 
-    def distance_values(self, data: pin.GeometryData, pairs: Sequence[int]) -> np.ndarray:
+    def distance_values(
+        self, data: pin.GeometryData, pairs: Sequence[int] | np.ndarray
+    ) -> np.ndarray:
         """The signed distances [m] of the pairs ``pairs`` computed now (each pair's result,
         witness points included, kept in ``data`` for :meth:`last_results`)."""
         compute, geometry = pin.computeDistance, self.geometry
         return np.array([compute(geometry, data, int(k)).min_distance for k in pairs], dtype=float)
 
-    def last_results(self, data: pin.GeometryData, pairs: Sequence[int]) -> list[PairDistance]:
+    def last_results(
+        self, data: pin.GeometryData, pairs: Sequence[int] | np.ndarray
+    ) -> list[PairDistance]:
         """The pairs' results as last computed by :meth:`distance_values` in ``data``."""
         results = data.distanceResults
         out = []

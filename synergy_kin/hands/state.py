@@ -78,14 +78,24 @@ class HandState:
         if self.collision is None or self.geometry_data is None:
             return []
         model = self.collision
-        unsure = kernels.unsure_pairs(
-            self.q, self._ref_q, self._last, self._first, self._second, model.sweep, float(reach)
-        )
+        unsure = self.unsure_pairs(self.q, reach)
         d = model.distance_values(self.geometry_data, unsure)
         self._last[unsure] = d
         self._ref_q[unsure] = self.q
         # the witness points only for the pairs within reach: the others need none
         return model.last_results(self.geometry_data, unsure[d < reach])
+
+    def unsure_pairs(self, q: np.ndarray, reach: float) -> np.ndarray:
+        """The indices of the pairs that may be within ``reach`` [m] at ``q`` (float (nq,)):
+        those whose distance when last computed by :meth:`distances`, less the most their links
+        can have moved since (:attr:`CollisionModel.sweep`), is under ``reach``; none without
+        collision geometry."""
+        if self.collision is None:
+            return np.zeros(0, dtype=np.int64)
+        return kernels.unsure_pairs(
+            q, self._ref_q, self._last, self._first, self._second, self.collision.sweep,
+            float(reach),
+        )  # fmt: skip
 
     def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:
         """The signed distances now of the collision pairs ``pairs`` (their indices)."""

@@ -110,3 +110,74 @@ def test_solvers_that_ignore_limits_ignore_the_rows_and_the_qp_keeps_them():
         both, qp.solve(J, np.concatenate([2.0 * e, np.zeros(hand.nq)]), state.q, limits, DT),
         rtol=0, atol=1e-12,
     )  # fmt: skip
+
+
+def _postures(hand, rng, keep, tries=4000):
+    """A random posture inside the limits whose least finger distance [m] ``keep`` accepts."""
+    for _ in range(tries):
+        q = rng.uniform(hand.lower, hand.upper)
+        if keep(min(pd.distance for pd in HandState(hand, q, True).distances(1.0))):
+            return q
+    raise AssertionError("no such posture found")
+
+
+@pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
+def test_a_step_longer_than_the_reach_does_not_end_inside(name):
+    """One step from fingers apart to links inside each other, the pair that ends inside
+    beyond the reach at the start (no row for it): the step is shortened until no link is
+    inside another."""
+    hand = sk.load_hand(name)
+    rng = np.random.default_rng(1)
+    limit = SelfCollisionLimit()
+    done = 0
+    while done < 3:
+        q_from = _postures(hand, rng, lambda d: d > 2e-3)
+        q_to = _postures(hand, rng, lambda d: d < -2e-3)
+        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, True).distances(1.0)}
+        inside = [pd.pair for pd in HandState(hand, q_to, True).distances(1.0) if pd.distance < 0]
+        if min(start[k] for k in inside) <= limit.reach:
+            continue  # a pair with a row: the other tests' case
+        state = HandState(hand, q_from, collisions=True)
+        limit.constraint(state, DT)
+        q = limit.correct(state, q_from, q_to)
+        # coal's distance to 1e-9 m
+        assert min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) >= -1e-8
+        done += 1
+
+
+def test_a_finger_already_inside_another_does_not_stop_the_hand():
+    """A start with links inside each other (a posture given, a limit that could not hold): a
+    step of another finger, which leaves that overlap as it is, is taken whole (refusing every
+    step that does not undo the overlap at once would freeze the hand for good)."""
+    hand = sk.load_hand("allegro_right")
+    rng = np.random.default_rng(2)
+    limit = SelfCollisionLimit()
+    q_from = _postures(hand, rng, lambda d: -6e-3 < d < -1e-3)
+    state = HandState(hand, q_from, collisions=True)
+    limit.constraint(state, DT)
+    model = state.collision
+    assert model is not None
+    inside = [pd.pair for pd in state.distances(1.0) if pd.distance < 0]
+    fingers = {int(model.finger[g]) for k in inside for g in model.pairs[k]}
+    # the joints that move no geometry of the fingers inside each other
+    free = [j for j in range(hand.nq)
+            if not model.supports[np.isin(model.finger, list(fingers)), j].any()]  # fmt: skip
+    assert free
+    q_to = q_from.copy()
+    q_to[free] += 0.1 * (0.5 * (hand.lower + hand.upper)[free] - q_from[free])
+    q = limit.correct(state, q_from, q_to)
+    assert np.array_equal(q, q_to)
+
+
+def test_a_step_with_no_pair_in_reach_after_one_with_some():
+    """The rows of the last step with pairs in reach are not the next step's."""
+    hand = sk.load_hand("allegro_right")
+    rng = np.random.default_rng(3)
+    limit = SelfCollisionLimit(reach=2e-3)
+    near = _postures(hand, rng, lambda d: d < 1e-3)
+    apart = _postures(hand, rng, lambda d: d > 4e-3)
+    assert limit.constraint(HandState(hand, near, collisions=True), DT) is not None
+    state = HandState(hand, apart, collisions=True)
+    assert limit.constraint(state, DT) is None
+    q_to = apart + 1e-3 * (hand.start - apart)
+    assert np.array_equal(limit.correct(state, apart, q_to), q_to)

@@ -11,10 +11,13 @@ more than ``reach`` in one step.
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
 the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
 30 frames per second). :meth:`SelfCollisionLimit.correct` checks the constrained pairs whose
-predicted distance at the step's end is within :data:`SLACK` of the margin and shortens the step
-(halving it, at most :data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends
-inside another. A pair beyond ``reach`` has no row and is not checked: ``reach`` must exceed what
-two links can close in one step (20 mm: 0.6 m/s of relative speed at 30 frames per second).
+predicted distance at the step's end is within :data:`SLACK` of the margin, and every pair the
+step may have brought into contact by the broad phase's bound (:meth:`HandState.unsure_pairs
+<synergy_kin.hands.state.HandState.unsure_pairs>`: a pair beyond ``reach`` has no row, and a
+step longer than ``reach`` could close it), and shortens the step (halving it, at most
+:data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends inside another. A
+pair that already overlaps (a start inside another link) may not go deeper, but need not come
+out in one step: demanding it would stop the hand for good.
 """
 
 from __future__ import annotations
@@ -30,12 +33,15 @@ from synergy_kin.solvers.problem import Constraint
 if TYPE_CHECKING:
     from synergy_kin.hands.state import HandState
 
-__all__ = ["BACKTRACKS", "SLACK", "SMOOTH_GAIN", "SelfCollisionLimit"]
+__all__ = ["BACKTRACKS", "DEPTH_TOLERANCE", "SLACK", "SMOOTH_GAIN", "SelfCollisionLimit"]
 
 #: How many times a step that ends in an overlap is halved before it is dropped.
 BACKTRACKS = 4
 #: How far [m] above the margin a pair's predicted distance must be to be left unchecked.
 SLACK = 5e-3
+#: How much deeper [m] an overlap already there may come back from coal while no deeper (EPA's
+#: own tolerance is coarser than GJK's 1e-9 m).
+DEPTH_TOLERANCE = 1e-6
 #: The gain of a pair of round shapes (spheres, capsules): their distance is smooth, its first
 #: order holds over a step, and they may close faster (a pinch's fingertips).
 SMOOTH_GAIN = 0.9
@@ -80,10 +86,10 @@ class SelfCollisionLimit(Limit):
     def constraint(self, state: HandState, dt: float) -> Constraint | None:
         near = [pd for pd in state.distances(self.reach) if pd.distance < self.reach]
         self._near = [pd.pair for pd in near]
+        self._distance = np.array([pd.distance for pd in near])
         if not near:
             return None
         G = -state.distance_jacobians(near)
-        self._distance = np.array([pd.distance for pd in near])
         self._rows = G
         assert state.collision is not None
         smooth = state.collision.smooth_pairs[self._near]
@@ -92,19 +98,27 @@ class SelfCollisionLimit(Limit):
         return Constraint(G, h)
 
     def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
-        """``q_to``, or the step toward it shortened until no constrained pair overlaps (see
-        the module docstring)."""
-        if not self._near:
-            return q_to
-        predicted = self._distance - self._rows @ (q_to - q_from)
-        close = [k for k, d in zip(self._near, predicted, strict=True) if d < self.margin + SLACK]
-        if not close:
+        """``q_to``, or the step toward it shortened until no pair overlaps that did not, and
+        none that did goes deeper (see the module docstring)."""
+        # pair -> the least distance [m] it may end at: 0, or where it starts if it overlaps
+        # (less EPA's tolerance: a depth unchanged may come back a little deeper)
+        floor = {k: min(0.0, d - DEPTH_TOLERANCE)
+                 for k, d in zip(self._near, self._distance, strict=True)}  # fmt: skip
+        close = []
+        if self._near:
+            predicted = self._distance - self._rows @ (q_to - q_from)
+            close = [k for k, d in zip(self._near, predicted, strict=True)
+                     if d < self.margin + SLACK]  # fmt: skip
+        if not close and not state.unsure_pairs(q_to, 0.0).size:
             return q_to
         step = q_to - q_from
         for _ in range(BACKTRACKS + 1):
             q = q_from + step
             state.update(q)
-            if min(pd.distance for pd in state.pair_distances(close)) >= 0.0:
+            # and any pair, in reach at the start or not, that the step may have closed
+            pairs = sorted({*close, *state.unsure_pairs(q, 0.0).tolist()})
+            ends = state.pair_distances(pairs)
+            if all(pd.distance >= floor.get(pd.pair, 0.0) for pd in ends):
                 return q
             step = 0.5 * step
         return q_from
