@@ -198,6 +198,12 @@ class CollisionModel:
         self.distance_values(data, pairs)
         return self.last_results(data, pairs)
 
+    def touching(self, data: pin.GeometryData, pairs: Sequence[int]) -> bool:
+        """Whether any of the pairs ``pairs`` (indices into :attr:`pairs`) overlaps now (coal's
+        collision test: cheaper than a distance where only its sign matters)."""
+        compute, geometry = pin.computeCollision, self.geometry
+        return any(compute(geometry, data, int(k)) for k in pairs)
+
     def distance_values(
         self, data: pin.GeometryData, pairs: Sequence[int] | np.ndarray
     ) -> np.ndarray:

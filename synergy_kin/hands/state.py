@@ -49,6 +49,7 @@ class HandState:
         """Forget what the collision queries remember (coal's starting guesses, the distances
         last computed), so that a loop run again computes exactly what it did."""
         self.geometry_data = self.collision.data() if self.collision is not None else None
+        self._placed: np.ndarray | None = None  # the joints the data were last computed at
         if self.collision is not None:
             # each pair's distance when last computed, and the joints then (the broad phase)
             n_pairs = len(self.collision.pairs)
@@ -59,8 +60,12 @@ class HandState:
 
     def update(self, q: np.ndarray) -> None:
         """Move to ``q`` (a float array (nq,) [rad], not checked: the loop's own): forward
-        kinematics, joint Jacobians, the reference points and the collision placements."""
+        kinematics, joint Jacobians, the reference points and the collision placements (none
+        computed again for the joints they were last computed at)."""
         self.q = q
+        if self._placed is not None and np.array_equal(q, self._placed):
+            return  # a step's check left the data here: the next step starts from them
+        self._placed = q.copy()
         hand = self.hand
         pin.computeJointJacobians(hand.model, self.data, hand.to_pinocchio_unchecked(q))
         self.points, self.jacobian = hand.point_kinematics(self.data)
@@ -96,6 +101,12 @@ class HandState:
             q, self._ref_q, self._last, self._first, self._second, self.collision.sweep,
             float(reach),
         )  # fmt: skip
+
+    def touching(self, pairs: Sequence[int]) -> bool:
+        """Whether any of the collision pairs ``pairs`` (their indices) overlaps now."""
+        if self.collision is None or self.geometry_data is None:
+            return False
+        return self.collision.touching(self.geometry_data, pairs)
 
     def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:
         """The signed distances now of the collision pairs ``pairs`` (their indices)."""

@@ -80,7 +80,7 @@ class SynergyFit:
         return np.clip(self.mean + self.S @ z, hand.lower, hand.upper)
 
     def fit_posture(self, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`fit` of one frame on its own (a calibration frame), at its own scale; the
+        """:meth:`fit_frame` of one frame on its own (a calibration frame), at its own scale; the
         frame-by-frame state (this fit's and the free fit's) is left as it was."""
         free = self.fit.scale, self.fit.q, self.fit._warm
         state = self.z, self._warm

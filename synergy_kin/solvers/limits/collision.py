@@ -11,10 +11,11 @@ more than ``reach`` in one step.
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
 the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
 30 frames per second). :meth:`SelfCollisionLimit.correct` checks the constrained pairs whose
-predicted distance at the step's end is within :data:`SLACK` of the margin, and every pair the
-step may have brought into contact by the broad phase's bound (:meth:`HandState.unsure_pairs
-<synergy_kin.hands.state.HandState.unsure_pairs>`: a pair beyond ``reach`` has no row, and a
-step longer than ``reach`` could close it), and shortens the step (halving it, at most
+predicted distance at the step's end is within :data:`SLACK` of the margin, and every pair
+beyond ``reach`` at the step's start (no row) that the step may have brought into contact by the
+broad phase's bound (:meth:`HandState.unsure_pairs
+<synergy_kin.hands.state.HandState.unsure_pairs>`: a step longer than ``reach`` could close
+it), and shortens the step (halving it, at most
 :data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends inside another. A
 pair that already overlaps (a start inside another link) may not go deeper, but need not come
 out in one step: demanding it would stop the hand for good.
@@ -97,28 +98,33 @@ class SelfCollisionLimit(Limit):
         h = gain * (self._distance - self.margin) / dt
         return Constraint(G, h)
 
+    def _unseen(self, state: HandState, q: np.ndarray) -> list[int]:
+        """The pairs out of reach at the step's start (no row) that may touch at ``q``."""
+        near = self._near
+        return [k for k in state.unsure_pairs(q, 0.0).tolist() if k not in near]
+
     def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
         """``q_to``, or the step toward it shortened until no pair overlaps that did not, and
         none that did goes deeper (see the module docstring)."""
-        # pair -> the least distance [m] it may end at: 0, or where it starts if it overlaps
-        # (less EPA's tolerance: a depth unchanged may come back a little deeper)
-        floor = {k: min(0.0, d - DEPTH_TOLERANCE)
-                 for k, d in zip(self._near, self._distance, strict=True)}  # fmt: skip
         close = []
         if self._near:
             predicted = self._distance - self._rows @ (q_to - q_from)
             close = [k for k, d in zip(self._near, predicted, strict=True)
                      if d < self.margin + SLACK]  # fmt: skip
-        if not close and not state.unsure_pairs(q_to, 0.0).size:
+        if not close and not self._unseen(state, q_to):
             return q_to
+        # pair -> the least distance [m] it may end at: 0, or where it starts if it overlaps
+        # (less EPA's tolerance: a depth unchanged may come back a little deeper)
+        floor = {k: min(0.0, d - DEPTH_TOLERANCE)
+                 for k, d in zip(self._near, self._distance, strict=True)}  # fmt: skip
         step = q_to - q_from
         for _ in range(BACKTRACKS + 1):
             q = q_from + step
             state.update(q)
-            # and any pair, in reach at the start or not, that the step may have closed
-            pairs = sorted({*close, *state.unsure_pairs(q, 0.0).tolist()})
-            ends = state.pair_distances(pairs)
-            if all(pd.distance >= floor.get(pd.pair, 0.0) for pd in ends):
+            ends = state.pair_distances(close)
+            if all(pd.distance >= floor[pd.pair] for pd in ends) and not state.touching(
+                self._unseen(state, q)
+            ):
                 return q
             step = 0.5 * step
         return q_from
