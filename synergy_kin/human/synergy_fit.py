@@ -75,7 +75,8 @@ class SynergyFit:
         self.z, self._warm = np.zeros(self.S.shape[1]), False
 
     def posture(self, z: np.ndarray) -> np.ndarray:
-        """``q̄ + S z`` inside the limits (a rounding's width outside them clipped)."""
+        """``q̄ + S z`` inside the limits (clipped: the QP keeps it within its feasibility
+        tolerance of them)."""
         hand = self.fit.hand
         return np.clip(self.mean + self.S @ z, hand.lower, hand.upper)
 
@@ -98,8 +99,8 @@ class SynergyFit:
         hand, S, z = self.fit.hand, self.S, self.z.copy()
         target: np.ndarray | None = None
         for _ in range(self.iterations if self._warm else self.cold_iterations):
-            q = self.posture(z)
-            points, J = hand.kinematics(q, check=False)
+            raw = self.mean + S @ z
+            points, J = hand.kinematics(np.clip(raw, hand.lower, hand.upper), check=False)
             if target is None:
                 target = self.fit.proportioned(keypoints, points).reshape(-1)
             A = J @ S
@@ -107,8 +108,10 @@ class SynergyFit:
             P = A.T @ A + self._damping
             dz = np.linalg.solve(P, g)  # the damped step; the QP only where it leaves the limits
             step = S @ dz
-            if np.any(q + step > hand.upper) or np.any(q + step < hand.lower):
-                h = np.maximum(np.concatenate([hand.upper - q, q - hand.lower]), 0.0)
+            if np.any(raw + step > hand.upper) or np.any(raw + step < hand.lower):
+                # from the posture itself, not its clipped copy: a step that ends outside by the
+                # QP's feasibility tolerance is brought back by the next, never piles up
+                h = np.concatenate([hand.upper - raw, raw - hand.lower])
                 kept = self._qp.rows(P, -g, -self._free, self._free, Constraint(self._G, h))
                 if kept is None or not np.isfinite(kept).all():
                     break  # no step keeps the limits (rounding at a vertex): stay

@@ -201,9 +201,10 @@ def _check_synergy_arrays(a: dict[str, np.ndarray], k: int, angles: bool = False
         residual = a["q_h"][~held] - mean - a["z"][~held] @ S_k.T
         np.testing.assert_allclose(residual @ S_k, 0.0, atol=1e-8)
     else:
-        # z is fitted to the keypoints inside the joint limits
+        # z is fitted to the keypoints inside the joint limits (to daqp's primal feasibility
+        # tolerance, 1e-6 by default)
         q = mean + a["z"][~held] @ S_k.T
-        assert np.all(q >= model.lower - 1e-9) and np.all(q <= model.upper + 1e-9)
+        assert np.all(q >= model.lower - 2e-6) and np.all(q <= model.upper + 2e-6)
 
 
 def test_synergies_route_from_keypoints(capsys, tmp_path, data):

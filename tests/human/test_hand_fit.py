@@ -59,9 +59,9 @@ def test_fit_recovers_a_known_posture_and_scale(fit, rng, scale):
 
 
 def test_a_palm_unlike_the_model_s_does_not_move_the_fingers(fit, rng):
-    """A person whose finger roots sit elsewhere on the palm (MediaPipe's thumb CMC lies some
-    25 mm from the model's) with the same finger postures: each finger is fitted from the
-    model's own root, so the posture is recovered exactly."""
+    """A person whose finger roots sit elsewhere on the palm (on the shared video MediaPipe's
+    thumb CMC lies 28 mm from the model's) with the same finger postures: each finger is fitted
+    from the model's own root, so the posture is recovered exactly."""
     fit.reset()
     q = _posture(fit, rng)
     model = fit.hand.positions(q)

@@ -395,8 +395,8 @@ def test_synergies_route_on_keypoints_fits_the_posture(robots, clean, basis, mod
     traj = Retargeter(robots["modular"], "synergies", synergies_k=3).run(frames, fps=30.0)
     hand, S3 = model.hand, S[:, :3]
     z, q_h = traj.z[held - 1 :: held], traj.q_h[held - 1 :: held]
-    inside = mean + z @ S3.T
-    assert np.all(inside >= hand.lower - 1e-9) and np.all(inside <= hand.upper + 1e-9)
+    inside = mean + z @ S3.T  # within daqp's primal feasibility tolerance (1e-6) of the limits
+    assert np.all(inside >= hand.lower - 2e-6) and np.all(inside <= hand.upper + 2e-6)
     projected = np.clip(mean + (q_h - mean) @ S3 @ S3.T, hand.lower, hand.upper)
 
     def distance(postures):  # mean landmark distance from the true hand's [m]

@@ -13,6 +13,9 @@ from synergy_kin.human.synergy_fit import SynergyFit
 from synergy_kin.synergies import default_synergies
 
 K = 5
+#: how far [rad] a fitted posture may be outside a limit: daqp's primal feasibility tolerance
+#: (1e-6 by default), one step's worth (the next step starts from the posture itself)
+TOL = 1e-6 + 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -63,9 +66,10 @@ def test_every_posture_keeps_the_joint_limits(fit):
         fit.fit.fit(_keypoints(fit, q))  # the free fit first, as the retargeter does: the scale
         _, z = fit.fit_frame(_keypoints(fit, q))
         raw = fit.mean + fit.S @ z
-        assert np.all(raw >= hand.lower - 1e-9) and np.all(raw <= hand.upper + 1e-9)
-        bound += int(np.any(np.isclose(raw, hand.lower, atol=1e-6)
-                            | np.isclose(raw, hand.upper, atol=1e-6)))  # fmt: skip
+        # daqp keeps its rows to its primal feasibility tolerance (1e-6 by default)
+        assert np.all(raw >= hand.lower - TOL) and np.all(raw <= hand.upper + TOL)
+        bound += int(np.any(np.isclose(raw, hand.lower, atol=TOL)
+                            | np.isclose(raw, hand.upper, atol=TOL)))  # fmt: skip
     assert bound > 0
 
 
