@@ -176,6 +176,8 @@ class CollisionModel:
             # witness points to 1e-9 m apart (the limit rows are their velocities); EPA, for the
             # penetrations, keeps its own tolerance (tighter, it fails to converge)
             request.gjk_tolerance = GJK_TOLERANCE
+        for collision in data.collisionRequests:  # the same tolerance for "do they overlap"
+            collision.gjk_tolerance = GJK_TOLERANCE
         return data
 
     def point_geometries(self, frame: str) -> list[int]:
