@@ -373,13 +373,6 @@ class Retargeter:
         points = self._landmark_hand.positions(q) * scale
         return np.ascontiguousarray(points @ self._landmark_hand.hand_frame.T)
 
-    def _posture(self, frame: np.ndarray) -> np.ndarray:
-        """The paradigmatic hand's posture of a (finite) frame: fitted or given."""
-        if frame.shape == (N_LANDMARKS, 3):
-            q, _ = self.fit.fit(self._keypoints(frame))
-            return q
-        return frame
-
     def _human_points(self, frame: np.ndarray) -> np.ndarray | None:
         """The human points (common frame) of a frame, None for a lost frame."""
         if not np.isfinite(frame).all() and (
@@ -401,10 +394,12 @@ class Retargeter:
             ):
                 self.fit.to_model(self._keypoints(frame))  # the person's size, for a model posture
             return np.ascontiguousarray(points @ self._to_common)
-        self.q_h = self._posture(frame)
-        if frame.shape == (N_LANDMARKS, 3):  # the synergy posture nearest the hand seen
-            q_k, self.z = self._synergy_fit.fit_frame(self._keypoints(frame))
-        else:  # angles: the synergy posture nearest them
+        if frame.shape == (N_LANDMARKS, 3):  # fitted; the synergy posture nearest the hand seen
+            keypoints = self._keypoints(frame)
+            self.q_h, _ = self.fit.fit(keypoints)
+            q_k, self.z = self._synergy_fit.fit_frame(keypoints)
+        else:  # angles: given; the synergy posture nearest them
+            self.q_h = frame
             self.z = self._S_pinv @ (self.q_h - self.mean)
             q_k = self._rebuilt(self.q_h)
         self.reconstruction_error = float(np.sqrt(np.mean((q_k - self.q_h) ** 2)))

@@ -60,13 +60,12 @@ class SynergyFit:
             raise MappingError("the synergies' mean posture is outside the joint limits; clip it")
         self.fit, self.S, self.mean = fit, np.ascontiguousarray(S, dtype=float), mean.copy()
         self.iterations, self.cold_iterations = int(iterations), int(cold_iterations)
-        self._lam2 = float(damping) ** 2
         k = self.S.shape[1]
         # the joint limits as rows on a step dz: S dz <= upper - q, -S dz <= q - lower
         self._G = np.ascontiguousarray(np.vstack([self.S, -self.S]))
         self._free = np.full(k, 1e30)  # dz itself is not boxed
         self._qp = Daqp()
-        self._damping = self._lam2 * np.eye(k)
+        self._damping = float(damping) ** 2 * np.eye(k)  # λ² I
         self.z = np.zeros(k)
         self._warm = False
 

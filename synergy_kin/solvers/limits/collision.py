@@ -5,20 +5,19 @@ For each pair of :class:`synergy_kin.hands.collision.CollisionModel` within ``re
 distance d with witness points and normal n, the distance moves as ``ḋ = n^T (J_b(p_b) -
 J_a(p_a)) q̇``; the limit asks ``ḋ >= -gain (d - margin) / dt``, so that one step closes at most
 ``gain`` of the room left above the margin (a pair already closer than the margin must open
-again). A pair beyond ``reach`` is left out: one step cannot close it, as long as no point moves
-more than ``reach`` in one step.
+again). A pair beyond ``reach`` has no row: a step rarely closes it (0.6 m/s of relative speed
+at 30 frames per second for 20 mm), and the step's check below catches the one that does.
 
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
 the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
 30 frames per second). :meth:`SelfCollisionLimit.correct` checks the constrained pairs whose
 predicted distance at the step's end is within :data:`SLACK` of the margin, and every pair
-beyond ``reach`` at the step's start (no row) that the step may have brought into contact by the
-broad phase's bound (:meth:`HandState.unsure_pairs
-<synergy_kin.hands.state.HandState.unsure_pairs>`: a step longer than ``reach`` could close
-it), and shortens the step (halving it, at most
-:data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends inside another. A
-pair that already overlaps (a start inside another link) may not go deeper, but need not come
-out in one step: demanding it would stop the hand for good.
+beyond ``reach`` at the step's start that the step may have brought into contact by the broad
+phase's bound (:meth:`HandState.unsure_pairs <synergy_kin.hands.state.HandState.unsure_pairs>`),
+and shortens the step (halving it, at most :data:`BACKTRACKS` times, else no step) until none
+overlaps, so no link ends inside another. A pair that already overlaps (a start inside another
+link) may not go deeper, but need not come out in one step: demanding it would stop the hand for
+good.
 """
 
 from __future__ import annotations
