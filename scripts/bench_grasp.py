@@ -38,7 +38,7 @@ def main() -> None:
     import synergy_kin as sk
     from synergy_kin.grasp import closing
     from synergy_kin.grasp.object_pose import default_object_pose
-    from synergy_kin.grasp.shapes import parse_object
+    from synergy_kin.grasp.objects import parse_object
     from synergy_kin.synergies import default_synergies
 
     human = sk.load_hand("paradigmatic")

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-from posture_corpus import FINGERS, GraspObject, generate_corpus
+from posture_corpus import FINGERS, CorpusObject, generate_corpus
 
 from synergy_kin.hands import load_hand
 from synergy_kin.synergies import DEFAULT_SYNERGIES_PATH, SynergyBasis, npz_bytes
@@ -30,7 +30,7 @@ from synergy_kin.synergies import DEFAULT_SYNERGIES_PATH, SynergyBasis, npz_byte
 TOLERANCE = 1e-8
 
 
-def build(objects: Sequence[GraspObject] | None = None) -> dict[str, np.ndarray]:
+def build(objects: Sequence[CorpusObject] | None = None) -> dict[str, np.ndarray]:
     """Simulate the corpus (default objects unless given), learn the basis; return the arrays."""
     hand = load_hand("paradigmatic")
     corpus = generate_corpus(hand, objects)

@@ -31,30 +31,33 @@ One grasp (:func:`grasp_object`)
 A grasp is kept when the thumb and at least :data:`MIN_FINGERS` long fingers touch the object
 (:attr:`Grasp.contacts`); :attr:`PostureCorpus.dropped` lists the others with the reason.
 
-Contacts are found by marching in joint steps of :data:`STEP` and bisecting the first
-penetration, on the hand's own collision geometry (the URDF's spheres and cylinders) with signed
-distances from coal (GJK/EPA): a finger in contact is within :data:`CONTACT_TOL` of the object and
-nothing penetrates by more than :data:`PENETRATION_TOL`. Every joint value is within the limits.
-Units: metres, radians.
+Each closing motion is :func:`synergy_kin.grasp.close_hand` (joint steps of :data:`STEP`, the
+first touch bisected), on the hand's own collision geometry (the URDF's spheres and cylinders)
+with signed distances from coal (GJK/EPA): a closing finger stops within
+:data:`CONTACT_RESOLUTION` of what it touches, a finger in contact is within :data:`CONTACT_TOL`
+of the object and nothing penetrates it. Every joint value is within the limits. Units: metres,
+radians.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
-import coal
 import numpy as np
-import pinocchio as pin
 from scipy.optimize import least_squares
 
 from synergy_kin.errors import SynergyError
+from synergy_kin.grasp.closing import close_hand
+from synergy_kin.grasp.object_scene import ObjectScene
+from synergy_kin.grasp.objects import GraspObject, pose_from_xyz_rpy
 
 __all__ = [
+    "CORPUS_KINDS",
     "FINGERS",
-    "GraspObject",
+    "CorpusObject",
     "Grasp",
     "PostureCorpus",
     "corpus_objects",
@@ -62,6 +65,8 @@ __all__ = [
     "generate_corpus",
 ]
 
+#: The kinds of object in the corpus.
+CORPUS_KINDS: tuple[str, ...] = ("sphere", "cylinder", "box")
 #: Finger names in the paradigmatic hand's order; finger ``f`` has joints ``f_j1`` .. ``f_j4``.
 FINGERS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "little")
 #: Abduction of index, middle, ring, little per unit of spread: the index toward the thumb (+).
@@ -83,10 +88,8 @@ THUMB_CLEARANCE = 0.004
 THUMB_REGULARISATION = 0.3
 #: Largest joint step of a closing motion [rad] (the fingertips move by a few millimetres).
 STEP = 0.02
-#: A contact is bisected until no joint moves by more than this [rad].
-BISECTION_TOL = 1e-7
-#: A pair of shapes penetrates when their signed distance is below minus this [m].
-PENETRATION_TOL = 1e-7
+#: A closing finger stops within this distance of what it touches [m] (the closure's tolerance).
+CONTACT_RESOLUTION = 1e-7
 #: A finger touches the object when its signed distance to it is below this [m].
 CONTACT_TOL = 1e-5
 #: Long fingers that must touch the object, besides the thumb, for a grasp to be kept.
@@ -94,13 +97,10 @@ MIN_FINGERS = 2
 #: An object that cannot be placed above this height is dropped [m].
 LOWEST_PLACEMENT = -0.09
 
-# kinds of collision pair
-_OBJECT, _PALM, _THUMB = 0, 1, 2
-
 
 @dataclass(frozen=True)
-class GraspObject:
-    """A primitive object in the hand frame.
+class CorpusObject:
+    """An object of the corpus: a primitive in the hand frame, spelt as the corpus file stores it.
 
     Parameters
     ----------
@@ -117,6 +117,11 @@ class GraspObject:
         Distance to the pre-shaped fingers and palm at which the object is placed [m].
     label
         A name for reports.
+
+    Attributes
+    ----------
+    shape
+        The object as :class:`synergy_kin.grasp.GraspObject` (its geometry and pose).
     """
 
     kind: str
@@ -125,41 +130,25 @@ class GraspObject:
     rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     gap: float = 0.002
     label: str = ""
+    shape: GraspObject = dataclasses.field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        n = {"sphere": 1, "cylinder": 2, "box": 3}.get(self.kind)
-        if n is None:
+        if self.kind not in CORPUS_KINDS:
             raise SynergyError(
-                f"object kind {self.kind!r} is unknown; use 'sphere', 'cylinder' or 'box'"
-            )
-        if len(self.size) != n or not all(math.isfinite(s) and s > 0 for s in self.size):
-            raise SynergyError(
-                f"a {self.kind} needs {n} positive finite size value(s) [m], got {self.size!r}"
+                f"object kind {self.kind!r} is unknown to the corpus; use {', '.join(CORPUS_KINDS)}"
             )
         if len(self.center) != 3 or not all(math.isfinite(c) for c in self.center):
             raise SynergyError(f"object centre {self.center!r} must be 3 finite numbers [m]")
+        if len(self.rpy) != 3 or not all(math.isfinite(a) for a in self.rpy):
+            raise SynergyError(f"object rpy {self.rpy!r} must be 3 finite angles [rad]")
         if not (math.isfinite(self.gap) and self.gap >= 0):
             raise SynergyError(f"object gap {self.gap!r} must be a finite distance >= 0 [m]")
-
-    def geometry(self) -> coal.ShapeBase:
-        """The coal shape, centred at the origin of the object frame."""
-        if self.kind == "sphere":
-            return coal.Sphere(self.size[0])
-        if self.kind == "cylinder":
-            return coal.Cylinder(self.size[0], self.size[1])
-        return coal.Box(*self.size)
-
-    def rotation(self) -> np.ndarray:
-        """Rotation of the object frame in the hand frame."""
-        return pin.rpy.rpyToMatrix(*(float(a) for a in self.rpy))
-
-    def placement(self) -> pin.SE3:
-        """Pose of the object frame in the hand frame."""
-        return pin.SE3(self.rotation(), np.asarray(self.center, dtype=float))
+        pose = pose_from_xyz_rpy((*self.center, *self.rpy))
+        object.__setattr__(self, "shape", GraspObject(self.kind, self.size, pose))
 
     def half_extents(self) -> np.ndarray:
         """Half sizes of the object's axis-aligned bounding box in the hand frame [m]."""
-        rot = np.abs(self.rotation())
+        rot = np.abs(self.shape.rotation)
         if self.kind == "sphere":
             return np.full(3, float(self.size[0]))
         if self.kind == "cylinder":
@@ -173,7 +162,7 @@ class GraspObject:
         """Whether the fingers meet a surface curved across them (sphere, upright cylinder)."""
         if self.kind == "sphere":
             return True
-        return self.kind == "cylinder" and abs(self.rotation()[2, 2]) > 0.7
+        return self.kind == "cylinder" and abs(self.shape.rotation[2, 2]) > 0.7
 
     @property
     def radius(self) -> float:
@@ -182,7 +171,7 @@ class GraspObject:
             return 0.5 * float(min(self.size))
         return float(self.size[0])
 
-    def moved_to(self, z: float) -> GraspObject:
+    def moved_to(self, z: float) -> CorpusObject:
         """The same object with its centre at height ``z`` [m]."""
         return dataclasses.replace(self, center=(self.center[0], self.center[1], float(z)))
 
@@ -203,7 +192,7 @@ class Grasp:
         Each finger's smallest signed distance to the object [m], :data:`FINGERS` order.
     """
 
-    object: GraspObject
+    object: CorpusObject
     q: np.ndarray
     contacts: tuple[str, ...]
     distances: np.ndarray
@@ -244,135 +233,53 @@ def _finger_joints(hand) -> np.ndarray:
         ) from None
 
 
-def _bounding_radius(shape: coal.CollisionGeometry) -> float:
-    """Radius of a sphere about the shape's origin that contains it [m]."""
-    if isinstance(shape, coal.Sphere):
-        return float(shape.radius)
-    if isinstance(shape, coal.Cylinder):
-        return float(math.hypot(shape.radius, shape.halfLength))
-    if isinstance(shape, coal.Capsule):
-        return float(shape.radius + shape.halfLength)
-    if isinstance(shape, coal.Box):
-        return float(np.linalg.norm(shape.halfSide))
-    return math.inf
-
-
 class _Scene:
-    """The hand's collision geometry and one object, with signed distances from coal.
+    """The hand's collision geometry and one object (:class:`synergy_kin.grasp.ObjectScene`),
+    and the pairs of the hand's own shapes a closing long finger stops at: each of its phalanges
+    (links 2-4) against the palm and against the thumb."""
 
-    Collision pairs: the object against every shape of the hand; each long finger's phalanges
-    (links 2-4) against the palm and against the thumb. Each pair records the finger whose motion
-    moves its first shape and that shape's link.
-    """
-
-    def __init__(self, hand, obj: GraspObject, base: pin.GeometryModel) -> None:
+    def __init__(self, hand, obj: CorpusObject) -> None:
         self.hand = hand
-        gm = base.copy()
+        self.scene = ObjectScene(hand, obj.shape)
+        objects = self.scene.objects
         joint_owner = {}
         for jid in range(1, hand.model.njoints):
             finger, _, idx = hand.model.names[jid].rpartition("_j")
             if finger in FINGERS and idx.isdigit():
                 joint_owner[jid] = (FINGERS.index(finger), int(idx))
-        owner = [joint_owner.get(g.parentJoint, (-1, 0)) for g in gm.geometryObjects]
-        self.object_id = gm.addGeometryObject(
-            pin.GeometryObject("grasp_object", 0, 0, obj.placement(), obj.geometry())
-        )
-        owner.append((-1, 0))
-        pairs, kinds = [], []
-        shapes = range(self.object_id)
-        for i in shapes:
-            pairs.append((i, self.object_id))
-            kinds.append(_OBJECT)
-        phalanges = [i for i in shapes if owner[i][0] > 0 and owner[i][1] > 1]
-        for i in phalanges:
-            for j in shapes:
-                if owner[j][0] < 0:
-                    pairs.append((i, j))
-                    kinds.append(_PALM)
-                elif owner[j][0] == 0:
-                    pairs.append((i, j))
-                    kinds.append(_THUMB)
-        for i, j in pairs:
-            gm.addCollisionPair(pin.CollisionPair(i, j))
-        self.shapes = np.array(pairs)
-        self.kind = np.array(kinds)
-        self.mover = np.array([owner[i][0] for i, _ in pairs])
-        self.link = np.array([owner[i][1] for i, _ in pairs])
-        self.radius = np.array([_bounding_radius(g.geometry) for g in gm.geometryObjects])
-        self.model = gm
-        self.data = pin.GeometryData(gm)
-        for req in self.data.distanceRequests:
-            req.gjk_tolerance = 1e-9
-            req.epa_tolerance = 1e-9
-        self._pin_data = hand.model.createData()
-        self._active: list[int] | None = None
-        self._active_pairs: np.ndarray | None = None
-        self._object_pairs = self.pairs((_OBJECT,))
-        idx = self._object_pairs
-        self._clearance_pairs = idx[(self.mover[idx] != 0) | (self.link[idx] < 2)]
+        owner = [joint_owner.get(int(g.parentJoint), (-1, 0)) for g in objects]
+        self.finger = np.array([f for f, _ in owner])
+        self.link = np.array([k for _, k in owner])
+        shapes = range(len(objects))
+        self.between = [
+            (i, j)
+            for i in shapes
+            if self.finger[i] > 0 and self.link[i] > 1
+            for j in shapes
+            if self.finger[j] <= 0
+        ]
+        #: the shapes whose distance to the object places it: the palm and long fingers, and the
+        #: thumb's base
+        self._clearance = np.flatnonzero((self.finger != 0) | (self.link < 2))
         self.object = obj
 
-    def move_object(self, obj: GraspObject) -> None:
+    def move_object(self, obj: CorpusObject) -> None:
         """Put ``obj`` (the same shape) in place of the scene's object."""
-        self.model.geometryObjects[self.object_id].placement = obj.placement()
+        self.scene.move_object(obj.shape)
         self.object = obj
 
-    def pairs(self, kinds: Iterable[int], fingers: Iterable[int] | None = None) -> np.ndarray:
-        """Indices of the pairs of ``kinds`` moved by ``fingers`` (default: any)."""
-        sel = np.isin(self.kind, list(kinds))
-        if fingers is not None:
-            sel &= np.isin(self.mover, list(fingers))
-        return np.flatnonzero(sel)
-
-    def _place(self, q: np.ndarray) -> None:
-        pin.updateGeometryPlacements(
-            self.hand.model, self._pin_data, self.model, self.data, self.hand.to_pinocchio(q)
-        )
-
-    def distances(self, q: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-        """Signed distances of ``pairs`` at configuration ``q`` (hand order) [m]."""
-        if pairs is not self._active_pairs:
-            wanted = [int(k) for k in pairs]
-            if wanted != self._active:  # coal computes the active pairs only
-                self.data.deactivateAllCollisionPairs()
-                for k in wanted:
-                    self.data.activateCollisionPair(k)
-                self._active = wanted
-            self._active_pairs = pairs
-        self._place(q)
-        pin.computeDistances(self.model, self.data)
-        res = self.data.distanceResults
-        return np.array([res[k].min_distance for k in self._active])
+    def _distances(self, q: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+        self.scene.place(q)
+        return self.scene.distances(shapes, math.inf)
 
     def finger_distances(self, q: np.ndarray) -> np.ndarray:
         """Each finger's smallest signed distance to the object, :data:`FINGERS` order [m]."""
-        idx = self._object_pairs
-        d = self.distances(q, idx)
-        return np.array([d[self.mover[idx] == f].min() for f in range(len(FINGERS))])
+        d = self._distances(q, np.arange(len(self.finger)))
+        return np.array([d[self.finger == f].min() for f in range(len(FINGERS))])
 
     def clearance(self, q: np.ndarray) -> float:
         """Distance between the object and the palm and long fingers [m] (thumb base included)."""
-        return float(self.distances(q, self._clearance_pairs).min())
-
-    def reachable(self, q: np.ndarray, pairs: np.ndarray, margin: float = 0.005) -> np.ndarray:
-        """The ``pairs`` whose shapes can meet while their long finger only flexes.
-
-        A flexing finger moves in the plane normal to its flexion axes; an obstacle farther from
-        that plane than the two shapes' bounding radii plus ``margin`` is out of its reach.
-        """
-        self._place(q)
-        keep = np.ones(len(pairs), dtype=bool)
-        for n, k in enumerate(pairs):
-            finger = self.mover[k]
-            if finger <= 0:
-                continue
-            mcp = self._pin_data.oMi[self.hand.model.getJointId(f"{FINGERS[finger]}_j2")]
-            moving, obstacle = self.shapes[k]
-            offset = abs(
-                mcp.rotation[:, 2] @ (self.data.oMg[int(obstacle)].translation - mcp.translation)
-            )
-            keep[n] = offset <= self.radius[obstacle] + self.radius[moving] + margin
-        return pairs[keep]
+        return float(self._distances(q, self._clearance).min())
 
 
 def _close(
@@ -381,75 +288,44 @@ def _close(
     joints: np.ndarray,
     fingers: Sequence[int],
     targets: np.ndarray,
-    kinds: Sequence[int],
+    *,
+    self_contacts: bool,
 ) -> np.ndarray:
     """Close ``fingers`` together from ``q`` toward ``targets`` (one row of 4 joints per finger).
 
-    Each finger's joints move at rates proportional to their distance to the target, in steps of
-    at most :data:`STEP`. When a pair of one of ``kinds`` moved by the finger starts to penetrate,
-    the contact is bisected and the finger's joints up to the touching link stop; the others go on
-    until they touch with a more distal link or reach their targets. Pairs that already penetrate
-    at ``q`` are not watched (the knuckles sit in the palm). Returns the final configuration.
+    Each finger's joints move on the straight line to the target, the finger's largest change a
+    step of :data:`STEP`, along :func:`synergy_kin.grasp.close_hand` (the identity as the
+    synergies: a joint-space direction; the targets as its stops): when a phalanx touches the
+    object (or, with ``self_contacts``, the palm or the thumb), the finger's joints up to it stop
+    and the others go on until they touch with a more distal link or reach their targets.
+    Returns the final configuration.
     """
-    watch = scene.reachable(q, scene.pairs(kinds, fingers))
-    watch = watch[scene.distances(q, watch) >= -PENETRATION_TOL]
-    mover, link = scene.mover[watch], scene.link[watch]
-    n = len(fingers)
-    lo = np.array([q[joints[f]] for f in fingers], dtype=float)  # free of penetration
-    hi = lo.copy()  # penetrating, while bisecting
-    span = targets - lo
-    scale = np.abs(span).max(axis=1, keepdims=True)
-    rate = span / np.where(scale > 0, scale, 1.0)
-    active = np.abs(span) > 0
-    frozen = np.zeros(n, dtype=int)  # links 1..frozen have touched and stay
-    hit_link = np.zeros(n, dtype=int)
-    state = ["march" if active[i].any() else "done" for i in range(n)]
-
-    def config(rows: np.ndarray) -> np.ndarray:
-        out = q.copy()
-        for i, f in enumerate(fingers):
-            out[joints[f]] = rows[i]
-        return out
-
-    def penetrating(d: np.ndarray, i: int) -> np.ndarray:
-        return link[(mover == fingers[i]) & (link > frozen[i]) & (d < -PENETRATION_TOL)]
-
-    while any(s != "done" for s in state):
-        cand = lo.copy()
-        for i in range(n):
-            if state[i] == "march":
-                step = lo[i] + STEP * rate[i] * active[i]
-                cand[i] = np.where(rate[i] > 0, np.minimum(step, targets[i]), step)
-                cand[i] = np.where(rate[i] < 0, np.maximum(cand[i], targets[i]), cand[i])
-            elif state[i] == "bisect":
-                cand[i] = 0.5 * (lo[i] + hi[i])
-        d = scene.distances(config(cand), watch)
-        for i in range(n):
-            if state[i] == "done":
-                continue
-            hit = penetrating(d, i)
-            if state[i] == "march":
-                if hit.size:
-                    state[i], hi[i], hit_link[i] = "bisect", cand[i], hit.max()
-                    continue
-                lo[i] = cand[i]
-            else:
-                if hit.size:
-                    hi[i], hit_link[i] = cand[i], hit.max()
-                else:
-                    lo[i] = cand[i]
-                if np.abs(hi[i] - lo[i]).max() >= BISECTION_TOL:
-                    continue
-                frozen[i] = hit_link[i]  # joint j moves links j..4: joints 1..k stop
-                active[i, : hit_link[i]] = False
-                state[i] = "march"
-            active[i] &= lo[i] != targets[i]
-            if not active[i].any():
-                state[i] = "done"
-    return config(lo)
+    hand = scene.hand
+    rate = np.zeros(hand.nq)
+    lower, upper = q.copy(), q.copy()
+    for i, f in enumerate(fingers):
+        span = targets[i] - q[joints[f]]
+        scale = np.abs(span).max()
+        rate[joints[f]] = span / scale if scale > 0 else 0.0
+        lower[joints[f]] = np.minimum(q[joints[f]], targets[i])
+        upper[joints[f]] = np.maximum(q[joints[f]], targets[i])
+    if not rate.any():
+        return q
+    closure = close_hand(
+        hand,
+        scene.object.shape,
+        np.eye(hand.nq),
+        rate,
+        start=q,
+        step=STEP,
+        tolerance=CONTACT_RESOLUTION,
+        stops=(lower, upper),
+        between=scene.between if self_contacts else (),
+    )
+    return np.array(closure.q, dtype=float)
 
 
-def _preshape(hand, obj: GraspObject, joints: np.ndarray) -> np.ndarray:
+def _preshape(hand, obj: CorpusObject, joints: np.ndarray) -> np.ndarray:
     """The open posture for ``obj``: long fingers straight and spread, thumb opposed."""
     q = np.zeros(hand.nq)
     center = np.asarray(obj.center, dtype=float)
@@ -468,7 +344,7 @@ def _preshape(hand, obj: GraspObject, joints: np.ndarray) -> np.ndarray:
     return np.clip(q, hand.lower, hand.upper)
 
 
-def _place(scene: _Scene, obj: GraspObject, q_open: np.ndarray) -> GraspObject | None:
+def _place(scene: _Scene, obj: CorpusObject, q_open: np.ndarray) -> CorpusObject | None:
     """Raise ``obj`` as near the palm as its gap to the open hand allows (None: no room)."""
 
     def room(z: float) -> float:
@@ -517,9 +393,7 @@ def _thumb_goal(hand, q: np.ndarray, thumb: np.ndarray, center: np.ndarray) -> n
     return nearest if not math.isfinite(t) else np.clip(start + t * direction, lower, upper)
 
 
-def grasp_object(
-    hand, obj: GraspObject, *, geometry: pin.GeometryModel | None = None
-) -> tuple[Grasp | None, str]:
+def grasp_object(hand, obj: CorpusObject) -> tuple[Grasp | None, str]:
     """Simulate the grasp of ``obj`` by ``hand`` (see the module documentation).
 
     Parameters
@@ -528,8 +402,6 @@ def grasp_object(
         The paradigmatic hand (:class:`synergy_kin.Hand` with its joints and links).
     obj
         The object, at its nominal position (placement sets its height).
-    geometry
-        ``hand.geometry_model("collision")``, when the caller already has it.
 
     Returns
     -------
@@ -537,9 +409,7 @@ def grasp_object(
         The grasp and ``""``, or None and why the grasp is not kept.
     """
     joints = _finger_joints(hand)
-    scene = _Scene(
-        hand, obj, geometry if geometry is not None else hand.geometry_model("collision")
-    )
+    scene = _Scene(hand, obj)
     q = _preshape(hand, obj, joints)
     placed = _place(scene, obj, q)
     if placed is None:
@@ -553,13 +423,12 @@ def grasp_object(
     else:
         return None, "the opened thumb still touches the object"
     goal = _thumb_goal(hand, q, thumb, np.asarray(placed.center))
-    q = _close(scene, q, joints, [0], goal[None, :], (_OBJECT,))
+    q = _close(scene, q, joints, [0], goal[None, :], self_contacts=False)
     fingers = list(range(1, len(FINGERS)))
     fist = np.array([hand.upper[joints[f]] for f in fingers])
     fist[:, 0] = q[joints[fingers, 0]]  # abduction stays
-    kinds = (_OBJECT, _PALM, _THUMB)
     q_open = q.copy()
-    q = _close(scene, q_open, joints, fingers, fist, kinds)
+    q = _close(scene, q_open, joints, fingers, fist, self_contacts=True)
     dist = scene.finger_distances(q)
     touching = [f for f in fingers if dist[f] < CONTACT_TOL]
     missing = [f for f in fingers if dist[f] >= CONTACT_TOL]
@@ -575,7 +444,7 @@ def grasp_object(
             ).sum()
             partial.append(q_open[joints[f]] + closure * (fist[row] - q_open[joints[f]]))
         q[joints[missing]] = q_open[joints[missing]]
-        q = _close(scene, q, joints, missing, np.array(partial), kinds)
+        q = _close(scene, q, joints, missing, np.array(partial), self_contacts=True)
         dist = scene.finger_distances(q)
     q = np.clip(q, hand.lower, hand.upper)
     contacts = tuple(f for f, d in zip(FINGERS, dist, strict=True) if d < CONTACT_TOL)
@@ -586,7 +455,7 @@ def grasp_object(
     return Grasp(placed, q, contacts, dist), ""
 
 
-def corpus_objects() -> list[GraspObject]:
+def corpus_objects() -> list[CorpusObject]:
     """The objects of the default corpus: graded sizes and positions in front of the palm.
 
     Spheres (radius 10-35 mm) and cubes (edge 20-50 mm) at three points under the fingers;
@@ -594,11 +463,11 @@ def corpus_objects() -> list[GraspObject]:
     turned by +-25 degrees about the palm normal; square bars (20-50 mm) across the fingers;
     upright cylinders (radius 15-35 mm, two heights). Each at gaps of 2 and 12 mm from the hand.
     """
-    objects: list[GraspObject] = []
+    objects: list[CorpusObject] = []
 
     def add(kind, size, x, y, rpy=(0.0, 0.0, 0.0), *, gap, name):
         label = f"{name} at ({x * 1e3:.0f}, {y * 1e3:.0f}) mm, gap {gap * 1e3:.0f} mm"
-        objects.append(GraspObject(kind, size, (x, y, 0.0), rpy, gap, label))
+        objects.append(CorpusObject(kind, size, (x, y, 0.0), rpy, gap, label))
 
     points = ((-0.015, 0.090), (-0.005, 0.080), (0.005, 0.070))
     for gap in (0.002, 0.012):
@@ -644,7 +513,7 @@ def corpus_objects() -> list[GraspObject]:
     return objects
 
 
-def generate_corpus(hand=None, objects: Sequence[GraspObject] | None = None) -> PostureCorpus:
+def generate_corpus(hand=None, objects: Sequence[CorpusObject] | None = None) -> PostureCorpus:
     """Simulate the grasps of ``objects`` (default: :func:`corpus_objects`) by ``hand``.
 
     ``hand`` defaults to the built-in paradigmatic hand.
@@ -654,10 +523,9 @@ def generate_corpus(hand=None, objects: Sequence[GraspObject] | None = None) -> 
 
         hand = load_hand("paradigmatic")
     _finger_joints(hand)
-    geometry = hand.geometry_model("collision")
     grasps, dropped = [], []
     for obj in corpus_objects() if objects is None else objects:
-        grasp, why = grasp_object(hand, obj, geometry=geometry)
+        grasp, why = grasp_object(hand, obj)
         if grasp is None:
             dropped.append((obj.label, why))
         else:

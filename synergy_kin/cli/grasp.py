@@ -73,7 +73,7 @@ def _synergy_matrix(
 
 def _object_pose(text: str | None) -> np.ndarray | None:
     """The 4 x 4 pose of ``--object-pose x,y,z,roll,pitch,yaw`` (None when not given)."""
-    from synergy_kin.grasp.shapes import pose_from_xyz_rpy
+    from synergy_kin.grasp.objects import pose_from_xyz_rpy
 
     if text is None:
         return None
@@ -90,7 +90,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from synergy_kin.grasp.closure_analysis import analyse_closure
     from synergy_kin.grasp.epsilon import ferrari_canny
     from synergy_kin.grasp.object_pose import default_object_pose
-    from synergy_kin.grasp.shapes import parse_object
+    from synergy_kin.grasp.objects import parse_object
     from synergy_kin.io.grasp_output import grasp_record, write_grasp_directory
 
     check_run_outputs(args.out, args.html, "grasp", args.force)  # before any work

@@ -27,8 +27,9 @@ Modules, in the order of the analysis: ``contacts`` (contacts, contact Jacobian)
 (contact forces, constraints, the ``SGVcost`` cost), ``internal_forces`` (its minimisation) and
 ``analysis`` (the whole chain, :func:`analyse_grasp`).
 
-Grasps made by closing a hand on an object: ``shapes`` (:class:`ObjectShape`, the object as a
-coal geometry), ``closing`` (:func:`close_hand` along a synergy direction, contacts from the
+Grasps made by closing a hand on an object: ``objects`` (:class:`GraspObject`, the one object
+of every grasp, as a coal geometry; ``surface``: targets on a sphere's or a box's surface, for
+contacts placed on it), ``closing`` (:func:`close_hand` along a synergy direction, contacts from the
 geometry; ``remapped``: the mapped synergies recomputed along it), ``object_pose`` (a default
 pose where the fingers close; ``pose_search``: the best of several), ``epsilon`` (the
 Ferrari–Canny ε) and ``closure_analysis`` (the analysis above on a closure's contacts).
@@ -80,6 +81,10 @@ if TYPE_CHECKING:
     from synergy_kin.grasp.object_pose import (
         default_object_pose,
     )
+    from synergy_kin.grasp.objects import (
+        GraspObject,
+        parse_object,
+    )
     from synergy_kin.grasp.pose_search import (
         PoseSearch,
         search_object_pose,
@@ -90,10 +95,6 @@ if TYPE_CHECKING:
     )
     from synergy_kin.grasp.remapped import (
         RemappedSynergies,
-    )
-    from synergy_kin.grasp.shapes import (
-        ObjectShape,
-        parse_object,
     )
     from synergy_kin.grasp.stiffness import (
         stiffness_matrix,
@@ -119,8 +120,8 @@ __getattr__, __dir__ = lazy_attributes(
         "ferrari_canny": "synergy_kin.grasp.epsilon",
         "primitive_wrenches": "synergy_kin.grasp.epsilon",
         "default_object_pose": "synergy_kin.grasp.object_pose",
-        "ObjectShape": "synergy_kin.grasp.shapes",
-        "parse_object": "synergy_kin.grasp.shapes",
+        "GraspObject": "synergy_kin.grasp.objects",
+        "parse_object": "synergy_kin.grasp.objects",
         "Contacts": "synergy_kin.grasp.contacts",
         "contact_jacobian": "synergy_kin.grasp.contacts",
         "hard_finger_contacts": "synergy_kin.grasp.contacts",
@@ -177,6 +178,6 @@ __all__ = [
     "ferrari_canny",
     "primitive_wrenches",
     "default_object_pose",
-    "ObjectShape",
+    "GraspObject",
     "parse_object",
 ]

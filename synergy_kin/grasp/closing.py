@@ -26,33 +26,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any
 
-import coal
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from synergy_kin.errors import ConfigurationError, SynergyError
+from synergy_kin.errors import ConfigurationError
 from synergy_kin.grasp._checks import FloatArray, _freeze
-from synergy_kin.grasp.shapes import ObjectShape
-from synergy_kin.hands.collision import GJK_TOLERANCE
+from synergy_kin.grasp.object_scene import ObjectScene
+from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.synergy_field import synergy_field
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
 
-__all__ = [
-    "CONTACT_TOLERANCE",
-    "Closure",
-    "FixedSynergies",
-    "SynergyField",
-    "GeometricContacts",
-    "ObjectScene",
-    "close_hand",
-    "joint_direction",
-    "synergy_field",
-    "synergy_matrix",
-]
+__all__ = ["CONTACT_TOLERANCE", "STEP", "Closure", "GeometricContacts", "close_hand"]
 
 #: Default contact tolerance [m]: a geometry this close to the object touches it.
 CONTACT_TOLERANCE = 1e-3
@@ -121,7 +109,7 @@ class Closure:
         Whether a grasp was formed: the object is touched by at least two of the fingers and the
         palm (one finger alone only pushes it). Its quality is for
         :func:`synergy_kin.grasp.epsilon.ferrari_canny` to say.
-    object : ObjectShape
+    object : GraspObject
     tolerance : float
         The contact tolerance [m].
     """
@@ -132,170 +120,16 @@ class Closure:
     touched: tuple[bool, ...]
     steps: int
     formed: bool
-    object: ObjectShape
+    object: GraspObject
     tolerance: float
 
     def __post_init__(self) -> None:
         _freeze(self, ("q",))
 
 
-def synergy_matrix(hand: Hand, synergies: Any) -> np.ndarray:
-    """S (nq, k) of ``hand`` from an array or a :class:`~synergy_kin.SynergyBasis` (put in the
-    hand's joint order)."""
-    if hasattr(synergies, "for_hand"):
-        S = np.asarray(synergies.for_hand(hand).S, dtype=float)
-    else:
-        S = np.asarray(synergies, dtype=float)
-    if S.ndim == 1:
-        S = S.reshape(-1, 1)
-    if S.ndim != 2 or S.shape[0] != hand.nq or not np.all(np.isfinite(S)):
-        raise SynergyError(
-            f"the synergy matrix has shape {S.shape}, expected ({hand.nq}, k) finite values for "
-            f"{hand.name}: one row per joint in the hand's order"
-        )
-    return S
-
-
-def joint_direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:
-    """The joint direction ``S @ direction`` (nq,) from a direction in synergy space."""
-    d = np.asarray(direction, dtype=float).reshape(-1)
-    if d.shape != (S.shape[1],) or not np.all(np.isfinite(d)):
-        raise SynergyError(
-            f"the synergy direction has {d.size} values, expected {S.shape[1]} finite ones (one "
-            "per column of the synergy matrix)"
-        )
-    return S @ d
-
-
-@runtime_checkable
-class SynergyField(Protocol):
-    """What a closure moves along: joint rates for a synergy direction at each configuration
-    (a fixed matrix, :class:`FixedSynergies`; or one mapped anew at every step,
-    :class:`synergy_kin.grasp.remapped.RemappedSynergies`)."""
-
-    def matrix(self, q: np.ndarray) -> np.ndarray:
-        """The synergy matrix (nq, k) with the hand at ``q`` (at the closure's start)."""
-        ...
-
-    def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
-        """The joint rates (nq,) for ``direction`` (k,) with the hand at ``q``."""
-        ...
-
-    def advance(self, amount: float, direction: np.ndarray) -> None:
-        """The hand moved by ``amount`` along ``direction`` (in synergy units)."""
-        ...
-
-    def reset(self) -> None:
-        """Back to the start: a closure begins with it, so a field can close again."""
-        ...
-
-
-class FixedSynergies:
-    """A synergy matrix S (nq, k) that is the same at every configuration."""
-
-    def __init__(self, S: np.ndarray) -> None:
-        self.S = S
-
-    def matrix(self, q: np.ndarray) -> np.ndarray:
-        """S."""
-        return self.S
-
-    def joint_rates(self, q: np.ndarray, direction: np.ndarray) -> np.ndarray:
-        """``S @ direction``, checked."""
-        return joint_direction(self.S, direction)
-
-    def advance(self, amount: float, direction: np.ndarray) -> None:
-        """Nothing to follow."""
-
-    def reset(self) -> None:
-        """Nothing to forget."""
-
-
-def synergy_field(hand: Hand, synergies: Any) -> SynergyField:
-    """``synergies`` as a :class:`SynergyField`: a field itself, else a fixed matrix (an
-    array or a basis, :func:`synergy_matrix`)."""
-    if isinstance(synergies, SynergyField):
-        return synergies
-    return FixedSynergies(synergy_matrix(hand, synergies))
-
-
-class ObjectScene:
-    """The hand's collision geometries and the object in Pinocchio's world frame, with the
-    signed distances of coal."""
-
-    def __init__(self, hand: Hand, obj: ObjectShape) -> None:
-        self.hand = hand
-        self.collision = hand.collision_model()
-        model = self.collision.geometry
-        self.objects = list(model.geometryObjects)
-        self.data = hand.model.createData()
-        self.geometry_data = pin.GeometryData(model)
-        # the hand's base frame in Pinocchio's world (not the identity for a hand cut out of a
-        # larger model at a root link)
-        self.base_rot, self.base_pos = hand.base_pose
-        self.shape = obj.coal_geometry()
-        self.object_radius = obj.radius
-        self.move_object(obj)
-        self.request = coal.DistanceRequest()
-        self.request.enable_signed_distance = True
-        self.request.gjk_tolerance = GJK_TOLERANCE
-        self.result = coal.DistanceResult()
-        C = np.abs(hand.velocity_coupling)
-        #: the hand's joints that move each geometry (G, nq)
-        self.moved_by = (self.collision.supports.astype(float) @ C) > 0
-        self.queries = 0
-
-    def move_object(self, obj: ObjectShape) -> None:
-        """Put the object (the same shape) at ``obj``'s pose."""
-        centre = self.base_rot @ obj.center + self.base_pos
-        self.placement = pin.SE3(self.base_rot @ obj.rotation, centre)
-        self.object_centre = self.placement.translation.copy()
-
-    def place(self, q: np.ndarray) -> None:
-        """Put the hand's geometries at ``q`` (hand order)."""
-        hand = self.hand
-        q_pin = hand.to_pinocchio_unchecked(q)
-        pin.updateGeometryPlacements(
-            hand.model, self.data, self.collision.geometry, self.geometry_data, q_pin
-        )
-
-    def lower_bounds(self, geometries: np.ndarray) -> np.ndarray:
-        """A lower bound on each geometry's distance to the object [m]: the distance of their
-        bounding spheres (a query costs far more than this)."""
-        oMg = self.geometry_data.oMg
-        centres = np.array([oMg[int(g)].translation for g in geometries]).reshape(-1, 3)
-        gap = np.linalg.norm(centres - self.object_centre, axis=1)
-        return gap - self.collision.radius[geometries] - self.object_radius
-
-    def distance(self, g: int) -> float:
-        """The signed distance of geometry ``g`` to the object [m] (coal; negative: depth)."""
-        self.result.clear()
-        self.queries += 1
-        return float(
-            coal.distance(self.objects[g].geometry, self.geometry_data.oMg[g], self.shape,
-                          self.placement, self.request, self.result)
-        )  # fmt: skip
-
-    def distances(self, geometries: np.ndarray, reach: float) -> np.ndarray:
-        """Each geometry's signed distance, exact where it may be within ``reach``, else its
-        lower bound (> ``reach``)."""
-        d = self.lower_bounds(geometries)
-        for i in np.flatnonzero(d <= reach):
-            d[i] = self.distance(int(geometries[i]))
-        return d
-
-    def witness(self, g: int) -> tuple[float, np.ndarray, np.ndarray]:
-        """Distance, the witness point on the object and the normal into it (base frame)."""
-        d = self.distance(g)
-        # coal's normal goes from the first shape (the link) to the second (the object)
-        point = self.base_rot.T @ (np.asarray(self.result.getNearestPoint2()) - self.base_pos)
-        normal = self.base_rot.T @ np.asarray(self.result.normal)
-        return d, point, normal / np.linalg.norm(normal)
-
-
 def close_hand(
     hand: Hand,
-    obj: ObjectShape,
+    obj: GraspObject,
     synergies: Any,
     direction: ArrayLike | float = 1.0,
     *,
@@ -303,6 +137,8 @@ def close_hand(
     step: float = STEP,
     tolerance: float = CONTACT_TOLERANCE,
     max_steps: int = 10_000,
+    stops: tuple[ArrayLike, ArrayLike] | None = None,
+    between: Sequence[tuple[int, int]] = (),
 ) -> Closure:
     """Close ``hand`` on ``obj`` along a synergy direction, each link stopping its joints at its
     first touch (see the module documentation).
@@ -316,7 +152,8 @@ def close_hand(
     synergies
         S (nq, k) in the hand's joint order, a :class:`~synergy_kin.SynergyBasis` (its rows
         are matched to the hand's joints), or a :class:`SynergyField` whose joint rates change
-        along the closure (:class:`~synergy_kin.grasp.remapped.RemappedSynergies`).
+        along the closure (:class:`~synergy_kin.grasp.remapped.RemappedSynergies`). An identity
+        matrix makes ``direction`` a joint-space direction.
     direction
         The direction in synergy space (k,) (a number for one synergy): ``q̇ = S @ direction``.
     start
@@ -328,6 +165,15 @@ def close_hand(
         distance in ``[0, tolerance]``.
     max_steps
         A cap on the steps (a closure stops long before on its joint limits).
+    stops
+        ``(lower, upper)`` [rad, (nq,) each]: where each joint stops, within the joint limits
+        (default the limits): a closure toward a posture rather than to the limits.
+    between
+        Pairs ``(a, b)`` of the hand's own collision geometries (indices into
+        ``hand.collision_model().geometry``) that stop the joints moving them when they touch,
+        as the object does, without making a contact (a finger closing onto the palm or the
+        thumb). A pair already overlapping at the start (a knuckle's shape sunk in the palm's)
+        is not watched.
 
     Returns
     -------
@@ -337,7 +183,8 @@ def close_hand(
     Raises
     ------
     ConfigurationError
-        The object overlaps a link at the start (deeper than ``tolerance``), or a bad start.
+        The object overlaps a link at the start (deeper than ``tolerance``), a bad start, bad
+        stops or pairs.
     SynergyError
         A synergy matrix or direction of the wrong shape.
     """
@@ -351,32 +198,37 @@ def close_hand(
     q0 = hand.start if start is None else np.asarray(start, dtype=float)
     q = hand.as_configuration(q0, check_limits=True, what="start configuration").copy()
     q = hand.clip(q)
-    scene = ObjectScene(hand, obj)
+    lower, upper = _stops(hand, stops)
+    scene = ObjectScene(hand, obj, between)
     n_geometries = len(scene.objects)
-    lower, upper = hand.lower, hand.upper
     qdot = field.joint_rates(q, direction)
     free = np.ones(hand.nq, dtype=bool)  # the joints no touch has frozen
-    touched = np.zeros(n_geometries, dtype=bool)
+    touched = np.zeros(scene.n_items, dtype=bool)
     found: list[tuple[int, float, np.ndarray, np.ndarray]] = []
 
-    def touch(geometries: Sequence[int]) -> None:
-        """Record the contacts of ``geometries`` (placed now) and freeze their joints."""
-        for g in geometries:
-            d, point, normal = scene.witness(int(g))
-            found.append((int(g), d, point, normal))
+    def touch(items: Sequence[int]) -> None:
+        """Record the contacts of ``items`` (placed now) and freeze their joints."""
+        for g in items:
+            if g < n_geometries:
+                d, point, normal = scene.witness(int(g))
+                found.append((int(g), d, point, normal))
             touched[g] = True
             free[scene.moved_by[g]] = False
 
     scene.place(q)
-    everything = np.arange(n_geometries)
+    everything = np.arange(scene.n_items)
     d0 = scene.distances(everything, tolerance)
-    if np.any(d0 < -tolerance):
-        g = int(everything[np.argmin(d0)])
+    sunk = d0[:n_geometries] < -tolerance
+    if np.any(sunk):
+        g = int(np.argmin(d0[:n_geometries]))
         raise ConfigurationError(
             f"the object starts inside the hand at link {_link_name(hand, scene, g)} "
-            f"({-d0.min() * 1e3:.1f} mm deep); move it (--object-pose) or shrink it"
+            f"({-d0[g] * 1e3:.1f} mm deep); move it (--object-pose) or shrink it"
         )
-    touch([int(g) for g in everything[d0 <= tolerance]])
+    # the hand's own pairs that overlap at the start stay overlapped: not watched
+    watched = np.ones(scene.n_items, dtype=bool)
+    watched[n_geometries:] = d0[n_geometries:] >= 0.0
+    touch([int(g) for g in everything[watched & (d0 <= tolerance)]])
 
     steps = 0
     while steps < max_steps:
@@ -391,8 +243,8 @@ def close_hand(
         v = np.where(active, qdot, 0.0)
         amount = step / np.abs(v).max()  # along the direction, in synergy units
         target = np.clip(q + amount * v, lower, upper)
-        # the geometries this step moves and that have not touched (the others stay put)
-        moving = everything[~touched & scene.moved_by[:, active].any(axis=1)]
+        # the items this step moves and that have not touched (the others stay put)
+        moving = everything[watched & ~touched & scene.moved_by[:, active].any(axis=1)]
         steps += 1
         scene.place(target)
         d = scene.distances(moving, tolerance)
@@ -401,7 +253,7 @@ def close_hand(
             field.advance(amount, direction)
             continue
         # bisect the step: t = 1 touches (some d <= tolerance); look for a t at which the
-        # closest moving geometry lies in [0, tolerance]
+        # closest moving item lies in [0, tolerance]
         lo, hi, d_hi = 0.0, 1.0, d
         for _ in range(MAX_BISECTIONS):
             if d_hi.min() >= 0.0:
@@ -414,9 +266,12 @@ def close_hand(
             else:
                 lo = mid
         if d_hi.min() < -tolerance:  # a distance that jumps (not seen with convex shapes)
+            g = int(moving[np.argmin(d_hi)])
+            if g >= n_geometries:  # a pair of the hand's: name its first link
+                g = int(scene.pairs[g - n_geometries, 0])
+            link = _link_name(hand, scene, g)
             raise ConfigurationError(
-                f"the closure of {hand.name} cannot place link "
-                f"{_link_name(hand, scene, int(moving[np.argmin(d_hi)]))} on the object within "
+                f"the closure of {hand.name} cannot place link {link} on what it touches within "
                 f"{tolerance} m; give a smaller step"
             )
         q = q + hi * (target - q)
@@ -427,6 +282,29 @@ def close_hand(
     return _closure(hand, scene, obj, q, found, steps, tolerance)
 
 
+def _stops(hand: Hand, stops: tuple[ArrayLike, ArrayLike] | None) -> tuple[np.ndarray, np.ndarray]:
+    """The joint values (lower, upper) [rad] a closure stops at: the limits, or ``stops``
+    within them."""
+    if stops is None:
+        return hand.lower, hand.upper
+    try:
+        lower, upper = (np.asarray(v, dtype=float).reshape(hand.nq) for v in stops)
+    except (TypeError, ValueError):
+        raise ConfigurationError(
+            f"stops must be two arrays (lower, upper) of {hand.nq} joint values [rad]"
+        ) from None
+    if (
+        not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)))
+        or np.any(lower > upper)
+        or np.any(lower < hand.lower)
+        or np.any(upper > hand.upper)
+    ):
+        raise ConfigurationError(
+            f"stops must be finite, lower <= upper, within {hand.name}'s joint limits [rad]"
+        )
+    return lower, upper
+
+
 def _link_name(hand: Hand, scene: ObjectScene, g: int) -> str:
     """The link (body frame) a geometry is attached to."""
     return str(hand.model.frames[scene.objects[g].parentFrame].name)
@@ -435,7 +313,7 @@ def _link_name(hand: Hand, scene: ObjectScene, g: int) -> str:
 def _closure(
     hand: Hand,
     scene: ObjectScene,
-    obj: ObjectShape,
+    obj: GraspObject,
     q: np.ndarray,
     found: list[tuple[int, float, np.ndarray, np.ndarray]],
     steps: int,

@@ -18,7 +18,8 @@ import pinocchio as pin
 from synergy_kin._math import skew
 from synergy_kin.errors import GeometryError
 from synergy_kin.grasp.analysis import GraspAnalysis, analyse_grasp
-from synergy_kin.grasp.closing import Closure, synergy_matrix
+from synergy_kin.grasp.closing import Closure
+from synergy_kin.grasp.synergy_field import synergy_matrix
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand

@@ -146,7 +146,7 @@ def ferrari_canny(
     length : float, optional
         Torque scale [m]; default the largest distance of a contact from ``center`` (the radius
         of a sphere the contacts lie on). Pass the object's characteristic size (e.g.
-        :attr:`synergy_kin.grasp.shapes.ObjectShape.radius`) to compare grasps of one object.
+        :attr:`synergy_kin.grasp.objects.GraspObject.radius`) to compare grasps of one object.
 
     Returns
     -------

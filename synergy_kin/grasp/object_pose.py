@@ -14,13 +14,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.grasp.closing import (
-    CONTACT_TOLERANCE,
-    ObjectScene,
-    joint_direction,
-    synergy_matrix,
-)
-from synergy_kin.grasp.shapes import ObjectShape
+from synergy_kin.grasp.closing import CONTACT_TOLERANCE
+from synergy_kin.grasp.object_scene import ObjectScene
+from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.synergy_field import joint_direction, synergy_matrix
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
@@ -34,13 +31,13 @@ SEARCH_REACH = 0.3
 
 def default_object_pose(
     hand: Hand,
-    obj: ObjectShape,
+    obj: GraspObject,
     synergies: object,
     direction: ArrayLike | float = 1.0,
     *,
     start: ArrayLike | None = None,
     tolerance: float = CONTACT_TOLERANCE,
-) -> tuple[ObjectShape, str]:
+) -> tuple[GraspObject, str]:
     """``obj`` (its orientation kept) moved where the hand's fingers close, and a note saying
     where.
 
@@ -51,7 +48,7 @@ def default_object_pose(
 
     Returns
     -------
-    (ObjectShape, str)
+    (GraspObject, str)
         The object at its default pose, and a one-line note of it.
 
     Raises

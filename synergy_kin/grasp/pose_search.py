@@ -25,13 +25,13 @@ from synergy_kin.grasp.closing import (
     CONTACT_TOLERANCE,
     STEP,
     Closure,
-    ObjectScene,
     close_hand,
-    synergy_field,
 )
 from synergy_kin.grasp.epsilon import ferrari_canny
 from synergy_kin.grasp.object_pose import default_object_pose
-from synergy_kin.grasp.shapes import ObjectShape
+from synergy_kin.grasp.object_scene import ObjectScene
+from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.synergy_field import synergy_field
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
@@ -45,7 +45,7 @@ class PoseSearch:
 
     Attributes
     ----------
-    object : ObjectShape
+    object : GraspObject
         The object at the best pose.
     closure : Closure
         The hand closed on it.
@@ -57,7 +57,7 @@ class PoseSearch:
         ε at the default pose, for comparison.
     """
 
-    object: ObjectShape
+    object: GraspObject
     closure: Closure
     epsilon: float
     tried: int
@@ -79,7 +79,7 @@ def _epsilon(closure: Closure, mu: float, edges: int) -> float:
 
 def search_object_pose(
     hand: Hand,
-    obj: ObjectShape,
+    obj: GraspObject,
     synergies: Any,
     direction: ArrayLike | float = 1.0,
     n: int = 32,
@@ -122,7 +122,7 @@ def search_object_pose(
         hand, obj, field.matrix(q0), direction, start=q0, tolerance=tolerance
     )
 
-    def close(candidate: ObjectShape) -> tuple[Closure, float]:
+    def close(candidate: GraspObject) -> tuple[Closure, float]:
         closure = close_hand(hand, candidate, field, direction, start=q0, step=step,
                              tolerance=tolerance)  # fmt: skip
         return closure, _epsilon(closure, mu, edges)

@@ -42,7 +42,7 @@ from synergy_kin._kernels import tracking as kernels
 from synergy_kin.errors import MappingError
 from synergy_kin.hands import Hand
 from synergy_kin.hands.state import HandState
-from synergy_kin.objects import ObjectShape, VirtualObject, fit_shape, fit_virtual_object
+from synergy_kin.objects import VirtualObject, VirtualShape, fit_shape, fit_virtual_object
 from synergy_kin.solvers import JointLimits, Solver
 from synergy_kin.solvers.limits import Limit
 from synergy_kin.solvers.problem import Objective
@@ -162,7 +162,7 @@ class ObjectTracker:
         self._warm = None
         self.state.reset()
 
-    def human_object(self, points: np.ndarray) -> ObjectShape:
+    def human_object(self, points: np.ndarray) -> VirtualShape:
         """The human object's shape of ``points`` (finite, contiguous (n, 3) [m], common frame),
         warm-started from the last."""
         shape = fit_shape(self.kind, points, self._warm)

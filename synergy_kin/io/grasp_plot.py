@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from mpl_toolkits.mplot3d import Axes3D
 
     from synergy_kin.grasp.closing import Closure
-    from synergy_kin.grasp.shapes import ObjectShape
+    from synergy_kin.grasp.objects import GraspObject
     from synergy_kin.hands.hand import Hand
 
 __all__ = ["grasp_title", "object_outline", "plot_grasp", "stick_figure"]
@@ -88,10 +88,10 @@ def _cylinder_lines(radius: float, length: float, n: int = 24) -> list[np.ndarra
     return lines
 
 
-def object_outline(obj: ObjectShape) -> tuple[list[np.ndarray], np.ndarray]:
+def object_outline(obj: GraspObject) -> tuple[list[np.ndarray], np.ndarray]:
     """What draws ``obj`` [m, hand base frame]: wireframe lines (each (k, 3)) of a primitive, and
     points (m, 3): a mesh's convex-hull vertices (none for a primitive)."""
-    from synergy_kin.grasp.shapes import _convex_points
+    from synergy_kin.grasp.objects import _convex_points
 
     R, c = obj.rotation, obj.center
     if obj.kind == "mesh":

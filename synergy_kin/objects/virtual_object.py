@@ -29,9 +29,9 @@ from synergy_kin.objects.ellipsoid import (
 )
 
 __all__ = [
-    "OBJECT_KINDS",
+    "VIRTUAL_OBJECT_KINDS",
     "VirtualObject",
-    "ObjectShape",
+    "VirtualShape",
     "fit_shape",
     "fit_sphere",
     "fit_ellipsoid",
@@ -39,7 +39,7 @@ __all__ = [
 ]
 
 #: The kinds of virtual object.
-OBJECT_KINDS: tuple[str, ...] = ("ellipsoid", "sphere")
+VIRTUAL_OBJECT_KINDS: tuple[str, ...] = ("ellipsoid", "sphere")
 
 #: MVEE tolerance of the virtual ellipsoid (see :func:`synergy_kin.objects.mvee`).
 _MVEE_TOL = 1e-6
@@ -219,10 +219,12 @@ def fit_virtual_object(
         return _fit_sphere(pts, previous)
     if kind == "ellipsoid":
         return _fit_ellipsoid(pts, previous, _MVEE_TOL)
-    raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}")
+    raise MappingError(
+        f"unknown virtual object {kind!r}; choose one of {', '.join(VIRTUAL_OBJECT_KINDS)}"
+    )
 
 
-class ObjectShape(NamedTuple):
+class VirtualShape(NamedTuple):
     """A virtual object's centre [m], unit axes (columns) and semi-axes [m], without its A
     matrix or enclosing sphere (:func:`fit_shape`); ``warm`` starts the next fit."""
 
@@ -232,7 +234,7 @@ class ObjectShape(NamedTuple):
     warm: Any
 
 
-def fit_shape(kind: str, points: np.ndarray, warm: Any = None) -> ObjectShape:
+def fit_shape(kind: str, points: np.ndarray, warm: Any = None) -> VirtualShape:
     """The shape of the virtual object of ``kind`` of ``points`` (a finite C-contiguous float
     (n, 3) array [m]), warm-started from the last call's ``warm``: the lean fit of a tracking
     loop, which needs neither A nor the enclosing sphere (a sphere's semi-axes are its radius)."""
@@ -240,9 +242,11 @@ def fit_shape(kind: str, points: np.ndarray, warm: Any = None) -> ObjectShape:
         buf, stats = _mvee_buffer(points, warm, _MVEE_TOL)
         axes = buf[layout.AXES : layout.AXES + 9].reshape(3, 3)
         semi = buf[layout.SEMI_AXES : layout.SEMI_AXES + 3]
-        return ObjectShape(buf[layout.CENTER : layout.CENTER + 3], axes, semi, (buf, stats[0]))
+        return VirtualShape(buf[layout.CENTER : layout.CENTER + 3], axes, semi, (buf, stats[0]))
     if kind == "sphere":
         hint = layout.NO_SUPPORT if warm is None else warm
         center, radius, support, _ = sphere_kernel.enclosing_ball(points, hint)
-        return ObjectShape(center, layout.IDENTITY_AXES, np.full(3, radius), support)
-    raise MappingError(f"unknown virtual object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}")
+        return VirtualShape(center, layout.IDENTITY_AXES, np.full(3, radius), support)
+    raise MappingError(
+        f"unknown virtual object {kind!r}; choose one of {', '.join(VIRTUAL_OBJECT_KINDS)}"
+    )

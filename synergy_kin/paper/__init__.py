@@ -14,7 +14,6 @@ Modules, in the order of the flow:
 
 - :mod:`~synergy_kin.paper.parameters`: :class:`QualityParameters` (SynGrasp's grasp parameters);
 - :mod:`~synergy_kin.paper.basis`: :func:`resolve_synergies`, the synergy-basis argument;
-- :mod:`~synergy_kin.paper.objects`: :class:`GraspObject`, the grasped sphere or cube;
 - :mod:`~synergy_kin.paper.placement`: :func:`place_points_on_object`, contacts onto the surface;
 - :mod:`~synergy_kin.paper.setups`: :func:`grasp_setup`, the set-ups and how they are built;
 - :mod:`~synergy_kin.paper.analysis`: :func:`analyse_hand_grasp`, one hand's grasp analysis;
@@ -51,10 +50,6 @@ if TYPE_CHECKING:
     from synergy_kin.paper.figure import (
         plot_rigid_body,
     )
-    from synergy_kin.paper.objects import (
-        OBJECT_KINDS,
-        GraspObject,
-    )
     from synergy_kin.paper.parameters import (
         QualityParameters,
     )
@@ -74,6 +69,7 @@ if TYPE_CHECKING:
         HUMAN_CONTACTS,
         HUMAN_HAND,
         ROBOT_CONTACTS,
+        TABLE_OBJECTS,
         GraspSetup,
         HandGrasp,
         grasp_setup,
@@ -103,8 +99,7 @@ __getattr__, __dir__ = lazy_attributes(
         "closed_quality_table": "synergy_kin.paper.closed_tables",
         "closed_quality_tables": "synergy_kin.paper.closed_tables",
         "plot_rigid_body": "synergy_kin.paper.figure",
-        "OBJECT_KINDS": "synergy_kin.paper.objects",
-        "GraspObject": "synergy_kin.paper.objects",
+        "TABLE_OBJECTS": "synergy_kin.paper.setups",
         "QualityParameters": "synergy_kin.paper.parameters",
         "Placement": "synergy_kin.paper.placement",
         "place_points_on_object": "synergy_kin.paper.placement",
@@ -135,13 +130,12 @@ __all__ = [
     "HUMAN_HAND",
     "HUMAN_CONTACTS",
     "ROBOT_CONTACTS",
-    "OBJECT_KINDS",
+    "TABLE_OBJECTS",
     "COLUMNS",
     "COLUMN_METHODS",
     "ROWS",
     "TABLE_NAMES",
     "QualityParameters",
-    "GraspObject",
     "Placement",
     "HandGrasp",
     "GraspSetup",

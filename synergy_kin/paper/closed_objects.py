@@ -36,9 +36,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.grasp.closing import ObjectScene
 from synergy_kin.grasp.object_pose import SEARCH_REACH, SEARCH_STEP
-from synergy_kin.grasp.shapes import ObjectShape
+from synergy_kin.grasp.object_scene import ObjectScene
+from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.hands import Hand
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper.setups import cube_object
@@ -103,12 +103,6 @@ def closing_path(hand: Hand, q0: np.ndarray, qdot: np.ndarray) -> ClosingPath:
     return ClosingPath(qs, centres, radii)
 
 
-def _cube_shape(points: np.ndarray, thumb: Sequence[bool], side: float | None) -> ObjectShape:
-    """The set-ups' cube on ``points`` as a coal box (its side: ``side`` or their own)."""
-    cube, _ = cube_object(points, thumb, side, 0.0)
-    return ObjectShape("box", (cube.size,) * 3, (cube.axes, cube.center))
-
-
 def closing_object(
     hand: Hand,
     kind: str,
@@ -119,7 +113,7 @@ def closing_object(
     tolerance: float,
     size: float | None = None,
     reach: float | None = None,
-) -> tuple[ObjectShape, float]:
+) -> tuple[GraspObject, float]:
     """The sphere or cube ``hand`` closes on along ``qdot`` (the rule of the module docstring).
 
     Parameters
@@ -143,7 +137,7 @@ def closing_object(
 
     Returns
     -------
-    (ObjectShape, float)
+    (GraspObject, float)
         A ``sphere`` or a ``box`` (equal sides) in the hand's base frame, and the reach used.
 
     Raises
@@ -157,20 +151,20 @@ def closing_object(
     i = path.first_within(reach)
     if kind == "sphere":
         radius = reach if size is None else float(size)
-        obj = ObjectShape("sphere", (radius,), (np.eye(3), path.centres[i]))
+        obj = GraspObject("sphere", (radius,), (np.eye(3), path.centres[i]))
     else:
-        obj = _cube_shape(hand.positions(path.q[i]), thumb, size)
+        obj, _ = cube_object(hand.positions(path.q[i]), thumb, size)
     if size is None:
         obj = _shrink_to_clear(hand, obj, q0, tolerance)
     return _clear_start(hand, obj, q0, tolerance), float(reach)
 
 
-def _scaled(obj: ObjectShape, scale: float) -> ObjectShape:
+def _scaled(obj: GraspObject, scale: float) -> GraspObject:
     """``obj`` scaled about its centre."""
-    return ObjectShape(obj.kind, tuple(scale * v for v in obj.size), obj.pose)
+    return GraspObject(obj.kind, tuple(scale * v for v in obj.size), obj.pose)
 
 
-def _shrink_to_clear(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: float) -> ObjectShape:
+def _shrink_to_clear(hand: Hand, obj: GraspObject, q0: np.ndarray, tolerance: float) -> GraspObject:
     """The largest ``obj`` scaled by ``1 - j SHRINK_STEP`` (>= MIN_SCALE) that clears the hand at
     ``q0`` by ``tolerance``; ``obj`` itself when none does."""
     for scale in np.arange(1.0, MIN_SCALE - 1e-12, -SHRINK_STEP):
@@ -183,7 +177,7 @@ def _shrink_to_clear(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: fl
     return obj
 
 
-def _clear_start(hand: Hand, obj: ObjectShape, q0: np.ndarray, tolerance: float) -> ObjectShape:
+def _clear_start(hand: Hand, obj: GraspObject, q0: np.ndarray, tolerance: float) -> GraspObject:
     """``obj`` moved out of the palm until no link at ``q0`` is within ``tolerance`` of it."""
     scene = ObjectScene(hand, obj)
     scene.place(q0)

@@ -10,7 +10,7 @@ from typing import Any
 
 from synergy_kin.paper._shared import ROBOT_TITLES
 from synergy_kin.paper.closed_tables import EPSILON_EDGES, ClosedResults, ClosedTable
-from synergy_kin.paper.objects import OBJECT_KINDS
+from synergy_kin.paper.setups import TABLE_OBJECTS
 from synergy_kin.paper.table_csv import write_object_tables_csv
 from synergy_kin.paper.tables import TABLE_NAMES
 
@@ -60,7 +60,7 @@ def closed_markdown(closed: ClosedResults) -> list[str]:
         f"{closed.step:g} rad; the tables' parameters above.",
         "",
     ]
-    for kind in OBJECT_KINDS:
+    for kind in TABLE_OBJECTS:
         for table in (t for t in closed.tables if t.kind == kind):
             out.append(
                 f"### {TABLE_NAMES.get(kind, kind)} (closed), "

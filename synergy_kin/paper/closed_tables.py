@@ -40,9 +40,8 @@ from synergy_kin.grasp.epsilon import ferrari_canny
 from synergy_kin.hands import Hand
 from synergy_kin.paper._shared import prepare
 from synergy_kin.paper.closed_objects import closing_object
-from synergy_kin.paper.objects import OBJECT_KINDS
 from synergy_kin.paper.parameters import QualityParameters
-from synergy_kin.paper.setups import GraspSetup, grasp_setup
+from synergy_kin.paper.setups import TABLE_OBJECTS, GraspSetup, grasp_setup
 from synergy_kin.paper.tables import COLUMNS, ROWS, QualityCell, mapped_synergy_matrices
 
 __all__ = [
@@ -306,7 +305,7 @@ def closed_quality_table(
 def closed_quality_tables(
     *,
     robots: Sequence[str | Hand] = ("modular", "dlr_hit2"),
-    objects: Sequence[str] = OBJECT_KINDS,
+    objects: Sequence[str] = TABLE_OBJECTS,
     synergies: Any = None,
     synergy_name: str | None = None,
     params: QualityParameters | None = None,

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.surface import surface_targets
 from synergy_kin.hands import Hand
-from synergy_kin.paper.objects import GraspObject
 from synergy_kin.solvers import Solver, make_solver
 
 __all__ = ["Placement", "place_points_on_object"]
@@ -51,6 +52,7 @@ def place_points_on_object(
     obj: GraspObject,
     faces: Sequence[int] | None = None,
     *,
+    margin: float = 0.0,
     solver: str | Solver = "dls",
     tol: float = 1e-9,
     max_iter: int = 500,
@@ -60,10 +62,10 @@ def place_points_on_object(
     """Drive the hand's reference points onto the object's surface with a library solver.
 
     Gauss-Newton on the residuals ``e_i = p*_i - p_i`` (``p*_i`` the surface target of point i,
-    :meth:`GraspObject.targets`, recomputed at every step): each step solves
+    :func:`synergy_kin.grasp.surface.surface_targets`, recomputed at every step): each step solves
     ``[de/dq, de/dpose] dx = -e`` with the solver (damped least squares by default, rank-aware)
     and clips ``q`` to the joint limits. With ``move_object`` the object's pose (translation, and
-    rotation for a cube; never its size) is solved for together with the joints, translations
+    rotation for a box; never its size) is solved for together with the joints, translations
     measured in units of ``length_scale`` so that moving the object by that length weighs like
     one radian of joint motion: the grasp of the object nearest to the start. Without it only the
     joints move.
@@ -75,9 +77,11 @@ def place_points_on_object(
     q0 : array_like, shape (nq,)
         Start configuration [rad] (clipped to the limits).
     obj : GraspObject
-        The object at its initial pose.
+        A sphere or a box at its initial pose.
     faces : sequence of int, optional
-        Cube face of each point; default the nearest face at each step.
+        Box face of each point; default the nearest face at each step.
+    margin : float
+        Fraction of the half side that box contacts keep inside the face edges, in [0, 1).
     solver : str or Solver
         A :mod:`synergy_kin.solvers` solver (default DLS).
     tol : float
@@ -96,12 +100,12 @@ def place_points_on_object(
     slv = make_solver(solver)
     q = hand.clip(hand.as_configuration(np.asarray(q0, dtype=float), what="placement start"))
     nq, n = hand.nq, hand.n_points
-    n_pose = (6 if obj.kind == "cube" else 3) if move_object else 0
+    n_pose = (6 if obj.kind == "box" else 3) if move_object else 0
     eye = np.eye(3)
     residual, it = math.inf, 0
     for it in range(int(max_iter) + 1):
         p, J = hand.kinematics(q, check=False)
-        tgt, d_pt, d_c, d_w = obj.targets(p, faces)
+        tgt, d_pt, d_c, d_w = surface_targets(obj, p, faces, margin)
         err = tgt - p
         residual = float(np.linalg.norm(err, axis=1).max())
         if residual <= tol or it == max_iter:
@@ -119,5 +123,7 @@ def place_points_on_object(
         dx = slv.solve(jac, -err.reshape(-1), None, None, None, rank)
         q = hand.clip(q + dx[:nq])
         if n_pose:
-            obj = obj.moved(length_scale * dx[nq : nq + 3], dx[nq + 3 :] if n_pose == 6 else None)
+            obj = obj.displaced(
+                length_scale * dx[nq : nq + 3], dx[nq + 3 :] if n_pose == 6 else None
+            )
     return Placement(q, obj, residual, it)

@@ -19,10 +19,9 @@ from synergy_kin.paper._shared import ROBOT_TITLES
 from synergy_kin.paper.closed_report import closed_json, closed_markdown, write_closed_csv
 from synergy_kin.paper.closed_tables import ClosedResults, closed_quality_tables
 from synergy_kin.paper.figure import plot_rigid_body
-from synergy_kin.paper.objects import OBJECT_KINDS
 from synergy_kin.paper.parameters import QualityParameters
 from synergy_kin.paper.rigid_body import RigidBodyResults, rigid_body_experiment
-from synergy_kin.paper.setups import GraspSetup
+from synergy_kin.paper.setups import TABLE_OBJECTS, GraspSetup
 from synergy_kin.paper.table_csv import write_object_tables_csv
 from synergy_kin.paper.tables import TABLE_NAMES, QualityResults, quality_tables
 
@@ -63,10 +62,11 @@ def _setup_lines(setup: GraspSetup) -> list[str]:
     for role, g in (("human", setup.human), ("robot", setup.robot)):
         obj = g.object
         size = (
-            f"radius {1e3 * obj.size:.3f} mm"
+            f"radius {1e3 * obj.size[0]:.3f} mm"
             if obj.kind == "sphere"
             else (
-                f"side {1e3 * obj.size:.3f} mm, axes (columns d, u, v) {obj.axes.round(4).tolist()}"
+                f"side {1e3 * obj.size[0]:.3f} mm, axes (columns d, u, v) "
+                f"{obj.rotation.round(4).tolist()}"
             )
         )
         lines.append(
@@ -110,7 +110,7 @@ def _parameter_lines(params: QualityParameters, synergy_name: str, n_syn: int) -
 
 def _quality_markdown(results: QualityResults) -> list[str]:
     out = []
-    kinds = [k for k in OBJECT_KINDS if any(t.kind == k for t in results.tables)]
+    kinds = [k for k in TABLE_OBJECTS if any(t.kind == k for t in results.tables)]
     for kind in kinds:
         out.append(
             f"## {TABLE_NAMES.get(kind, kind)}: grasp quality evaluation for the "

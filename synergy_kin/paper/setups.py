@@ -55,11 +55,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from synergy_kin.errors import GeometryError, MappingError
+from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.surface import inward_normals, signed_distance
 from synergy_kin.hands import Hand, load_hand
 from synergy_kin.mapping import Fingertip
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper.basis import resolve_synergies
-from synergy_kin.paper.objects import OBJECT_KINDS, GraspObject
 from synergy_kin.paper.parameters import QualityParameters
 from synergy_kin.paper.placement import place_points_on_object
 
@@ -67,11 +68,15 @@ __all__ = [
     "HUMAN_HAND",
     "HUMAN_CONTACTS",
     "ROBOT_CONTACTS",
+    "TABLE_OBJECTS",
     "HandGrasp",
     "GraspSetup",
     "cube_object",
     "grasp_setup",
 ]
+
+#: The objects of the tables: a sphere (Table I) and a cube (Table II, a box of equal sides).
+TABLE_OBJECTS: tuple[str, ...] = ("sphere", "cube")
 
 FloatArray = NDArray[np.float64]
 
@@ -95,13 +100,14 @@ def _unit(v: FloatArray, what: str) -> FloatArray:
 
 def _sphere_object(points: FloatArray, radius: float | None = None) -> GraspObject:
     centre, r = min_enclosing_sphere(points)
-    return GraspObject("sphere", centre, float(r if radius is None else radius), np.eye(3))
+    return GraspObject("sphere", (float(r if radius is None else radius),), (np.eye(3), centre))
 
 
 def cube_object(
-    points: FloatArray, thumb: Sequence[bool], side: float | None, margin: float
+    points: FloatArray, thumb: Sequence[bool], side: float | None
 ) -> tuple[GraspObject, tuple[int, ...]]:
-    """The cube recipe of the module docstring on one hand's contacts."""
+    """The cube recipe of the module docstring on one hand's contacts: a box of equal sides, its
+    local x the thumb-to-fingers axis (face 0 the fingers', face 1 the thumb's)."""
     thumb_mask = np.asarray(thumb, dtype=bool)
     if thumb_mask.all() or not thumb_mask.any():
         raise GeometryError(
@@ -122,7 +128,7 @@ def cube_object(
     lateral = 0.5 * (loc[:, 1:].min(axis=0) + loc[:, 1:].max(axis=0))
     centre = f + axes @ np.array([-0.5 * s, lateral[0], lateral[1]])
     faces = tuple(1 if is_thumb else 0 for is_thumb in thumb_mask)
-    return GraspObject("cube", centre, s, axes, margin), faces
+    return GraspObject("box", (s, s, s), (axes, centre)), faces
 
 
 @dataclass(frozen=True, eq=False)
@@ -262,13 +268,14 @@ def _hand_grasp(
     faces: tuple[int, ...],
     params: QualityParameters,
 ) -> HandGrasp:
-    cube_faces = faces if obj.kind == "cube" else None
+    cube_faces = faces if obj.kind == "box" else None
     placed = place_points_on_object(
         hand,
         q_start,
         obj,
         cube_faces,
         solver=params.ik_solver,
+        margin=params.face_margin,
         tol=params.ik_tol,
         max_iter=params.ik_max_iter,
         move_object=params.move_object,
@@ -285,11 +292,11 @@ def _hand_grasp(
         q_start=q_start,
         q=q,
         contacts=p,
-        normals=obj.inward_normals(p, cube_faces),
+        normals=inward_normals(obj, p, cube_faces),
         faces=faces,
         object=obj,
         residual=residual,
-        surface_distance=float(np.abs(obj.signed_distance(p)).max()),
+        surface_distance=float(np.abs(signed_distance(obj, p)).max()),
         iterations=iterations,
         limit_margin=margin,
     )
@@ -343,8 +350,8 @@ def grasp_setup(
     -------
     GraspSetup
     """
-    if kind not in OBJECT_KINDS:
-        raise MappingError(f"unknown object {kind!r}; choose one of {', '.join(OBJECT_KINDS)}")
+    if kind not in TABLE_OBJECTS:
+        raise MappingError(f"unknown object {kind!r}; choose one of {', '.join(TABLE_OBJECTS)}")
     params = params or QualityParameters()
     h = _load(human, human_contacts)
     if robot_contacts is None:
@@ -369,15 +376,15 @@ def grasp_setup(
 
     if kind == "sphere":
         obj_h = _sphere_object(ph0)
-        obj_r = _sphere_object(pr0, k_sc * obj_h.size)
+        obj_r = _sphere_object(pr0, k_sc * obj_h.size[0])
         faces_h = tuple(-1 for _ in range(h.n_points))
         faces_r = tuple(-1 for _ in range(r.n_points))
         angle = math.nan
     else:
-        obj_h, faces_h = cube_object(ph0, human_thumb, None, params.face_margin)
-        obj_r, faces_r = cube_object(pr0, robot_thumb, k_sc * obj_h.size, params.face_margin)
-        d_h = h.hand_frame @ obj_h.axes[:, 0]
-        d_r = r.hand_frame @ obj_r.axes[:, 0]
+        obj_h, faces_h = cube_object(ph0, human_thumb, None)
+        obj_r, faces_r = cube_object(pr0, robot_thumb, k_sc * obj_h.size[0])
+        d_h = h.hand_frame @ obj_h.rotation[:, 0]
+        d_r = r.hand_frame @ obj_r.rotation[:, 0]
         angle = math.degrees(math.acos(float(np.clip(d_h @ d_r, -1.0, 1.0))))
     grasp_h = _hand_grasp(h, qh0, obj_h, faces_h, params)
     grasp_r = _hand_grasp(r, qr0, obj_r, faces_r, params)

@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from synergy_kin.paper.objects import OBJECT_KINDS
+from synergy_kin.paper.setups import TABLE_OBJECTS
 from synergy_kin.paper.tables import TABLE_NAMES
 
 __all__ = ["write_object_tables_csv"]
@@ -23,7 +23,7 @@ def write_object_tables_csv(
     rows as printed, with the robot and the row label, then ``extra_rows(table)``; their names.
     ``tables`` have ``kind``, ``robot``, ``rows``, ``columns`` and ``cells`` (with ``text``)."""
     names = []
-    for kind in OBJECT_KINDS:
+    for kind in TABLE_OBJECTS:
         of_kind = [t for t in tables if t.kind == kind]
         if not of_kind:
             continue

@@ -21,9 +21,8 @@ from synergy_kin.hands import Hand
 from synergy_kin.mapping import Mapper
 from synergy_kin.paper._shared import prepare
 from synergy_kin.paper.analysis import analyse_hand_grasp
-from synergy_kin.paper.objects import OBJECT_KINDS
 from synergy_kin.paper.parameters import QualityParameters
-from synergy_kin.paper.setups import GraspSetup, grasp_setup
+from synergy_kin.paper.setups import TABLE_OBJECTS, GraspSetup, grasp_setup
 
 __all__ = [
     "COLUMNS",
@@ -295,7 +294,7 @@ def quality_table(
 def quality_tables(
     *,
     robots: Sequence[str | Hand] = ("modular", "dlr_hit2"),
-    objects: Sequence[str] = OBJECT_KINDS,
+    objects: Sequence[str] = TABLE_OBJECTS,
     synergies: Any = None,
     synergy_name: str | None = None,
     params: QualityParameters | None = None,

@@ -43,7 +43,7 @@ from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, _color, _rgb_int
 
 if TYPE_CHECKING:
     from synergy_kin.grasp.closing import Closure
-    from synergy_kin.grasp.shapes import ObjectShape
+    from synergy_kin.grasp.objects import GraspObject
     from synergy_kin.hands import Hand
 
 __all__ = ["GraspSceneInfo", "build_grasp_scene", "export_grasp_html", "friction_cone_mesh"]
@@ -129,7 +129,7 @@ def _rotation_z_to(n: np.ndarray) -> np.ndarray:
     return np.column_stack([x, np.cross(n, x), n])
 
 
-def _object_geometry(obj: ObjectShape) -> tuple[mg.Geometry, np.ndarray]:
+def _object_geometry(obj: GraspObject) -> tuple[mg.Geometry, np.ndarray]:
     """meshcat's geometry of ``obj`` and the 4 x 4 transform that places it in the hand's base
     frame (a mesh: its convex hull, as the closing saw it)."""
     pose = np.asarray(obj.pose, dtype=float)
@@ -142,14 +142,14 @@ def _object_geometry(obj: ObjectShape) -> tuple[mg.Geometry, np.ndarray]:
         return mg.Cylinder(obj.size[1], obj.size[0]), pose @ turn
     from scipy.spatial import ConvexHull
 
-    from synergy_kin.grasp.shapes import _convex_points
+    from synergy_kin.grasp.objects import _convex_points
 
     points = _convex_points(obj.coal_geometry())
     hull = ConvexHull(points)
     return mg.TriangularMeshGeometry(points, hull.simplices.astype(np.int64)), pose
 
 
-def _object_extent(obj: ObjectShape) -> np.ndarray:
+def _object_extent(obj: GraspObject) -> np.ndarray:
     """Points (k, 3) that bound ``obj`` [m, hand base frame]: its bounding sphere's 6 poles."""
     offsets = obj.radius * np.vstack([np.eye(3), -np.eye(3)])
     return obj.center + offsets
@@ -177,7 +177,7 @@ def build_grasp_scene(
     vis: meshcat.Visualizer,
     hand: Hand,
     closure: Closure,
-    obj: ObjectShape,
+    obj: GraspObject,
     mu: float = 0.5,
     *,
     cone_length: float | None = None,

@@ -17,7 +17,7 @@ import synergy_kin as sk
 from synergy_kin.errors import ConfigurationError, UsageError
 from synergy_kin.grasp.closing import close_hand
 from synergy_kin.grasp.object_pose import default_object_pose
-from synergy_kin.grasp.shapes import ObjectShape, parse_object
+from synergy_kin.grasp.objects import GraspObject, parse_object
 from synergy_kin.hands.collision import GJK_TOLERANCE
 from synergy_kin.synergies import default_synergies
 
@@ -44,7 +44,7 @@ def allegro(paradigmatic):
 
 
 def _sphere_closure(hand, S, radius):
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (radius,)), S, 1.0, tolerance=TOL)
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (radius,)), S, 1.0, tolerance=TOL)
     return obj, close_hand(hand, obj, S, 1.0, tolerance=TOL)
 
 
@@ -116,7 +116,7 @@ def test_a_touching_link_freezes_the_joints_that_move_it(paradigmatic):
 
 def test_a_direction_that_opens_the_hand_forms_no_grasp(paradigmatic):
     hand, S = paradigmatic
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0, tolerance=TOL)
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (0.03,)), S, 1.0, tolerance=TOL)
     # the paradigmatic hand's synergy 1 flexes every finger: reversed, it opens them all
     closure = close_hand(hand, obj, S, -1.0, tolerance=TOL)
     assert not closure.formed
@@ -125,7 +125,7 @@ def test_a_direction_that_opens_the_hand_forms_no_grasp(paradigmatic):
 
 def test_opening_toward_the_lower_limits_forms_no_grasp(allegro):
     hand, S = allegro
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0, tolerance=TOL)
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (0.03,)), S, 1.0, tolerance=TOL)
     # the mapped synergy 1 mixes signs (reversed, it flexes some joints): open every joint instead
     opening = (hand.lower - hand.start)[:, None]
     closure = close_hand(hand, obj, opening, 1.0, tolerance=TOL)
@@ -137,19 +137,19 @@ def test_an_object_inside_the_hand_at_the_start_is_refused(paradigmatic):
     hand, S = paradigmatic
     palm = hand.frame_position("palm", hand.start)
     with pytest.raises(ConfigurationError, match="starts inside the hand at link .*--object-pose"):
-        close_hand(hand, ObjectShape("sphere", (0.03,), (np.eye(3), palm)), S, 1.0)
+        close_hand(hand, GraspObject("sphere", (0.03,), (np.eye(3), palm)), S, 1.0)
 
 
 def test_a_direction_of_the_wrong_length_is_refused(paradigmatic):
     hand, S = paradigmatic
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.03,)), S, 1.0)
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (0.03,)), S, 1.0)
     with pytest.raises(sk.SynergyError, match="direction"):
         close_hand(hand, obj, S, [1.0, 0.3])
 
 
 def test_a_box_closure_keeps_out_of_the_box(allegro):
     hand, S = allegro
-    obj, _ = default_object_pose(hand, ObjectShape("box", (0.04, 0.04, 0.04)), S, 1.0)
+    obj, _ = default_object_pose(hand, GraspObject("box", (0.04, 0.04, 0.04)), S, 1.0)
     closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
     assert _all_distances(hand, obj, closure.q).min() >= -COAL_PRECISION
     # the witness points are on the box's surface: one coordinate at a half side
@@ -196,7 +196,7 @@ def test_a_mesh_closes_like_the_primitive_it_describes(allegro, tmp_path):
     hand, S = allegro
     path = tmp_path / "box.stl"
     trimesh.creation.box((0.04, 0.04, 0.04)).export(path)
-    box, _ = default_object_pose(hand, ObjectShape("box", (0.04, 0.04, 0.04)), S, 1.0)
+    box, _ = default_object_pose(hand, GraspObject("box", (0.04, 0.04, 0.04)), S, 1.0)
     mesh = parse_object(f"mesh:{path}", box.pose)
     a = close_hand(hand, box, S, 1.0, tolerance=TOL)
     b = close_hand(hand, mesh, S, 1.0, tolerance=TOL)
@@ -212,7 +212,7 @@ def test_cylinder_contacts_lie_on_its_surface(paradigmatic):
     radius, length = 0.02, 0.1
     # lying across the fingers: its axis (local z) along the hand's x
     across = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-    start = ObjectShape("cylinder", (radius, length), (across, np.zeros(3)))
+    start = GraspObject("cylinder", (radius, length), (across, np.zeros(3)))
     obj, _ = default_object_pose(hand, start, S, 1.0, tolerance=TOL)
     closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
     assert closure.contacts.n >= 1
@@ -237,7 +237,7 @@ def test_a_hand_cut_out_of_an_arm_closes_in_its_base_frame(tmp_path, monkeypatch
     hand = sk.load_hand(str(path), root_link="hand_palm_link")
     assert np.linalg.norm(hand._base_pos) > 0.5  # the premise: the base is not the world
     S = (hand.upper - hand.start)[:, None]  # every joint toward its upper limit: a fist
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.01,)), S, 1.0, tolerance=TOL)
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (0.01,)), S, 1.0, tolerance=TOL)
     closure = close_hand(hand, obj, S, 1.0, tolerance=TOL)
     assert closure.formed
     rel = closure.contacts.points - obj.center
@@ -250,7 +250,7 @@ def test_a_hand_cut_out_of_an_arm_closes_in_its_base_frame(tmp_path, monkeypatch
 
 def test_a_rate_at_round_off_level_does_not_move_its_joint(allegro):
     hand, _ = allegro
-    obj = ObjectShape("sphere", (0.01,), (np.eye(3), np.array([0.0, 0.0, 0.5])))  # out of reach
+    obj = GraspObject("sphere", (0.01,), (np.eye(3), np.array([0.0, 0.0, 0.5])))  # out of reach
     S = np.zeros((hand.nq, 1))
     S[1] = 1.0  # one flexion joint closes (to its limit: nothing to touch)
     S[5] = 1e-14  # another's rate is a numerical zero
@@ -296,7 +296,7 @@ def test_a_remapped_closure_integrates_the_papers_map_along_the_motion():
         return sk.Mapper(human, robot, "sphere", "pinv", basis, synergy_indices=[0])
 
     field = RemappedSynergies(mapper())
-    far = ObjectShape("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
+    far = GraspObject("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
     n = 8
     closure = close_hand(robot, far, field, 1.0, start=mapper().q_r, max_steps=n)
     assert closure.steps == n and closure.contacts.n == 0
@@ -323,7 +323,7 @@ def test_a_remapped_closure_ends_when_the_human_hand_has_stopped():
     human, robot = sk.load_hand("paradigmatic"), sk.load_hand("allegro_right")
     mapper = sk.Mapper(human, robot, "sphere", "pinv", default_synergies(), synergy_indices=[0])
     field = RemappedSynergies(mapper)
-    far = ObjectShape("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
+    far = GraspObject("sphere", (0.01,)).moved((np.eye(3), np.array([1.0, 1.0, 1.0])))
     closure = close_hand(robot, far, field, 1.0, start=mapper.q_r, max_steps=5000)
     assert closure.steps < 5000 and closure.contacts.n == 0
     np.testing.assert_array_equal(field.human_rates(np.array([1.0])), 0.0)
@@ -331,3 +331,79 @@ def test_a_remapped_closure_ends_when_the_human_hand_has_stopped():
     moving = rates != 0
     at_limit = np.where(rates > 0, field.q_h >= human.upper, field.q_h <= human.lower)
     assert at_limit[moving].all()
+
+
+def _geometries(hand, prefix):
+    return [i for i, n in enumerate(hand.collision_model().names) if n.startswith(prefix)]
+
+
+def _pair_distance(hand, q, a, b):
+    """The signed distance of two of the hand's collision geometries at q, computed afresh."""
+    model = hand.collision_model().geometry
+    data, gdata = hand.model.createData(), pin.GeometryData(model)
+    pin.updateGeometryPlacements(hand.model, data, model, gdata, hand.to_pinocchio(q))
+    request = coal.DistanceRequest()
+    request.enable_signed_distance = True
+    ga, gb = model.geometryObjects[a], model.geometryObjects[b]
+    return coal.distance(ga.geometry, gdata.oMg[a], gb.geometry, gdata.oMg[b], request,
+                         coal.DistanceResult())  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def index_sweep(paradigmatic):
+    """The paradigmatic index finger closing and abducting toward the thumb, in joint space, with
+    nothing to grasp in reach: without its pairs it ends 4 mm into the thumb."""
+    hand, _ = paradigmatic
+    far = GraspObject("sphere", (0.01,), (np.eye(3), [0.0, 0.5, 0.5]))
+    rate = np.zeros(hand.nq)
+    rate[[hand.joint_names.index(f"index_j{j}") for j in (1, 2, 3, 4)]] = 1.0
+    return hand, far, rate
+
+
+def test_a_closure_toward_a_posture_ends_at_its_stops(index_sweep):
+    hand, far, rate = index_sweep
+    moving = rate != 0
+    goal = hand.start + 0.5 * rate * (hand.upper - hand.start)
+    lower, upper = hand.start.copy(), np.where(moving, goal, hand.start)
+    closure = close_hand(hand, far, np.eye(hand.nq), rate, stops=(lower, upper), tolerance=TOL)
+    assert closure.contacts.n == 0 and not closure.formed
+    np.testing.assert_array_equal(closure.q, upper)  # each joint stops exactly at its stop
+
+
+def test_pairs_of_the_hand_stop_the_fingers_they_join(index_sweep):
+    hand, far, rate = index_sweep
+    index, thumb = _geometries(hand, "index_link"), _geometries(hand, "thumb_")
+    pairs = [(a, b) for a in index for b in thumb]
+    free = close_hand(hand, far, np.eye(hand.nq), rate, tolerance=TOL)
+    depth = min(_pair_distance(hand, free.q, a, b) for a, b in pairs)
+    assert depth < -1e-3  # the case has something to stop
+    held = close_hand(hand, far, np.eye(hand.nq), rate, tolerance=TOL, between=pairs)
+    d = np.array([_pair_distance(hand, held.q, a, b) for a, b in pairs])
+    assert d.min() >= -COAL_PRECISION and d.min() <= TOL  # touching, not through
+    assert held.contacts.n == 0  # a touch of the hand's own shapes is no contact
+    # a pair already overlapping at the start (the knuckle sunk in the palm) is not watched:
+    # adding the index's pairs with the palm changes nothing
+    palm = _geometries(hand, "palm")
+    assert min(_pair_distance(hand, hand.start, a, b) for a in index for b in palm) < 0
+    more = close_hand(hand, far, np.eye(hand.nq), rate, tolerance=TOL,
+                      between=pairs + [(a, b) for a in index for b in palm])  # fmt: skip
+    np.testing.assert_array_equal(more.q, held.q)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"stops": ([0.0], [1.0])}, "stops must be two arrays"),
+        ({"stops": "lower"}, "stops must be two arrays"),
+        ({"stops": "swap"}, "lower <= upper"),
+        ({"between": [(0, 10_000)]}, "collision geometries"),
+        ({"between": [(3, 3)]}, "collision geometries"),
+    ],
+)
+def test_bad_stops_and_pairs(index_sweep, kwargs, match):
+    hand, far, rate = index_sweep
+    if kwargs.get("stops") == "swap":
+        kwargs = {"stops": (hand.upper, hand.lower)}
+    with pytest.raises(ConfigurationError, match=match) as exc:
+        close_hand(hand, far, np.eye(hand.nq), rate, **kwargs)
+    assert "\n" not in str(exc.value)

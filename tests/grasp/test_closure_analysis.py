@@ -17,7 +17,7 @@ from synergy_kin.grasp.closure_analysis import (
     closure_jacobian,
 )
 from synergy_kin.grasp.object_pose import default_object_pose
-from synergy_kin.grasp.shapes import ObjectShape
+from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.paper.parameters import QualityParameters
 from synergy_kin.synergies import default_synergies
 
@@ -26,7 +26,7 @@ from synergy_kin.synergies import default_synergies
 def closed():
     hand = sk.load_hand("paradigmatic")
     S = default_synergies().for_hand(hand).S[:, :2]
-    obj, _ = default_object_pose(hand, ObjectShape("sphere", (0.02,)), S, [1.0, 0.0])
+    obj, _ = default_object_pose(hand, GraspObject("sphere", (0.02,)), S, [1.0, 0.0])
     closure = close_hand(hand, obj, S, [1.0, 0.0])
     assert closure.contacts.n >= 3
     return hand, S, closure

@@ -11,12 +11,12 @@ from synergy_kin.errors import ConfigurationError
 from synergy_kin.grasp.closing import close_hand
 from synergy_kin.grasp.epsilon import ferrari_canny
 from synergy_kin.grasp.object_pose import default_object_pose
+from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.grasp.pose_search import search_object_pose
 from synergy_kin.grasp.remapped import RemappedSynergies
-from synergy_kin.grasp.shapes import ObjectShape
 from synergy_kin.synergies import default_synergies
 
-SPHERE = ObjectShape("sphere", (0.03,))
+SPHERE = GraspObject("sphere", (0.03,))
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import synergy_kin as sk
-from synergy_kin.grasp.shapes import ObjectShape, pose_from_xyz_rpy
+from synergy_kin.grasp.objects import GraspObject, pose_from_xyz_rpy
 from synergy_kin.io.grasp_plot import object_outline, stick_figure
 
 POSE = pose_from_xyz_rpy([0.01, 0.05, -0.04, 0.3, -0.2, 0.9])
@@ -19,14 +19,14 @@ def _local(points: np.ndarray) -> np.ndarray:
 
 
 def test_a_sphere_outline_lies_on_the_sphere():
-    lines, hull = object_outline(ObjectShape("sphere", (0.02,), POSE))
+    lines, hull = object_outline(GraspObject("sphere", (0.02,), POSE))
     assert hull.shape == (0, 3) and len(lines) >= 6
     np.testing.assert_allclose(np.linalg.norm(_local(np.vstack(lines)), axis=1), 0.02)
 
 
 def test_a_box_outline_is_its_twelve_edges():
     size = np.array([0.02, 0.04, 0.06])
-    lines, _ = object_outline(ObjectShape("box", tuple(size), POSE))
+    lines, _ = object_outline(GraspObject("box", tuple(size), POSE))
     assert len(lines) == 12
     local = np.abs(_local(np.vstack(lines)))
     # every end point is a corner, and every edge runs along one axis
@@ -37,7 +37,7 @@ def test_a_box_outline_is_its_twelve_edges():
 
 
 def test_a_cylinder_outline_lies_on_its_side_and_rims():
-    lines, _ = object_outline(ObjectShape("cylinder", (0.015, 0.06), POSE))
+    lines, _ = object_outline(GraspObject("cylinder", (0.015, 0.06), POSE))
     local = _local(np.vstack(lines))
     np.testing.assert_allclose(np.hypot(local[:, 0], local[:, 1]), 0.015)
     assert np.all(np.abs(local[:, 2]) <= 0.03 + 1e-12)
@@ -47,7 +47,7 @@ def test_a_mesh_is_drawn_by_its_hull_vertices(tmp_path):
     trimesh = pytest.importorskip("trimesh")
     path = tmp_path / "box.stl"
     trimesh.creation.box((0.02, 0.04, 0.06)).export(path)
-    lines, hull = object_outline(ObjectShape("mesh", (), POSE, str(path)))
+    lines, hull = object_outline(GraspObject("mesh", (), POSE, str(path)))
     assert lines == [] and hull.shape == (8, 3)
     np.testing.assert_allclose(np.abs(_local(hull)), np.tile([0.01, 0.02, 0.03], (8, 1)))
 

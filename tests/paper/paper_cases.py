@@ -18,7 +18,7 @@ import numpy as np
 from conftest import SYNGRASP
 
 from synergy_kin.paper import (
-    OBJECT_KINDS,
+    TABLE_OBJECTS,
     ClosedResults,
     GraspSetup,
     QualityResults,
@@ -51,7 +51,7 @@ def setups() -> dict[tuple[str, str], GraspSetup]:
     return {
         (robot, kind): grasp_setup(robot, kind, synergies=basis(), synergy_name="test basis")
         for robot in ROBOTS
-        for kind in OBJECT_KINDS
+        for kind in TABLE_OBJECTS
     }
 
 

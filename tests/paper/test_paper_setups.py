@@ -7,11 +7,12 @@ import paper_cases as cases
 import pytest
 
 import synergy_kin as sk
+from synergy_kin.grasp.surface import nearest_faces, signed_distance
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper import (
     HUMAN_CONTACTS,
-    OBJECT_KINDS,
     ROBOT_CONTACTS,
+    TABLE_OBJECTS,
     GraspSetup,
     QualityParameters,
     grasp_setup,
@@ -28,7 +29,7 @@ def setups() -> dict[tuple[str, str], GraspSetup]:
     return cases.setups()
 
 
-@pytest.mark.parametrize("kind", OBJECT_KINDS)
+@pytest.mark.parametrize("kind", TABLE_OBJECTS)
 @pytest.mark.parametrize("robot", cases.ROBOTS)
 @pytest.mark.parametrize("side", ["human", "robot"])
 def test_setup_contacts_lie_on_the_object_within_limits_with_inward_normals(
@@ -42,7 +43,7 @@ def test_setup_contacts_lie_on_the_object_within_limits_with_inward_normals(
     p = hand.positions(grasp.q)
     assert np.allclose(p, grasp.contacts, atol=1e-15)
     assert grasp.residual < cases.SURFACE_TOL
-    assert np.abs(obj.signed_distance(p)).max() < cases.SURFACE_TOL
+    assert np.abs(signed_distance(obj, p)).max() < cases.SURFACE_TOL
     assert np.all(grasp.q >= hand.lower) and np.all(grasp.q <= hand.upper)
     assert grasp.limit_margin >= 0.0
     n = grasp.normals
@@ -54,19 +55,21 @@ def test_setup_contacts_lie_on_the_object_within_limits_with_inward_normals(
     else:
         # the nearest face is the assigned one, the contact well inside its edges, and the
         # normal is minus that face's outward normal
-        assert obj.nearest_faces(p) == grasp.faces
-        loc = obj.local(p)
-        inner = obj.half * (1.0 - obj.face_margin) + cases.SURFACE_TOL
+        assert obj.kind == "box" and len(set(obj.size)) == 1  # a cube
+        assert nearest_faces(obj, p) == grasp.faces
+        loc = (p - obj.center) @ obj.rotation
+        inner = 0.5 * obj.size[0] * (1.0 - QualityParameters().face_margin) + cases.SURFACE_TOL
         for i, f in enumerate(grasp.faces):
             lateral = np.delete(loc[i], f // 2)
             assert np.abs(lateral).max() <= inner
-            assert np.allclose(n[i], -obj.outward_normal(f), atol=1e-12)
+            outward = (1.0 if f % 2 == 0 else -1.0) * obj.rotation[:, f // 2]
+            assert np.allclose(n[i], -outward, atol=1e-12)
             assert n[i] @ (obj.center - p[i]) > 0  # into the object
         thumb = [i for i, f in enumerate(grasp.faces) if f == 1]
         assert thumb and len(thumb) < len(grasp.faces)  # opposing faces
 
 
-@pytest.mark.parametrize("kind", OBJECT_KINDS)
+@pytest.mark.parametrize("kind", TABLE_OBJECTS)
 @pytest.mark.parametrize("robot", cases.ROBOTS)
 def test_robot_object_is_the_human_object_scaled_by_k_sc(setups, robot, kind):
     setup = setups[robot, kind]
@@ -74,8 +77,12 @@ def test_robot_object_is_the_human_object_scaled_by_k_sc(setups, robot, kind):
     r_h = min_enclosing_sphere(h.positions(setup.human.q_start))[1]
     r_r = min_enclosing_sphere(r.positions(setup.robot.q_start))[1]
     assert setup.k_sc == pytest.approx(r_r / r_h, rel=1e-12)
-    assert setup.robot.object.size == pytest.approx(setup.k_sc * setup.human.object.size, 1e-12)
-    assert setup.human.object.kind == setup.robot.object.kind == kind
+    assert setup.robot.object.size == pytest.approx(
+        tuple(setup.k_sc * v for v in setup.human.object.size), 1e-12
+    )
+    assert setup.human.object.kind == setup.robot.object.kind == (
+        "sphere" if kind == "sphere" else "box"
+    )
     assert np.allclose(setup.robot.q_start, r.start)
     assert setup.human.points == HUMAN_CONTACTS
     assert setup.robot.points == ROBOT_CONTACTS[robot]

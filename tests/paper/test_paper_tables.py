@@ -9,8 +9,8 @@ import pytest
 import synergy_kin as sk
 from synergy_kin.mapping import Mapper
 from synergy_kin.paper import (
-    OBJECT_KINDS,
     ROWS,
+    TABLE_OBJECTS,
     GraspSetup,
     QualityParameters,
     analyse_hand_grasp,
@@ -37,7 +37,11 @@ def _direct(setup: GraspSetup, S: np.ndarray, cols: list[int], params: QualityPa
     if obj.kind == "sphere":
         normals = (obj.center - p) / np.linalg.norm(obj.center - p, axis=1)[:, None]
     else:
-        normals = np.array([-obj.outward_normal(f) for f in obj.nearest_faces(p)])
+        # the face each contact is nearest, by its largest coordinate along the cube's axes
+        loc = (p - obj.center) @ obj.rotation
+        axis = np.argmax(np.abs(loc), axis=1)
+        outward = obj.rotation[:, axis].T * np.sign(loc[np.arange(len(p)), axis])[:, None]
+        normals = -outward
     return sk.analyse_grasp(
         sk.contact_jacobian(jac),
         p,
@@ -55,7 +59,7 @@ def _direct(setup: GraspSetup, S: np.ndarray, cols: list[int], params: QualityPa
     )
 
 
-@pytest.mark.parametrize("kind", OBJECT_KINDS)
+@pytest.mark.parametrize("kind", TABLE_OBJECTS)
 def test_P_column_equals_analyse_grasp_for_synergies_1_to_7(setups, basis, kind):
     setup = setups["dlr_hit2", kind]
     assert len(setup.human.points) == 4

@@ -47,10 +47,10 @@ def build_script():
     return module
 
 
-def stored_object(stored, i: int) -> pc.GraspObject:
+def stored_object(stored, i: int) -> pc.CorpusObject:
     kind = str(stored["object_kind"][i])
     n = {"sphere": 1, "cylinder": 2, "box": 3}[kind]
-    return pc.GraspObject(
+    return pc.CorpusObject(
         kind,
         tuple(float(v) for v in stored["object_size"][i][:n]),
         tuple(float(v) for v in stored["object_center"][i]),
@@ -66,14 +66,13 @@ def frame_positions(hand, q) -> np.ndarray:
     return np.array([frame.translation for frame in data.oMf])
 
 
-def finger_distances(hand, q, obj: pc.GraspObject) -> np.ndarray:
+def finger_distances(hand, q, obj: pc.CorpusObject) -> np.ndarray:
     """Each finger's smallest signed distance to ``obj``, straight from coal (no corpus code)."""
     gm = hand.geometry_model("collision")
     gd = pin.GeometryData(gm)
     pin.updateGeometryPlacements(hand.model, hand.model.createData(), gm, gd, hand.to_pinocchio(q))
-    placement = obj.placement()
-    shape = obj.geometry()
-    target = coal.Transform3s(placement.rotation, placement.translation)
+    shape = obj.shape.coal_geometry()
+    target = coal.Transform3s(obj.shape.rotation, obj.shape.center)
     out = np.full(len(pc.FINGERS), np.inf)
     for i, geom in enumerate(gm.geometryObjects):
         finger = geom.name.split("_")[0]
@@ -186,7 +185,7 @@ def test_default_synergies(hand):
 
 
 def test_one_grasp(hand):
-    sphere = pc.GraspObject("sphere", (0.025,), (-0.005, 0.08, 0.0), label="ball")
+    sphere = pc.CorpusObject("sphere", (0.025,), (-0.005, 0.08, 0.0), label="ball")
     grasp, why = pc.grasp_object(hand, sphere)
     assert why == "" and grasp is not None
     assert "thumb" in grasp.contacts and len(grasp.contacts) >= 3
@@ -199,7 +198,7 @@ def test_one_grasp(hand):
 
 
 def test_objects_out_of_reach_are_dropped(hand):
-    far = pc.GraspObject("sphere", (0.01,), (0.0, 0.25, 0.0), label="far away")
+    far = pc.CorpusObject("sphere", (0.01,), (0.0, 0.25, 0.0), label="far away")
     corpus = pc.generate_corpus(hand, [far])
     assert len(corpus) == 0 and corpus.postures.shape == (0, hand.nq)
     assert corpus.dropped[0][0] == "far away" and corpus.dropped[0][1]
@@ -209,15 +208,16 @@ def test_objects_out_of_reach_are_dropped(hand):
     ("kind", "size", "center", "match"),
     [
         ("cone", (0.01,), (0, 0.08, 0), "unknown"),
-        ("box", (0.01, 0.02), (0, 0.08, 0), "3 positive"),
-        ("sphere", (-0.01,), (0, 0.08, 0), "positive"),
-        ("cylinder", (0.01, np.nan), (0, 0.08, 0), "positive finite"),
+        ("mesh", (), (0, 0.08, 0), "unknown"),
+        ("box", (0.01, 0.02), (0, 0.08, 0), "3 finite size"),
+        ("sphere", (-0.01,), (0, 0.08, 0), "> 0"),
+        ("cylinder", (0.01, np.nan), (0, 0.08, 0), "finite size"),
         ("sphere", (0.01,), (0, np.inf, 0), "finite"),
     ],
 )
 def test_bad_objects(kind, size, center, match):
-    with pytest.raises(SynergyError, match=match) as exc:
-        pc.GraspObject(kind, size, center)
+    with pytest.raises(sk.SynergyKinError, match=match) as exc:
+        pc.CorpusObject(kind, size, center)
     assert "\n" not in str(exc.value)
 
 

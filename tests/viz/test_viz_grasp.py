@@ -20,7 +20,7 @@ from synergy_kin import viz
 from synergy_kin.errors import ConfigurationError, OutputError
 from synergy_kin.grasp.closing import close_hand
 from synergy_kin.grasp.object_pose import default_object_pose
-from synergy_kin.grasp.shapes import ObjectShape
+from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.synergies import default_synergies
 from synergy_kin.viz.grasp_scene import friction_cone_mesh
 
@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[2]
 MU = 0.5
 
 
-def _close(hand: sk.Hand, S: np.ndarray, obj: ObjectShape):
+def _close(hand: sk.Hand, S: np.ndarray, obj: GraspObject):
     placed, _ = default_object_pose(hand, obj, S, 1.0)
     return close_hand(hand, placed, S, 1.0)
 
@@ -37,7 +37,7 @@ def _close(hand: sk.Hand, S: np.ndarray, obj: ObjectShape):
 def grasp():
     hand = sk.load_hand("paradigmatic")
     S = default_synergies().for_hand(hand).S[:, :1]
-    closure = _close(hand, S, ObjectShape("sphere", (0.02,)))
+    closure = _close(hand, S, GraspObject("sphere", (0.02,)))
     assert closure.contacts.n >= 3  # the premise: a grasp with contacts to draw
     return hand, S, closure
 
@@ -102,8 +102,8 @@ def test_the_scene_puts_contacts_and_cones_on_the_closure(grasp):
 @pytest.mark.parametrize(
     "obj, geometry",
     [
-        (ObjectShape("box", (0.03, 0.03, 0.03)), "BoxGeometry"),
-        (ObjectShape("cylinder", (0.015, 0.06)), "CylinderGeometry"),
+        (GraspObject("box", (0.03, 0.03, 0.03)), "BoxGeometry"),
+        (GraspObject("cylinder", (0.015, 0.06)), "CylinderGeometry"),
     ],
 )
 def test_each_object_kind_is_drawn_in_its_pose(grasp, obj, geometry):
@@ -125,7 +125,7 @@ def test_a_mesh_object_is_its_convex_hull(grasp, tmp_path):
     hand, S, _ = grasp
     path = tmp_path / "box.stl"
     trimesh.creation.box((0.03, 0.03, 0.03)).export(path)
-    closure = _close(hand, S, ObjectShape("mesh", (), None, str(path)))
+    closure = _close(hand, S, GraspObject("mesh", (), None, str(path)))
     vis, window = cases.recording_visualizer()
     info = viz.build_grasp_scene(vis, hand, closure, closure.object)
     vertices = _vertices(_set_objects(window.commands)[info.object_node])
@@ -146,7 +146,7 @@ def test_a_hand_cut_out_of_an_arm_shows_its_contacts_on_its_links(tmp_path, monk
                         root_link="hand_palm_link")  # fmt: skip
     R, o = hand.base_pose
     assert np.linalg.norm(o) > 0.5  # the premise
-    closure = _close(hand, (hand.upper - hand.start)[:, None], ObjectShape("sphere", (0.01,)))
+    closure = _close(hand, (hand.upper - hand.start)[:, None], GraspObject("sphere", (0.01,)))
     vis, window = cases.recording_visualizer()
     info = viz.build_grasp_scene(vis, hand, closure, closure.object)
     transforms = _transforms(window.commands)
@@ -259,7 +259,7 @@ def test_a_closure_without_contacts_is_drawn_without_cones(grasp, tmp_path):
     from synergy_kin.io.grasp_plot import plot_grasp
 
     hand, S, _ = grasp
-    far = ObjectShape("sphere", (0.02,), (np.eye(3), [0.0, 0.3, 0.3]))  # out of the hand's reach
+    far = GraspObject("sphere", (0.02,), (np.eye(3), [0.0, 0.3, 0.3]))  # out of the hand's reach
     closure = close_hand(hand, far, S, 1.0)
     assert closure.contacts.n == 0 and not closure.formed
     vis, window = cases.recording_visualizer()

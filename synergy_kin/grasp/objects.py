@@ -1,5 +1,8 @@
-"""The object a hand closes on: :class:`ObjectShape`, a primitive or a mesh with its pose, as a
-coal collision geometry, and :func:`parse_object`, its command-line spelling.
+"""The object a hand grasps: :class:`GraspObject`, a primitive or a mesh with its pose, as a
+coal collision geometry, and :func:`parse_object`, its command-line spelling. It is the one object
+of the project's grasps: the closures (:mod:`synergy_kin.grasp.closing`), the paper's hand-placed
+set-ups (their contacts put on a sphere's or a box's surface, :mod:`synergy_kin.grasp.surface`)
+and the posture corpus of the default synergies.
 
 Units are SI: sizes and positions in metres, angles in radians. The pose is the object frame's
 placement in the hand's base frame (the frame of :meth:`synergy_kin.Hand.kinematics`). A sphere,
@@ -18,11 +21,12 @@ from typing import Any
 
 import coal
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import ConfigurationError, UsageError
 
-__all__ = ["OBJECT_SHAPES", "ObjectShape", "parse_object", "pose_from_xyz_rpy"]
+__all__ = ["OBJECT_SHAPES", "GraspObject", "parse_object", "pose_from_xyz_rpy"]
 
 #: The kinds of object and the number of size values each takes (a mesh: its file).
 OBJECT_SHAPES: dict[str, int] = {"sphere": 1, "box": 3, "cylinder": 2, "mesh": 0}
@@ -88,7 +92,7 @@ def _as_pose(pose: Any) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class ObjectShape:
+class GraspObject:
     """An object to grasp: its kind, sizes and pose in the hand's base frame.
 
     Parameters
@@ -161,9 +165,17 @@ class ObjectShape:
             return coal.Cylinder(self.size[0], self.size[1])
         return self._convex
 
-    def moved(self, pose: Any) -> ObjectShape:
+    def moved(self, pose: Any) -> GraspObject:
         """The same object at another pose (4 x 4 or ``(R, p)``, hand base frame)."""
-        return ObjectShape(self.kind, self.size, pose, self.path)
+        return GraspObject(self.kind, self.size, pose, self.path)
+
+    def displaced(self, translation: ArrayLike, rotation: ArrayLike | None = None) -> GraspObject:
+        """The object translated by ``translation`` [m] and turned by the rotation vector
+        ``rotation`` [rad, hand base frame] about its centre."""
+        R = self.rotation
+        if rotation is not None:
+            R = pin.exp3(np.asarray(rotation, dtype=float).reshape(3)) @ R
+        return self.moved((R, self.center + np.asarray(translation, dtype=float).reshape(3)))
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready description: kind, sizes [m], mesh file, pose (4 x 4, hand base frame)."""
@@ -207,7 +219,7 @@ def _load_convex(path: str) -> Any:
     return convex
 
 
-def parse_object(text: str, pose: ArrayLike | None = None) -> ObjectShape:
+def parse_object(text: str, pose: ArrayLike | None = None) -> GraspObject:
     """The object of a command line: ``sphere:R``, ``box:X,Y,Z``, ``cylinder:R,L`` [m] or
     ``mesh:FILE``.
 
@@ -220,7 +232,7 @@ def parse_object(text: str, pose: ArrayLike | None = None) -> ObjectShape:
 
     Returns
     -------
-    ObjectShape
+    GraspObject
 
     Raises
     ------
@@ -235,7 +247,7 @@ def parse_object(text: str, pose: ArrayLike | None = None) -> ObjectShape:
     if not sep or kind not in OBJECT_SHAPES or not rest.strip():
         raise UsageError(f"--object {text!r} cannot be read; use {_SPELLING}")
     if kind == "mesh":
-        return ObjectShape("mesh", (), pose, rest.strip())
+        return GraspObject("mesh", (), pose, rest.strip())
     try:
         size = tuple(float(v) for v in rest.split(","))
     except ValueError:
@@ -245,4 +257,4 @@ def parse_object(text: str, pose: ArrayLike | None = None) -> ObjectShape:
         raise UsageError(
             f"--object {text!r}: a {kind} takes {n} finite size(s) > 0 in metres; use {_SPELLING}"
         )
-    return ObjectShape(kind, size, pose)
+    return GraspObject(kind, size, pose)
