@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import SynergyError
+from synergy_kin.synergies.arrays import synergy_arrays
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
@@ -19,19 +20,8 @@ __all__ = ["FixedSynergies", "SynergyField", "joint_direction", "synergy_field",
 
 def synergy_matrix(hand: Hand, synergies: Any) -> np.ndarray:
     """S (nq, k) of ``hand`` from an array or a :class:`~synergy_kin.SynergyBasis` (put in the
-    hand's joint order)."""
-    if hasattr(synergies, "for_hand"):
-        S = np.asarray(synergies.for_hand(hand).S, dtype=float)
-    else:
-        S = np.asarray(synergies, dtype=float)
-    if S.ndim == 1:
-        S = S.reshape(-1, 1)
-    if S.ndim != 2 or S.shape[0] != hand.nq or not np.all(np.isfinite(S)):
-        raise SynergyError(
-            f"the synergy matrix has shape {S.shape}, expected ({hand.nq}, k) finite values for "
-            f"{hand.name}: one row per joint in the hand's order"
-        )
-    return S
+    hand's joint order): :func:`synergy_kin.synergies.arrays.synergy_arrays`."""
+    return synergy_arrays(synergies, hand)[0]
 
 
 def joint_direction(S: np.ndarray, direction: ArrayLike) -> np.ndarray:

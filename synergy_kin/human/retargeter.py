@@ -65,6 +65,7 @@ from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import fit_virtual_object
 from synergy_kin.solvers import DlsSolver, Solver, make_solver
 from synergy_kin.solvers.limits import Limit, SelfCollisionLimit
+from synergy_kin.synergies.arrays import synergy_arrays
 
 __all__ = ["ROUTES", "CALIBRATIONS", "TRACKING_DAMPING", "StepResult", "Retargeter"]
 
@@ -322,13 +323,10 @@ class Retargeter:
             from synergy_kin.synergies import SynergyBasis
 
             synergies = SynergyBasis.load(synergies)
-        basis = synergies.for_hand(model) if hasattr(synergies, "for_hand") else None
-        S = np.asarray(basis.S if basis is not None else synergies, dtype=float)
-        if S.ndim != 2 or S.shape[0] != model.nq:
-            raise MappingError(f"the synergy matrix must be ({model.nq}, nz), got {S.shape}")
+        S, mean = synergy_arrays(synergies, model)
         if isinstance(k, bool) or not (isinstance(k, int | np.integer) and 1 <= k <= S.shape[1]):
             raise MappingError(f"synergies_k must be an integer 1..{S.shape[1]}, got {k!r}")
-        mean = basis.mean if basis is not None and basis.mean is not None else model.start
+        mean = model.start if mean is None else mean
         self.S_k = S[:, : int(k)]
         self.mean = np.clip(np.asarray(mean, dtype=float), model.lower, model.upper)
         self._S_pinv = np.linalg.pinv(self.S_k)

@@ -27,32 +27,13 @@ from synergy_kin.mapping.state import MappingState
 from synergy_kin.mapping.trajectory import Trajectory
 from synergy_kin.objects import VirtualObject, fit_virtual_object
 from synergy_kin.solvers import JointLimits, Solver, make_solver
+from synergy_kin.synergies.arrays import synergy_arrays
 
 __all__ = ["MAX_STEPS", "Mapper"]
 
 #: The most steps one :meth:`Mapper.run` records (about 100 numbers each): a longer run is
 #: almost always a unit slip (dt in ms); split it, or drive :meth:`Mapper.step` yourself.
 MAX_STEPS = 1_000_000
-
-
-def _synergy_arrays(synergies: Any, human: Hand) -> tuple[np.ndarray, np.ndarray | None]:
-    """S_h (human nq x nz) in the human's joint order, and the basis's mean posture if any."""
-    if hasattr(synergies, "for_hand"):
-        basis = synergies.for_hand(human)
-        S = np.asarray(basis.S, dtype=float)
-        mean = None if basis.mean is None else np.asarray(basis.mean, dtype=float)
-    else:
-        S, mean = np.asarray(synergies, dtype=float), None
-        if S.ndim == 1:
-            S = S[:, None]
-    if S.ndim != 2 or S.shape[0] != human.nq or S.shape[1] < 1:
-        raise SynergyError(
-            f"synergy matrix has shape {S.shape}, expected ({human.nq}, nz): one row "
-            f"per joint of {human.name}"
-        )
-    if not np.all(np.isfinite(S)):
-        raise SynergyError("synergy matrix contains NaN or inf; give finite values")
-    return S, mean
 
 
 def _positive_seconds(value: float, what: str) -> float:
@@ -123,7 +104,7 @@ class Mapper:
             from synergy_kin.synergies import default_synergies
 
             synergies = default_synergies()
-        S, mean = _synergy_arrays(synergies, human)
+        S, mean = synergy_arrays(synergies, human)
         if synergy_indices is not None:
             idx = list(synergy_indices)
             if not idx or min(idx) < 0 or max(idx) >= S.shape[1]:

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 from synergy_kin.errors import SynergyError
 from synergy_kin.hands import Hand
+from synergy_kin.synergies.arrays import synergy_arrays
 
 __all__ = ["resolve_synergies"]
 
@@ -50,27 +51,8 @@ def resolve_synergies(
             ) from None
         synergies = default_synergies()
         label = label or f"default_synergies() ({getattr(synergies, 'name', 'default')})"
-    mean: Any = None
     if hasattr(synergies, "for_hand"):
-        basis = synergies.for_hand(hand)
-        S, mean = basis.S, basis.mean
         label = label or str(getattr(synergies, "name", type(synergies).__name__))
-    elif isinstance(synergies, tuple) and len(synergies) == 2:
-        S, mean = synergies
-    else:
-        S = synergies
-    S = np.asarray(S, dtype=float)
-    if S.ndim != 2 or S.shape[0] != hand.nq or S.shape[1] < 1 or not np.isfinite(S).all():
-        raise SynergyError(
-            f"synergy matrix has shape {S.shape}, expected finite ({hand.nq}, nz): one row per "
-            f"joint of {hand.name}"
-        )
-    mean_arr = None
-    if mean is not None:
-        mean_arr = np.asarray(mean, dtype=float).reshape(-1)
-        if mean_arr.shape != (hand.nq,) or not np.isfinite(mean_arr).all():
-            raise SynergyError(
-                f"mean posture has shape {mean_arr.shape}, expected finite ({hand.nq},)"
-            )
+    S, mean_arr = synergy_arrays(synergies, hand)
     label = label or f"synergy matrix {S.shape[0]} x {S.shape[1]}"
     return S, mean_arr, label

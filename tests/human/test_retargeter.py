@@ -559,8 +559,10 @@ def test_bad_set_up_raises_with_clear_messages(robots, model):
     for k in (0, 21, True, 2.5, "3"):
         _raises(sk.MappingError, "synergies_k must be an integer 1..20", Retargeter, robot,
                 "synergies", synergies_k=k)  # fmt: skip
-    _raises(sk.MappingError, "synergy matrix must be", Retargeter, robot, "synergies",
-            synergies=np.zeros((19, 3)))  # fmt: skip
+    _raises(sk.SynergyError, r"synergy matrix has shape \(19, 3\), expected \(20, nz\)",
+            Retargeter, robot, "synergies", synergies=np.zeros((19, 3)))  # fmt: skip
+    _raises(sk.SynergyError, "NaN or inf", Retargeter, robot, "synergies",
+            synergies=np.full((20, 3), np.nan))  # fmt: skip
     _raises(sk.MappingError, "unknown calibration 'middle'", Retargeter, robot,
             calibration="middle")  # fmt: skip
     _raises(sk.MappingError, "calibration frame has shape", Retargeter, robot,
