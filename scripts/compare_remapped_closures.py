@@ -1,8 +1,10 @@
 """Closed grasps of the paper's set-ups along mapped synergy 1: mapped once at the start (as
 ``quality --closed`` closes) against mapped anew at every step (``RemappedSynergies``).
 
-Not a test: run it and read it. Each robot closes from its set-up's start on the object
-``quality --closed`` places for it (along the fixed direction), for the columns VE, VS and F.
+Not a test: run it and read it. Each robot closes from its set-up's start, for the columns VE,
+VS and F: mapped once, on the object ``quality --closed`` places for it (on the straight path of
+the fixed direction); remapped, on that same object; and remapped, on the object placed by the
+same rule on the remapped motion's own path (:func:`synergy_kin.paper.closed_objects.field_path`).
 
     python scripts/compare_remapped_closures.py [--synergies FILE --mean FILE]
 """
@@ -18,7 +20,7 @@ from synergy_kin.grasp.epsilon import ferrari_canny
 from synergy_kin.grasp.remapped import RemappedSynergies
 from synergy_kin.paper import grasp_setup
 from synergy_kin.paper._shared import prepare
-from synergy_kin.paper.closed_objects import closing_object
+from synergy_kin.paper.closed_objects import closing_object, field_path
 from synergy_kin.paper.closed_tables import closing_sign
 from synergy_kin.paper.tables import COLUMN_METHODS, QualityParameters, mapped_synergy_matrices
 from synergy_kin.synergies import SynergyBasis
@@ -43,7 +45,8 @@ def main() -> None:
     basis = SynergyBasis.load(args.synergies, mean=args.mean) if args.synergies else None
     params, human, S_h, mean, label = prepare(QualityParameters(), None, basis, args.synergies)
     print(f"basis: {label}; contacts / fingers touched / epsilon (mu {params.mu})")
-    print(f"{'robot':9s} {'object':6s} col  {'mapped once':>22s}   {'remapped every step':>22s}")
+    print(f"{'robot':9s} {'object':6s} col  {'mapped once':>22s}   {'remapped':>22s}   "
+          f"{'remapped, its object':>22s}")  # fmt: skip
     for robot in ("modular", "dlr_hit2"):
         for kind in ("sphere", "cube"):
             setup = grasp_setup(robot, kind, synergies=(S_h, mean), synergy_name=label,
@@ -68,12 +71,19 @@ def main() -> None:
                 mapper = sk.Mapper(hand_h, hand_r, method, params.solver, S_h[:, :1],
                                    human_q0=qh0, robot_q0=qr0, k_sc=setup.k_sc,
                                    **params.method_options(method))  # fmt: skip
-                again = close_hand(hand_r, obj, RemappedSynergies(mapper), sign, start=qr0)
+                field = RemappedSynergies(mapper)
+                again = close_hand(hand_r, obj, field, sign, start=qr0)
+                own, _ = closing_object(
+                    hand_r, kind, qr0, field_path(hand_r, field, qr0, [sign]),
+                    thumb=[thumb[j] for j in setup.pairs], tolerance=CONTACT_TOLERANCE,
+                    size=setup.k_sc * obj_h.size[0], reach=setup.k_sc * reach,
+                )  # fmt: skip
+                placed = close_hand(hand_r, own, field, sign, start=qr0)
                 cells = [
                     f"{c.contacts.n} / {sum(c.touched)} / {_epsilon(c, params.mu):.3f}"
-                    for c in (once, again)
+                    for c in (once, again, placed)
                 ]
-                print(f"{robot:9s} {kind:6s} {col:3s}  {cells[0]:>22s}   {cells[1]:>22s}")
+                print(f"{robot:9s} {kind:6s} {col:3s}  " + "   ".join(f"{c:>22s}" for c in cells))
 
 
 if __name__ == "__main__":

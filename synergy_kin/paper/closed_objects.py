@@ -36,14 +36,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
+from synergy_kin.grasp.closing import ZERO_RTOL
 from synergy_kin.grasp.object_pose import SEARCH_REACH, SEARCH_STEP
 from synergy_kin.grasp.object_scene import ObjectScene
 from synergy_kin.grasp.objects import GraspObject
+from synergy_kin.grasp.synergy_field import SynergyField
 from synergy_kin.hands import Hand
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper.setups import cube_object
 
-__all__ = ["ClosingPath", "closing_object", "closing_path"]
+__all__ = ["ClosingPath", "closing_object", "closing_path", "field_path"]
 
 #: Largest joint change [rad] between two samples of the path.
 PATH_STEP = 0.02
@@ -96,7 +98,43 @@ def closing_path(hand: Hand, q0: np.ndarray, qdot: np.ndarray) -> ClosingPath:
     span = float(np.max(hand.upper - hand.lower))
     n = 1 if scale == 0.0 else int(np.ceil(span / PATH_STEP)) + 1
     ts = np.linspace(0.0, span / scale if scale else 0.0, n)
-    qs = np.array([hand.clip(q0 + t * qdot) for t in ts])
+    return _path_of(hand, np.array([hand.clip(q0 + t * qdot) for t in ts]))
+
+
+def field_path(
+    hand: Hand,
+    field: SynergyField,
+    q0: np.ndarray,
+    direction: np.ndarray,
+    *,
+    max_steps: int = 10_000,
+) -> ClosingPath:
+    """The tips' enclosing spheres along the free motion of ``field`` from ``q0`` (nothing to
+    touch): Euler steps whose largest joint change is :data:`PATH_STEP`, each joint stopping at
+    the limit it moves toward, until nothing moves. For synergies mapped anew at every step
+    (:class:`~synergy_kin.grasp.remapped.RemappedSynergies`) the path bends with the map, and
+    an object placed on it is where that motion closes.
+    """
+    field.reset()
+    d = np.atleast_1d(np.asarray(direction, dtype=float))
+    q = hand.clip(np.asarray(q0, dtype=float))
+    qs = [q]
+    for _ in range(max_steps):
+        v = field.joint_rates(q, d)
+        moves = np.abs(v) > ZERO_RTOL * np.abs(v).max(initial=0.0)
+        moves &= ~((q >= hand.upper) & (v > 0)) & ~((q <= hand.lower) & (v < 0))
+        if not moves.any():
+            break
+        v = np.where(moves, v, 0.0)
+        amount = PATH_STEP / float(np.abs(v).max())
+        q = hand.clip(q + amount * v)
+        field.advance(amount, d)
+        qs.append(q)
+    field.reset()
+    return _path_of(hand, np.array(qs))
+
+
+def _path_of(hand: Hand, qs: np.ndarray) -> ClosingPath:
     spheres = [min_enclosing_sphere(hand.positions(q)) for q in qs]
     centres = np.array([c for c, _ in spheres], dtype=float)
     radii = np.array([r for _, r in spheres], dtype=float)
@@ -107,7 +145,7 @@ def closing_object(
     hand: Hand,
     kind: str,
     q0: np.ndarray,
-    qdot: np.ndarray,
+    qdot: np.ndarray | ClosingPath,
     *,
     thumb: Sequence[bool],
     tolerance: float,
@@ -122,8 +160,11 @@ def closing_object(
         Reference points: the contact tips.
     kind : str
         ``"sphere"`` or ``"cube"``.
-    q0, qdot : ndarray, (nq,)
-        The start [rad] and the joint direction of the closure.
+    q0 : ndarray, (nq,)
+        The start [rad].
+    qdot : ndarray, (nq,), or ClosingPath
+        The joint direction of the closure (its path the straight line,
+        :func:`closing_path`), or its path when it bends (:func:`field_path`).
     thumb : sequence of bool
         Which tips oppose the others (the cube's thumb face).
     tolerance : float
@@ -145,7 +186,7 @@ def closing_object(
     ConfigurationError
         No pose within reach of the palm clears the hand at the start.
     """
-    path = closing_path(hand, q0, qdot)
+    path = qdot if isinstance(qdot, ClosingPath) else closing_path(hand, q0, qdot)
     if reach is None:
         reach = 0.5 * float(path.radii[0] + path.radii.min())
     i = path.first_within(reach)

@@ -178,3 +178,39 @@ def test_the_objects_clear_the_hands_at_their_starts_and_follow_the_rule(results
         for col in COLUMNS[1:]:
             g = t.grasps[col]
             assert _signed_distances(g.hand, g.hand.start, g.closure.object).min() > 1e-3
+
+
+def test_a_field_s_path_follows_its_motion():
+    """The free path of a fixed synergy runs on the clipped straight line until every moving
+    joint is at its limit; a remapped synergy's bends away from it."""
+    import synergy_kin as sk
+    from synergy_kin.grasp.remapped import RemappedSynergies
+    from synergy_kin.grasp.synergy_field import FixedSynergies
+    from synergy_kin.paper.closed_objects import PATH_STEP, field_path
+    from synergy_kin.synergies import default_synergies
+
+    human, robot = sk.load_hand("paradigmatic"), sk.load_hand("modular")
+    basis = default_synergies().for_hand(human)
+    mapper = sk.Mapper(human, robot, "ellipsoid", "pinv", basis.S[:, :1], human_q0=basis.mean)
+    S = np.asarray(mapper.synergy_matrix())
+    sign = closing_sign(robot, robot.start, S[:, 0])
+    fixed = field_path(robot, FixedSynergies(S), robot.start, np.array([sign]))
+    qdot = sign * S[:, 0]
+    end = np.where(qdot > 0, robot.upper, robot.lower)
+    moving = np.abs(qdot) > 1e-9 * np.abs(qdot).max()
+    np.testing.assert_array_equal(fixed.q[-1][moving], end[moving])
+    # every sample lies on the clipped line: q = clip(q0 + t qdot) for the t of a joint that
+    # is still moving
+    for q in fixed.q[1:]:
+        free = (q > robot.lower) & (q < robot.upper) & (np.abs(qdot) > 1e-9)
+        if free.any():
+            i = int(np.flatnonzero(free)[0])
+            t = (q[i] - robot.start[i]) / qdot[i]
+            np.testing.assert_allclose(q, robot.clip(robot.start + t * qdot), atol=1e-12)
+    steps = np.abs(np.diff(fixed.q, axis=0)).max(axis=1)
+    assert np.all(steps <= PATH_STEP * (1 + 1e-12))
+    remapped = RemappedSynergies(mapper)
+    bent = field_path(robot, remapped, robot.start, np.array([sign]))
+    again = field_path(robot, remapped, robot.start, np.array([sign]))
+    np.testing.assert_array_equal(bent.q, again.q)  # the field is reset: the same path
+    assert np.abs(bent.q[-1] - fixed.q[-1]).max() > 1e-3  # the remapped motion ends elsewhere
