@@ -16,6 +16,11 @@ geometry is closer than ``-tolerance`` to the object: every accepted step has al
 geometries' distances >= 0 (coal's), and a start may touch the object at most ``tolerance``
 deep.
 
+The same loop closes toward a posture rather than to the limits (``stops``: where each joint
+stops) and lets pairs of the hand's own geometries stop a finger as the object does (``between``:
+a finger closing onto the palm or the thumb; a pair that overlaps at the start is not watched),
+without contacts: the posture corpus of the default synergies is made this way.
+
 A grasp is *formed* when at least two of the fingers and the palm touch; whether it resists
 every wrench is for the Ferrari–Canny ε (:mod:`synergy_kin.grasp.epsilon`) to say.
 

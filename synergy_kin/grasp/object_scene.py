@@ -49,8 +49,11 @@ class ObjectScene:
         model = self.collision.geometry
         self.objects = list(model.geometryObjects)
         n = len(self.objects)
-        #: the hand's pairs of geometries watched besides the object (P, 2)
-        self.pairs = np.array(between, dtype=int).reshape(-1, 2)
+        try:
+            #: the hand's pairs of geometries watched besides the object (P, 2)
+            self.pairs = np.array(between, dtype=int).reshape(-1, 2)
+        except (TypeError, ValueError):
+            self.pairs = np.full((1, 2), -1)
         if self.pairs.size and (
             self.pairs.min() < 0
             or self.pairs.max() >= n

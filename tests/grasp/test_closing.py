@@ -398,6 +398,8 @@ def test_pairs_of_the_hand_stop_the_fingers_they_join(index_sweep):
         ({"stops": "swap"}, "lower <= upper"),
         ({"between": [(0, 10_000)]}, "collision geometries"),
         ({"between": [(3, 3)]}, "collision geometries"),
+        ({"between": [(1, 2, 3)]}, "collision geometries"),
+        ({"between": "palm"}, "collision geometries"),
     ],
 )
 def test_bad_stops_and_pairs(index_sweep, kwargs, match):
