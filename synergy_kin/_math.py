@@ -5,11 +5,39 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["PINV_RCOND", "pinv", "skew"]
+__all__ = ["PINV_RCOND", "ROTATION_TOL", "pinv", "rotation", "skew"]
 
 #: Relative singular-value cut-off of every pseudo-inverse taken by synergy_kin (the robot's point
 #: Jacobian, the A matrices): singular values below ``PINV_RCOND`` times the largest are zero.
 PINV_RCOND = 1e-12
+
+
+#: How far from orthonormal a given rotation may be, ``max |R R^T - I|``: a rotation written with
+#: 7 significant digits (float32, a config file, a printed matrix) is off by about 1e-7, and a
+#: matrix not meant as a rotation by far more than 1e-6.
+ROTATION_TOL = 1e-6
+
+
+def rotation(matrix: ArrayLike) -> NDArray[np.float64] | None:
+    """The rotation ``matrix`` is meant as, or None when it is none.
+
+    A finite 3 x 3 matrix with det > 0 within :data:`ROTATION_TOL` of orthonormal is a rotation;
+    one off by more than round-off is replaced by the nearest rotation (the polar factor, from the
+    SVD), so that what follows computes with an exact one.
+    """
+    try:
+        R = np.array(matrix, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    if R.shape != (3, 3) or not np.all(np.isfinite(R)) or np.linalg.det(R) <= 0:
+        return None
+    off = float(np.abs(R @ R.T - np.eye(3)).max())
+    if off > ROTATION_TOL:
+        return None
+    if off > 1e-12:
+        U, _, Vt = np.linalg.svd(R)
+        R = U @ Vt
+    return R
 
 
 def pinv(a: ArrayLike) -> NDArray[np.float64]:

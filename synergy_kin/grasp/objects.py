@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from synergy_kin._math import rotation
 from synergy_kin.errors import ConfigurationError, UsageError
 
 __all__ = ["OBJECT_SHAPES", "GraspObject", "parse_object", "pose_from_xyz_rpy"]
@@ -76,17 +77,13 @@ def _as_pose(pose: Any) -> np.ndarray:
                 f"object pose has shape {T.shape}, expected (4, 4) or a pair (R, p); give the "
                 "object frame in the hand's base frame"
             )
-    R = T[:3, :3]
-    if (
-        not np.all(np.isfinite(T))
-        or not np.allclose(R @ R.T, np.eye(3), atol=1e-9)
-        or np.linalg.det(R) < 0
-        or not np.allclose(T[3], (0.0, 0.0, 0.0, 1.0))
-    ):
+    R = rotation(T[:3, :3])
+    if R is None or not np.all(np.isfinite(T)) or not np.allclose(T[3], (0.0, 0.0, 0.0, 1.0)):
         raise ConfigurationError(
             "object pose is not a rigid transform (finite, R orthonormal with det +1, last row "
             "0 0 0 1); give a rotation and a position [m]"
         )
+    T[:3, :3] = R
     T.setflags(write=False)
     return T
 

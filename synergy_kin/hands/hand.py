@@ -21,6 +21,7 @@ import pinocchio as pin
 import yourdfpy
 
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
+from synergy_kin._math import rotation
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
 
@@ -44,8 +45,8 @@ __all__ = ["Hand"]
 def _rotation(matrix: Sequence[Sequence[float]] | np.ndarray | None, name: str) -> np.ndarray:
     if matrix is None:
         return np.eye(3)
-    R = np.asarray(matrix, dtype=float)
-    if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+    R = rotation(matrix)
+    if R is None:
         raise HandError(
             f"hand_frame of {name} is not a 3 x 3 rotation (orthonormal, det +1); "
             "give its rows as the common x, y, z axes in base coordinates"

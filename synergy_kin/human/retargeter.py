@@ -32,6 +32,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from synergy_kin._math import rotation as as_rotation
 from synergy_kin.errors import ConfigurationError, HandError, MappingError, SynergyKinWarning
 from synergy_kin.hands import Hand, load_hand
 from synergy_kin.hands.frame import open_configuration
@@ -279,13 +280,8 @@ class Retargeter:
         if rotation is None:
             return None
         flat = np.asarray(rotation, dtype=float).reshape(-1)
-        R = flat.reshape(3, 3) if flat.size == 9 else flat
-        if (
-            R.shape != (3, 3)
-            or not np.isfinite(R).all()
-            or not np.allclose(R @ R.T, np.eye(3), atol=1e-6)
-            or np.linalg.det(R) < 0
-        ):
+        R = as_rotation(flat.reshape(3, 3) if flat.size == 9 else flat)
+        if R is None:
             raise MappingError("the keypoint rotation must be a 3 x 3 rotation matrix (det +1)")
         return R
 
