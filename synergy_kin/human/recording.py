@@ -28,6 +28,7 @@ from synergy_kin._files import is_number, read_npy
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.human.frames import (
     HAND_SIZE_RANGE,
+    check_frame_sizes,
     check_hand_size,
     hand_size,
     keypoint_frames,
@@ -119,8 +120,10 @@ def _times_from(t: np.ndarray | None, path: Path) -> str:
 
 
 def check_keypoints(frames: np.ndarray, source: str = "keypoints") -> np.ndarray:
-    """Keypoint frames as a float array (T, 21, 3) [m], checked for shape and units (the rules
-    of one frame, :mod:`synergy_kin.human.frames`, on the recording's median hand)."""
+    """Keypoint frames as a float array (T, 21, 3) [m], checked for shape and units: the
+    recording's median hand first (a whole recording in other units says so), then every frame
+    (one frame in other units is named by its index), by the rules of one frame
+    (:mod:`synergy_kin.human.frames`)."""
     arr = keypoint_frames(frames, source)
     if np.isnan(arr).all(axis=(1, 2)).all():
         raise ConfigurationError(f"{source}: every frame is NaN (no hand tracked); nothing to map")
@@ -133,6 +136,7 @@ def check_keypoints(frames: np.ndarray, source: str = "keypoints") -> np.ndarray
             "the keypoint frame; give them"
         )
     check_hand_size(float(np.median(sizes[sized])), source)
+    check_frame_sizes(arr, "keypoint frame" if source == "keypoints" else f"{source} frame")
     return arr
 
 

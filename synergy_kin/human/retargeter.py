@@ -592,8 +592,7 @@ class Retargeter:
         arr = np.asarray(frames, dtype=float)
         keypoints = arr.ndim == 3 or (arr.ndim == 2 and arr.shape[1] == 3 * N_LANDMARKS)
         if keypoints:
-            arr = check_keypoints(arr)
-            check_frame_sizes(arr, "keypoint frame")  # each frame, as step_result checks one
+            arr = check_keypoints(arr)  # each frame too, as a step checks one
         else:
             arr = check_angles(arr, self.fit.hand.nq)
         times = frame_times(

@@ -140,6 +140,16 @@ def test_keypoints_in_other_units(tmp_path, keypoints, factor, hint):
     assert "wrist to middle knuckle" in message
 
 
+def test_one_frame_in_other_units_is_named_when_read(tmp_path, keypoints):
+    """The recording's median hand is in metres, one frame is in millimetres: reading it names
+    the frame, as retargeting it would."""
+    mixed = keypoints.copy()
+    mixed[2] *= 1000.0
+    np.save(tmp_path / "kp.npy", mixed)
+    message = _raises("millimetres", read_keypoints, tmp_path / "kp.npy", fps=30.0)
+    assert "kp.npy frame 2" in message
+
+
 def test_keypoints_with_inf_or_all_nan():
     bad = np.zeros((2, 21, 3))
     bad[:, 9, 2] = 0.09
