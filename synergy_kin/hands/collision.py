@@ -17,8 +17,7 @@ pairs that may have come within reach since it last did (:attr:`CollisionModel.s
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import coal
 import numpy as np
@@ -36,9 +35,9 @@ __all__ = ["GJK_TOLERANCE", "CollisionModel", "PairDistance"]
 GJK_TOLERANCE = 1e-9
 
 
-@dataclass(frozen=True)
-class PairDistance:
-    """One pair's distance now.
+class PairDistance(NamedTuple):
+    """One pair's distance now (a named tuple: a loop builds several a step, and a frozen
+    dataclass costs three times as much to build).
 
     Attributes
     ----------
