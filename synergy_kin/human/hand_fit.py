@@ -20,6 +20,9 @@ size.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
@@ -105,15 +108,22 @@ class HandFit:
         out[fingers[:, 1:]] = model_points[fingers[:, :1]] + np.cumsum(scaled, axis=1)
         return out
 
-    def fit_posture(self, keypoints: np.ndarray) -> np.ndarray:
-        """Joint angles [rad] fitted to one frame ``keypoints`` (21, 3) on its own (a
-        calibration frame), at its own scale; the frame-by-frame state is left as it was."""
+    @contextmanager
+    def alone(self) -> Iterator[None]:
+        """Fits of a frame on its own (a calibration frame) inside: the fit starts afresh (its
+        own scale, from the open hand), and the frame-by-frame state is back as it was after."""
         state = self.scale, self.q, self._warm
         try:
             self.reset()
-            return self.fit(keypoints)[0]
+            yield
         finally:
             self.scale, self.q, self._warm = state
+
+    def fit_posture(self, keypoints: np.ndarray) -> np.ndarray:
+        """Joint angles [rad] fitted to one frame ``keypoints`` (21, 3) on its own (a
+        calibration frame), at its own scale; the frame-by-frame state is left as it was."""
+        with self.alone():
+            return self.fit(keypoints)[0]
 
     def fit(self, keypoints: np.ndarray) -> tuple[np.ndarray, float]:
         """Joint angles [rad] of the paradigmatic hand fitted to ``keypoints`` (21, 3), and the

@@ -82,15 +82,13 @@ class SynergyFit:
     def fit_posture(self, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`fit_frame` of one frame on its own (a calibration frame), at its own scale; the
         frame-by-frame state (this fit's and the free fit's) is left as it was."""
-        free = self.fit.scale, self.fit.q, self.fit._warm
         state = self.z, self._warm
-        try:
-            self.fit.reset()
-            self.reset()
-            return self.fit_frame(keypoints)
-        finally:
-            self.fit.scale, self.fit.q, self.fit._warm = free
-            self.z, self._warm = state
+        with self.fit.alone():
+            try:
+                self.reset()
+                return self.fit_frame(keypoints)
+            finally:
+                self.z, self._warm = state
 
     def fit_frame(self, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The posture [rad] and the synergy coordinates ``z`` fitted to ``keypoints`` (21, 3)
