@@ -118,6 +118,8 @@ def _collisions() -> None:
     state = HandState(hand, hand.start, collisions=True)
     near = state.distances(1.0)
     state.distance_jacobians(near[:2])
+    pairs = np.array([pd.pair for pd in near[:2]], dtype=np.int64)
+    state.pairs_moving_beyond(pairs, hand.start, np.zeros(2), np.zeros(2, dtype=bool))
 
 
 #: The groups of kernels compiled together, by name.

@@ -6,7 +6,7 @@ import numpy as np
 
 from synergy_kin._kernels.jit import kernel
 
-__all__ = ["distance_rows", "unsure_pairs"]
+__all__ = ["distance_rows", "pairs_moving_beyond", "unsure_pairs"]
 
 
 @kernel
@@ -52,6 +52,30 @@ def unsure_pairs(q, ref_q, last, first, second, sweep, reach):
             if change > 0.0:  # an unbounded sweep (inf) counts only when its joint moved
                 moved += (sweep[a, j] + sweep[b, j]) * change
         if not last[k] - moved >= reach:
+            out[n] = k
+            n += 1
+    return out[:n]
+
+
+
+@kernel
+def pairs_moving_beyond(step, pairs, skip, room, first, second, sweep):
+    """Indices k (into ``pairs``, ``skip[k]`` False) of the pairs whose distance may change by
+    more than ``room[k]`` [m] for the joint change ``step`` (nq,): by the bound ``sum_j
+    (sweep[a, j] + sweep[b, j]) |step_j|`` for geometries a, b (``first``, ``second`` of each
+    pair), an unbounded sweep (inf) counting only where its joint moves."""
+    out = np.empty(pairs.shape[0], dtype=np.int64)
+    n = 0
+    for k in range(pairs.shape[0]):
+        if skip[k]:
+            continue
+        a, b = first[pairs[k]], second[pairs[k]]
+        moved = 0.0
+        for j in range(step.shape[0]):
+            change = abs(step[j])
+            if change > 0.0:
+                moved += (sweep[a, j] + sweep[b, j]) * change
+        if moved > room[k]:
             out[n] = k
             n += 1
     return out[:n]

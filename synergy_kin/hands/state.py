@@ -76,19 +76,44 @@ class HandState:
 
     def distances(self, reach: float) -> list[PairDistance]:
         """The self-collision pairs within ``reach`` [m] now, with their signed distances and
-        witness points. Only the pairs that may be within it are computed: those whose distance,
-        when last computed, less the most their links can have moved since (a bound from the
-        joints' changes, :attr:`CollisionModel.sweep`), is under ``reach``; so no pair closer
-        than ``reach`` is left out."""
+        witness points (:meth:`near_pairs`, then :meth:`last_results`)."""
+        pairs, _ = self.near_pairs(reach)
+        return self.last_results(pairs)
+
+    def near_pairs(self, reach: float) -> tuple[np.ndarray, np.ndarray]:
+        """The indices of the self-collision pairs within ``reach`` [m] now and their signed
+        distances [m], without witness points (:meth:`last_results` reads them). Only the pairs
+        that may be within it are computed: those whose distance, when last computed, less the
+        most their links can have moved since (a bound from the joints' changes,
+        :attr:`CollisionModel.sweep`), is under ``reach``; so no pair closer than ``reach`` is
+        left out."""
         if self.collision is None or self.geometry_data is None:
-            return []
-        model = self.collision
+            return np.zeros(0, dtype=np.int64), np.zeros(0)
         unsure = self.unsure_pairs(self.q, reach)
-        d = model.distance_values(self.geometry_data, unsure)
+        d = self.collision.distance_values(self.geometry_data, unsure)
         self._last[unsure] = d
         self._ref_q[unsure] = self.q
-        # the witness points only for the pairs within reach: the others need none
-        return model.last_results(self.geometry_data, unsure[d < reach])
+        within = d < reach
+        return unsure[within], d[within]
+
+    def last_results(self, pairs: Sequence[int] | np.ndarray) -> list[PairDistance]:
+        """The pairs' distances and witness points as last computed (by :meth:`near_pairs`,
+        :meth:`distances` or :meth:`pair_distances`, at the state's configuration then)."""
+        if self.collision is None or self.geometry_data is None:
+            return []
+        return self.collision.last_results(self.geometry_data, pairs)
+
+    def pairs_moving_beyond(
+        self, pairs: np.ndarray, step: np.ndarray, room: np.ndarray, skip: np.ndarray
+    ) -> np.ndarray:
+        """The indices k (into ``pairs``, ``skip[k]`` False) of the pairs whose distance may
+        change by more than ``room[k]`` [m] for the joint change ``step`` (nq,) [rad] (the broad
+        phase's bound, :attr:`CollisionModel.sweep`); none without collision geometry."""
+        if self.collision is None:
+            return np.zeros(0, dtype=np.int64)
+        return kernels.pairs_moving_beyond(
+            step, pairs, skip, room, self._first, self._second, self.collision.sweep
+        )
 
     def unsure_pairs(self, q: np.ndarray, reach: float) -> np.ndarray:
         """The indices of the pairs that may be within ``reach`` [m] at ``q`` (float (nq,)):

@@ -215,9 +215,8 @@ class ObjectTracker:
             objective = extra.objective(state, dt)
             if objective is not None:
                 objectives.append(objective)
-        rows = [limit.constraint(state, dt) for limit in self.rows]
-        qdot = self.solver.solve_problem(
-            objectives, q_r, self.limits, dt, rows, self.robot.generic_rank
+        qdot = self.solver.solve_limited(
+            objectives, q_r, self.limits, dt, self.rows, state, self.robot.generic_rank
         )
         q = q_r + dt * qdot
         if not self.solver.enforces_limits:

@@ -10,8 +10,9 @@ backend's tolerance never leaks out as a limit violation.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from ctypes import c_int
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -26,8 +27,17 @@ from synergy_kin.solvers.dls import (
     rank_arg,
 )
 from synergy_kin.solvers.limits import JointLimits
-from synergy_kin.solvers.problem import Constraint
+from synergy_kin.solvers.problem import (
+    Constraint,
+    Objective,
+    stack_constraints,
+    stack_objectives,
+)
 from synergy_kin.solvers.solver import register_solver
+
+if TYPE_CHECKING:
+    from synergy_kin.hands.state import HandState
+    from synergy_kin.solvers.limits import Limit
 
 __all__ = ["QP_BACKENDS", "Daqp", "qp_backends", "QpSolver"]
 
@@ -132,6 +142,56 @@ class QpSolver(DlsSolver):
 
         return qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
 
+    def _objective(
+        self, J: np.ndarray, target: np.ndarray, rank: int | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The QP's ``P`` and ``c`` (the DLS objective) of a checked system."""
+        r = rank_arg(rank)
+        P, c, status = kernels.qp_objective(
+            J, target, r, self.damping, self.singular_threshold, -1.0
+        )
+        if status == kernels.DLS_NEEDS_SIGMA:
+            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
+        return P, c
+
+    def _solve_qp(
+        self,
+        P: np.ndarray,
+        c: np.ndarray,
+        lb: np.ndarray,
+        ub: np.ndarray,
+        rows: Constraint | None,
+    ) -> np.ndarray:
+        """The QP's solution in the box (and under ``rows``), projected onto the box. Where the
+        rows and the box have no common point, the box-only solution (:attr:`infeasible`
+        counts it)."""
+        if rows is None:
+            x = self._solve_box(P, c, lb, ub)
+            if x is None or not np.isfinite(x).all():
+                raise SolverError(
+                    f"QP backend {self.backend} found no solution; try another backend or dls"
+                )
+        else:
+            if self._daqp is not None:
+                x = self._daqp.rows(P, c, lb, ub, rows)
+            else:
+                import qpsolvers
+
+                x = qpsolvers.solve_qp(
+                    P, c, G=rows.G, h=rows.h, lb=lb, ub=ub, solver=self.backend, **self._options
+                )
+            if x is None or not np.isfinite(x).all():
+                self.infeasible += 1
+                return self._solve_qp(P, c, lb, ub, None)
+        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+
+    def _bounds(
+        self, q: np.ndarray | None, limits: JointLimits | None, dt: float | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        if q is None or limits is None or dt is None:
+            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        return limits.step_bounds(q, dt)
+
     def solve(
         self,
         J: np.ndarray,
@@ -141,22 +201,10 @@ class QpSolver(DlsSolver):
         dt: float | None = None,
         rank: int | None = None,
     ) -> np.ndarray:
-        if q is None or limits is None or dt is None:
-            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        lb, ub = self._bounds(q, limits, dt)
         J, target = check_system(J, target, columns=False)
-        r = rank_arg(rank)
-        P, c, status = kernels.qp_objective(
-            J, target, r, self.damping, self.singular_threshold, -1.0
-        )
-        if status == kernels.DLS_NEEDS_SIGMA:
-            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
-        lb, ub = limits.step_bounds(q, dt)
-        x = self._solve_box(P, c, lb, ub)
-        if x is None or not np.isfinite(x).all():
-            raise SolverError(
-                f"QP backend {self.backend} found no solution; try another backend or dls"
-            )
-        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+        P, c = self._objective(J, target, rank)
+        return self._solve_qp(P, c, lb, ub, None)
 
     def solve_with_rows(
         self,
@@ -171,25 +219,29 @@ class QpSolver(DlsSolver):
         """:meth:`solve` under the rows ``G q̇ <= h`` too. Where the rows and the box have no
         common point (a step cannot undo a penetration within the joint limits), the box-only
         solution is returned and :attr:`infeasible` counts it."""
-        if q is None or limits is None or dt is None:
-            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
+        lb, ub = self._bounds(q, limits, dt)
         J, target = check_system(J, target, columns=False)
-        r = rank_arg(rank)
-        P, c, status = kernels.qp_objective(
-            J, target, r, self.damping, self.singular_threshold, -1.0
-        )
-        if status == kernels.DLS_NEEDS_SIGMA:
-            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
-        lb, ub = limits.step_bounds(q, dt)
-        if self._daqp is not None:
-            x = self._daqp.rows(P, c, lb, ub, rows)
-        else:
-            import qpsolvers
+        P, c = self._objective(J, target, rank)
+        return self._solve_qp(P, c, lb, ub, rows)
 
-            x = qpsolvers.solve_qp(
-                P, c, G=rows.G, h=rows.h, lb=lb, ub=ub, solver=self.backend, **self._options
-            )
-        if x is None or not np.isfinite(x).all():
-            self.infeasible += 1
-            return self.solve(J, target, q, limits, dt, rank)
-        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+    def solve_limited(
+        self,
+        objectives: Sequence[Objective],
+        q: np.ndarray,
+        limits: JointLimits,
+        dt: float,
+        rows: Sequence[Limit],
+        state: HandState,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        # as the Solver's, with the objective and the box built once for every round
+        lb, ub = self._bounds(q, limits, dt)
+        J, e = check_system(*stack_objectives(objectives), columns=False)
+        P, c = self._objective(J, e, rank)
+        given = [limit.initial_rows(state, dt) for limit in rows]
+        while True:  # each round adds rows, of finitely many
+            qdot = self._solve_qp(P, c, lb, ub, stack_constraints(given, J.shape[1]))
+            more = [limit.missing_rows(state, dt, qdot) for limit in rows]
+            if all(m is None for m in more):
+                return qdot
+            given += more

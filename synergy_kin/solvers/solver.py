@@ -13,7 +13,7 @@ from __future__ import annotations
 import importlib
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from typing import Any, ClassVar, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 import numpy as np
 
@@ -25,6 +25,10 @@ from synergy_kin.solvers.problem import (
     stack_constraints,
     stack_objectives,
 )
+
+if TYPE_CHECKING:
+    from synergy_kin.hands.state import HandState
+    from synergy_kin.solvers.limits import Limit
 
 __all__ = [
     "BUILTIN_SOLVERS",
@@ -111,6 +115,32 @@ class Solver(ABC):
         if rows is None:
             return self.solve(J, e, q, limits, dt, rank)
         return self.solve_with_rows(J, e, rows, q, limits, dt, rank)
+
+    def solve_limited(
+        self,
+        objectives: Sequence[Objective],
+        q: np.ndarray,
+        limits: JointLimits,
+        dt: float,
+        rows: Sequence[Limit],
+        state: HandState,
+        rank: int | None = None,
+    ) -> np.ndarray:
+        """:meth:`solve_problem` under the rows of the limits ``rows`` at ``state``, each added
+        as a solution may break it (row generation: :meth:`Limit.missing_rows
+        <synergy_kin.solvers.limits.Limit.missing_rows>`). The problem is convex, so the
+        solution that every row left out holds at is the solution with all of them; a solver
+        that keeps no rows solves once, without them."""
+        if not self.enforces_limits or not rows:
+            return self.solve_problem(objectives, q, limits, dt, (), rank)
+        given = [limit.initial_rows(state, dt) for limit in rows]
+        qdot = self.solve_problem(objectives, q, limits, dt, given, rank)
+        while True:  # each round adds rows, of finitely many
+            more = [limit.missing_rows(state, dt, qdot) for limit in rows]
+            if all(c is None for c in more):
+                return qdot
+            given += more
+            qdot = self.solve_problem(objectives, q, limits, dt, given, rank)
 
     def solve_with_rows(
         self,

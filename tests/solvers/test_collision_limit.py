@@ -16,9 +16,10 @@ from synergy_kin.solvers.problem import Objective
 DT = 1.0 / 30.0
 
 
-def _drive(hand, q, use_limit, steps=45):
+def _drive(hand, q, use_limit, steps=45, generated=False):
     """Every reference point pulled to their common centroid from ``q``; the smallest distance
-    between fingers over the motion [m] (every pair, from coal)."""
+    between fingers over the motion [m] (every pair, from coal). ``generated``: the limit's rows
+    added as each solution needs them (:meth:`Solver.solve_limited`), else all at once."""
     solver = make_solver("qp", damping=0.3, singular_threshold=0.0)
     limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
     limit = SelfCollisionLimit()
@@ -27,8 +28,12 @@ def _drive(hand, q, use_limit, steps=45):
     low = np.inf
     for _ in range(steps):
         e = (target - state.points).reshape(-1) / DT
-        rows = [limit.constraint(state, DT)] if use_limit else []
-        qdot = solver.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, rows)
+        objectives = [Objective(state.jacobian, e)]
+        if generated:
+            qdot = solver.solve_limited(objectives, state.q, limits, DT, [limit], state)
+        else:
+            rows = [limit.constraint(state, DT)] if use_limit else []
+            qdot = solver.solve_problem(objectives, state.q, limits, DT, rows)
         state.update(np.clip(state.q + DT * qdot, hand.lower, hand.upper))
         low = min(low, min(pd.distance for pd in state.distances(1.0)))
     return low, solver.infeasible
@@ -43,12 +48,13 @@ def test_fingers_driven_into_each_other_stop_at_the_margin(name):
             q = rng.uniform(hand.lower, hand.upper)
             if min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) > 2e-3:
                 break
-        with_limit, infeasible = _drive(hand, q, True)
         without, _ = _drive(hand, q, False)
-        # the margin (0.5 mm) less what the linearised step misses: a fraction of a
-        # micrometre per step here (coal's distance to 1e-9 m)
-        assert with_limit >= SelfCollisionLimit().margin - 5e-5, with_limit
-        assert infeasible == 0
+        for generated in (False, True):
+            with_limit, infeasible = _drive(hand, q, True, generated=generated)
+            # the margin (1 mm) less what the linearised step misses: a fraction of a
+            # micrometre per step here (coal's distance to 1e-9 m)
+            assert with_limit >= SelfCollisionLimit().margin - 5e-5, with_limit
+            assert infeasible == 0
         assert without < -1e-3  # the same drive without the limit goes through
 
 
@@ -74,6 +80,42 @@ def test_the_rows_are_the_velocity_damper():
         assert rows.h[i] == pytest.approx(gain * (pd.distance - 1e-3) / DT, abs=1e-7)
     close = SelfCollisionLimit(reach=0.0).constraint(state, DT)  # bounding spheres overlapping
     assert close is None or close.G.shape[0] < rows.G.shape[0]
+
+
+@pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
+def test_rows_added_as_the_solution_needs_them_give_the_solve_with_all_rows(name):
+    """Row generation on postures with fingers within 10 mm: the rows left out hold at its
+    solution, which is the solve given every row at once, and it leaves rows out."""
+    hand = sk.load_hand(name)
+    rng = np.random.default_rng(3)
+    solver = make_solver("qp", damping=0.3, singular_threshold=0.0)
+    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    left_out = 0
+    for _ in range(8):
+        q = _postures(hand, rng, lambda d: 0.0 < d < 0.01)
+        state = HandState(hand, q, collisions=True)
+        target = np.tile(state.points.mean(axis=0), (hand.n_points, 1))
+        e = (target - state.points).reshape(-1) / DT
+        objectives = [Objective(state.jacobian, e)]
+        all_rows = SelfCollisionLimit()
+        every = all_rows.constraint(state, DT)
+        assert every is not None
+        full = solver.solve_problem(objectives, q, limits, DT, [every])
+        limit = SelfCollisionLimit()
+        generated = solver.solve_limited(objectives, q, limits, DT, [limit], state)
+        assert limit.missing_rows(state, DT, generated) is None
+        # every row left out holds at the solution (the bound, not the QP's tolerance, keeps
+        # it: rounding only); the rows given are daqp's to keep, as in the solve with all
+        given = np.isin(all_rows.pairs, limit.pairs)
+        slack = (every.G @ generated - every.h)[~given]
+        assert np.all(slack <= 1e-12), slack.max()
+        # two solutions each within daqp's tolerance of their active rows (different working
+        # sets): their costs, of (0.3 m/s)² per point, agree to that tolerance's effect
+        costs = [float(np.sum((state.jacobian @ v - e) ** 2) + 0.09 * np.sum(v**2))
+                 for v in (generated, full)]  # fmt: skip
+        assert costs[0] == pytest.approx(costs[1], rel=1e-4)
+        left_out += every.G.shape[0] - len(limit.pairs)
+    assert left_out > 0
 
 
 @pytest.mark.parametrize(

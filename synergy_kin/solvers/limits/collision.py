@@ -6,7 +6,10 @@ distance d with witness points and normal n, the distance moves as ``ḋ = n^T (
 J_a(p_a)) q̇``; the limit asks ``ḋ >= -gain (d - margin) / dt``, so that one step closes at most
 ``gain`` of the room left above the margin (a pair already closer than the margin must open
 again). A pair beyond ``reach`` has no row: a step rarely closes it (0.6 m/s of relative speed
-at 30 frames per second for 20 mm), and the step's check below catches the one that does.
+at 30 frames per second for 20 mm), and the step's check below catches the one that does. Nor
+does a pair within reach whose distance cannot change by the room its row leaves for the step
+solved (the broad phase's bound): the rows are added as the solutions need them
+(:meth:`SelfCollisionLimit.missing_rows`), and most steps build none.
 
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
 the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
@@ -45,6 +48,8 @@ DEPTH_TOLERANCE = 1e-6
 #: The gain of a pair of round shapes (spheres, capsules): their distance is smooth, its first
 #: order holds over a step, and they may close faster (a pinch's fingertips).
 SMOOTH_GAIN = 0.9
+# the distances of a step with no row yet (never written to)
+_NO_DISTANCES = np.zeros(0)
 
 
 class SelfCollisionLimit(Limit):
@@ -82,19 +87,67 @@ class SelfCollisionLimit(Limit):
         self._near: list[int] = []
         self._distance = np.zeros(0)
         self._rows = np.zeros((0, 0))
+        # the step's pairs within reach, their distances, the room each may close [m], and
+        # which of them have rows
+        self._candidates = np.zeros(0, dtype=np.int64)
+        self._candidate_distance = np.zeros(0)
+        self._room = np.zeros(0)
+        self._given = np.zeros(0, dtype=bool)
+        self._pending = 0
+
+    @property
+    def pairs(self) -> tuple[int, ...]:
+        """The pairs (indices into the collision model's) given rows this step, in row order."""
+        return tuple(self._near)
 
     def constraint(self, state: HandState, dt: float) -> Constraint | None:
-        near = [pd for pd in state.distances(self.reach) if pd.distance < self.reach]
-        self._near = [pd.pair for pd in near]
-        self._distance = np.array([pd.distance for pd in near])
-        if not near:
+        self._prepare(state)
+        return self._add(state, np.arange(self._candidates.shape[0]), dt)
+
+    def initial_rows(self, state: HandState, dt: float) -> Constraint | None:
+        """No row yet: the step's pairs within reach, their distances and rooms, for
+        :meth:`missing_rows` (a row given before the first solution would be built in the many
+        steps none binds)."""
+        self._prepare(state)
+        return None
+
+    def missing_rows(self, state: HandState, dt: float, qdot: np.ndarray) -> Constraint | None:
+        """The rows of the pairs within reach that ``qdot`` may break: those whose distance
+        may change by more than the room the row leaves them (the broad phase's bound, which
+        holds for the row's first order too); a pair within that room keeps its row at
+        ``qdot`` without it."""
+        if self._pending == 0:
             return None
+        moving = state.pairs_moving_beyond(self._candidates, dt * qdot, self._room, self._given)
+        return self._add(state, moving, dt)
+
+    def _prepare(self, state: HandState) -> None:
+        """The step's pairs within reach, their distances and rooms; no rows yet."""
+        pairs, d = state.near_pairs(self.reach)
+        self._candidates, self._candidate_distance = pairs, d
+        self._pending = pairs.shape[0]
+        self._near, self._distance = [], _NO_DISTANCES
+        if self._pending and state.collision is not None:
+            smooth = state.collision.smooth_pairs[pairs]
+            self._room = np.where(smooth, self.smooth_gain, self.gain) * (d - self.margin)
+            self._given = np.zeros(self._pending, dtype=bool)
+
+    def _add(self, state: HandState, which: np.ndarray, dt: float) -> Constraint | None:
+        """The rows of the candidates ``which`` (indices into the step's candidates)."""
+        if which.shape[0] == 0:
+            return None
+        self._given[which] = True
+        self._pending -= which.shape[0]
+        near = state.last_results(self._candidates[which])
         G = -state.distance_jacobians(near)
-        self._rows = G
-        assert state.collision is not None
-        smooth = state.collision.smooth_pairs[self._near]
-        gain = np.where(smooth, self.smooth_gain, self.gain)
-        h = gain * (self._distance - self.margin) / dt
+        h = self._room[which] / dt
+        d = self._candidate_distance[which]
+        if self._near:
+            self._distance = np.concatenate([self._distance, d])
+            self._rows = np.vstack([self._rows, G])
+        else:
+            self._distance, self._rows = d, G
+        self._near = self._near + [pd.pair for pd in near]
         return Constraint(G, h)
 
     def _unseen(self, state: HandState, q: np.ndarray) -> list[int]:
