@@ -94,6 +94,7 @@ def _tracking() -> None:
     rng = np.random.default_rng(0)
     for n in (3, 4, 5):
         points = np.ascontiguousarray(0.05 * rng.normal(size=(n, 3)))
+        tracking.usable_points(points, 1e-6)
         first = fit_shape("ellipsoid", points)
         fit_shape("ellipsoid", np.ascontiguousarray(points + 1e-3), first.warm)
     start = fit_virtual_object("ellipsoid", points, None, check=False)
@@ -154,8 +155,10 @@ def _entry_points(groups: Sequence[str]) -> list[Callable[..., Any]]:
         "fits": [mvee.fit_direct, objects.ellipsoid_matrix, sphere.meb_few],
         "step": [kinematics.point_kinematics, kinematics.configuration, step.object_target,
                  step.euler, solve.dls],
-        "tracking": [tracking.carried_points, tracking.tracking_task, mvee.fit_direct],
-        "collisions": [collision.unsure_pairs, collision.distance_rows],
+        "tracking": [tracking.carried_points, tracking.tracking_task, tracking.usable_points,
+                     mvee.fit_direct],
+        "collisions": [collision.unsure_pairs, collision.distance_rows,
+                       collision.pairs_moving_beyond],
     }  # fmt: skip
     return [entry for group in groups for entry in points[group]]
 

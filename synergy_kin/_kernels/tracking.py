@@ -19,7 +19,7 @@ import numpy as np
 from synergy_kin._kernels.jit import kernel
 from synergy_kin._kernels.linalg import svd_columns
 
-__all__ = ["kabsch", "shape_matrix", "carried_points", "tracking_task"]
+__all__ = ["kabsch", "shape_matrix", "carried_points", "tracking_task", "usable_points"]
 
 
 @kernel
@@ -87,6 +87,22 @@ def shape_matrix(axes: np.ndarray, semi: np.ndarray, pad: float, inverse: bool) 
             for b in range(3):
                 m[a, b] += axes[a, j] * d * axes[b, j]
     return m
+
+
+@kernel
+def usable_points(points: np.ndarray, coincident: float) -> bool:
+    """Whether points (n, 3) are all finite and spread over more than ``coincident`` [m] along
+    some axis (a tracker's glitch puts every point at one place)."""
+    spread = 0.0
+    for a in range(3):
+        low, high = np.inf, -np.inf
+        for i in range(points.shape[0]):
+            v = points[i, a]
+            if not np.isfinite(v):
+                return False
+            low, high = min(low, v), max(high, v)
+        spread = max(spread, high - low)
+    return spread >= coincident
 
 
 @kernel

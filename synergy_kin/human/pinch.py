@@ -13,6 +13,7 @@ hand does and opens again with it.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -80,12 +81,11 @@ class PinchTask:
 
     def set_human_aperture(self, aperture: float) -> None:
         """The human's thumb–index tip distance now [m] (NaN: unknown, no pull)."""
-        if not np.isfinite(aperture):
+        if not math.isfinite(aperture):
             self.activation = 0.0
             return
-        self.activation = float(
-            np.clip((self.release - aperture) / (self.release - self.grip), 0.0, 1.0)
-        )
+        pull = (self.release - aperture) / (self.release - self.grip)
+        self.activation = float(min(max(pull, 0.0), 1.0))
 
     def objective(self, state: HandState, dt: float) -> Objective | None:
         """The pinch's row at ``state``, or None while the human does not pinch."""

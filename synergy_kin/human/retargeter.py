@@ -23,6 +23,7 @@ coincide, holds the last target, and is counted.
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import fields
@@ -32,6 +33,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from synergy_kin._kernels.tracking import usable_points
 from synergy_kin._math import rotation as as_rotation
 from synergy_kin.errors import ConfigurationError, HandError, MappingError, SynergyKinWarning
 from synergy_kin.hands import Hand, load_hand
@@ -369,9 +371,9 @@ class Retargeter:
 
     def _human_points(self, frame: np.ndarray) -> np.ndarray | None:
         """The human points (common frame) of a frame, None for a lost frame."""
-        if not np.isfinite(frame).all() and (
-            self.route == "synergies" or frame.shape != (N_LANDMARKS, 3)
-        ):
+        if (self.route == "synergies" or frame.shape != (N_LANDMARKS, 3)) and not np.isfinite(
+            frame
+        ).all():
             return None
         if self.route == "object":
             if frame.shape != (N_LANDMARKS, 3):
@@ -379,7 +381,7 @@ class Retargeter:
                     "joint angles take the synergies route: Retargeter(robot, route='synergies')"
                 )
             points = self._keypoints(frame)[self.human_keypoints]
-            if not np.isfinite(points).all() or np.ptp(points, axis=0).max() < COINCIDENT:
+            if not usable_points(np.ascontiguousarray(points), COINCIDENT):
                 return None  # lost, or a tracker's glitch that put every point at one place
             if (
                 self.fit.scale is None
@@ -479,7 +481,7 @@ class Retargeter:
         """Tell the pinch how far apart the human's thumb and index tips are now."""
         for task in self.tracker.tasks:
             if frame.shape == (N_LANDMARKS, 3) and self.route == "object":
-                aperture = float(np.linalg.norm(frame[THUMB_TIP] - frame[INDEX_TIP]))
+                aperture = math.dist(frame[THUMB_TIP], frame[INDEX_TIP])
             else:
                 tracked = self.human_keypoints.tolist()
                 if THUMB_TIP in tracked and INDEX_TIP in tracked:
