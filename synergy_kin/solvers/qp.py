@@ -10,9 +10,9 @@ backend's tolerance never leaks out as a limit violation.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from ctypes import c_int
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -34,10 +34,6 @@ from synergy_kin.solvers.problem import (
     stack_objectives,
 )
 from synergy_kin.solvers.solver import register_solver
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.state import HandState
-    from synergy_kin.solvers.limits import Limit
 
 __all__ = ["QP_BACKENDS", "Daqp", "qp_backends", "QpSolver"]
 
@@ -224,24 +220,16 @@ class QpSolver(DlsSolver):
         P, c = self._objective(J, target, rank)
         return self._solve_qp(P, c, lb, ub, rows)
 
-    def solve_limited(
+    def problem_solver(
         self,
         objectives: Sequence[Objective],
         q: np.ndarray,
         limits: JointLimits,
         dt: float,
-        rows: Sequence[Limit],
-        state: HandState,
         rank: int | None = None,
-    ) -> np.ndarray:
-        # as the Solver's, with the objective and the box built once for every round
+    ) -> Callable[[Sequence[Constraint | None]], np.ndarray]:
+        # the objective and the box built once for every round
         lb, ub = self._bounds(q, limits, dt)
         J, e = check_system(*stack_objectives(objectives), columns=False)
         P, c = self._objective(J, e, rank)
-        given = [limit.initial_rows(state, dt) for limit in rows]
-        while True:  # each round adds rows, of finitely many
-            qdot = self._solve_qp(P, c, lb, ub, stack_constraints(given, J.shape[1]))
-            more = [limit.missing_rows(state, dt, qdot) for limit in rows]
-            if all(m is None for m in more):
-                return qdot
-            given += more
+        return lambda given: self._solve_qp(P, c, lb, ub, stack_constraints(given, J.shape[1]))

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import importlib
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 import numpy as np
@@ -133,14 +133,26 @@ class Solver(ABC):
         that keeps no rows solves once, without them."""
         if not self.enforces_limits or not rows:
             return self.solve_problem(objectives, q, limits, dt, (), rank)
+        solve = self.problem_solver(objectives, q, limits, dt, rank)
         given = [limit.initial_rows(state, dt) for limit in rows]
-        qdot = self.solve_problem(objectives, q, limits, dt, given, rank)
         while True:  # each round adds rows, of finitely many
+            qdot = solve(given)
             more = [limit.missing_rows(state, dt, qdot) for limit in rows]
             if all(c is None for c in more):
                 return qdot
             given += more
-            qdot = self.solve_problem(objectives, q, limits, dt, given, rank)
+
+    def problem_solver(
+        self,
+        objectives: Sequence[Objective],
+        q: np.ndarray,
+        limits: JointLimits,
+        dt: float,
+        rank: int | None = None,
+    ) -> Callable[[Sequence[Constraint | None]], np.ndarray]:
+        """The solve of one step's problem under any rows (:meth:`solve_limited`'s rounds); a
+        solver may build what the rounds share once."""
+        return lambda given: self.solve_problem(objectives, q, limits, dt, given, rank)
 
     def solve_with_rows(
         self,

@@ -9,9 +9,10 @@ import pytest
 import synergy_kin as sk
 from synergy_kin.errors import SolverError
 from synergy_kin.hands.state import HandState
-from synergy_kin.solvers import JointLimits, make_solver
+from synergy_kin.solvers import JointLimits, Solver, make_solver
 from synergy_kin.solvers.limits import SelfCollisionLimit
 from synergy_kin.solvers.problem import Objective
+from synergy_kin.solvers.qp import QpSolver
 
 DT = 1.0 / 30.0
 
@@ -82,6 +83,12 @@ def test_the_rows_are_the_velocity_damper():
     assert close is None or close.G.shape[0] < rows.G.shape[0]
 
 
+class _Generic(QpSolver):
+    """The QP with the solver interface's own rounds of rows (each a solve_problem)."""
+
+    problem_solver = Solver.problem_solver
+
+
 @pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
 def test_rows_added_as_the_solution_needs_them_give_the_solve_with_all_rows(name):
     """Row generation on postures with fingers within 10 mm: the rows left out hold at its
@@ -104,16 +111,22 @@ def test_rows_added_as_the_solution_needs_them_give_the_solve_with_all_rows(name
         limit = SelfCollisionLimit()
         generated = solver.solve_limited(objectives, q, limits, DT, [limit], state)
         assert limit.missing_rows(state, DT, generated) is None
-        # every row left out holds at the solution (the bound, not the QP's tolerance, keeps
-        # it: rounding only); the rows given are daqp's to keep, as in the solve with all
+        # every row left out holds at the solution (the bound keeps it, not the QP's
+        # tolerance; the rows here from queries of their own, to coal's 1e-9 m on the witness
+        # points, times the joint speeds); the rows given are daqp's to keep, as with all
         given = np.isin(all_rows.pairs, limit.pairs)
         slack = (every.G @ generated - every.h)[~given]
-        assert np.all(slack <= 1e-12), slack.max()
-        # two solutions each within daqp's tolerance of their active rows (different working
-        # sets): their costs, of (0.3 m/s)² per point, agree to that tolerance's effect
+        assert np.all(slack <= 1e-9 * np.abs(generated).sum()), slack.max()
+        # the rounds through solve_problem (any solver's) as the QP's own rounds
+        generic = _Generic(damping=0.3, singular_threshold=0.0)
+        again = generic.solve_limited(objectives, q, limits, DT, [SelfCollisionLimit()], state)
+        # solutions each within daqp's tolerance of their active rows (different working sets,
+        # and coal's witness points to its 1e-9 m, each query starting from the last one's
+        # guess): their costs, of (0.3 m/s)² per point, agree to that tolerance's effect
         costs = [float(np.sum((state.jacobian @ v - e) ** 2) + 0.09 * np.sum(v**2))
-                 for v in (generated, full)]  # fmt: skip
-        assert costs[0] == pytest.approx(costs[1], rel=1e-4)
+                 for v in (generated, again, full)]  # fmt: skip
+        assert costs[0] == pytest.approx(costs[2], rel=1e-4)
+        assert costs[1] == pytest.approx(costs[2], rel=1e-4)
         left_out += every.G.shape[0] - len(limit.pairs)
     assert left_out > 0
 
