@@ -39,16 +39,8 @@ def pose_from_xyz_rpy(values: Sequence[float] | np.ndarray) -> np.ndarray:
     """The 4 x 4 pose of ``x, y, z [m], roll, pitch, yaw [rad]`` (``R = Rz(yaw) Ry(pitch)
     Rx(roll)``, Pinocchio's and URDF's convention)."""
     x, y, z, roll, pitch, yaw = (float(v) for v in values)
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
-        math.sin(yaw),
-    )  # fmt: skip
     T = np.eye(4)
-    T[:3, :3] = [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
+    T[:3, :3] = pin.rpy.rpyToMatrix(roll, pitch, yaw)
     T[:3, 3] = (x, y, z)
     return T
 

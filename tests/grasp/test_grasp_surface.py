@@ -90,3 +90,23 @@ def test_surface_needs_a_sphere_or_a_box():
     box = GraspObject("box", (0.01, 0.01, 0.01))
     with pytest.raises(GeometryError, match="one box face"):
         surface_targets(box, np.ones((2, 3)), [0, 6])
+
+
+def test_a_pose_from_xyz_rpy_turns_about_fixed_axes_roll_first():
+    """URDF's rpy: roll about x, then pitch about the fixed y, then yaw about the fixed z."""
+    from synergy_kin.grasp.objects import pose_from_xyz_rpy
+
+    def turn(axis: int, angle: float) -> np.ndarray:
+        c, s = np.cos(angle), np.sin(angle)
+        i, j = (axis + 1) % 3, (axis + 2) % 3  # right-handed about ``axis``
+        R = np.eye(3)
+        R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+        return R
+
+    roll, pitch, yaw = 0.3, -0.2, 0.9
+    T = pose_from_xyz_rpy([0.01, 0.05, -0.04, roll, pitch, yaw])
+    expected = turn(2, yaw) @ turn(1, pitch) @ turn(0, roll)
+    # entries: sums of products of three sines and cosines, rounded in another order
+    np.testing.assert_allclose(T[:3, :3], expected, rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(T[:3, 3], [0.01, 0.05, -0.04])
+    np.testing.assert_array_equal(T[3], [0.0, 0.0, 0.0, 1.0])
