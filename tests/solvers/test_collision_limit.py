@@ -200,6 +200,43 @@ def test_a_step_longer_than_the_reach_does_not_end_inside(name):
         done += 1
 
 
+@pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
+def test_a_step_whose_rows_predict_room_but_that_ends_inside_is_shortened(name):
+    """A long step (along a random direction, to where a pair first overlaps) whose every
+    overlapping pair has a row that predicts it ends more than 6 mm apart (the linearisation
+    fooled by a turn): the step's check trusts no prediction, and no link ends inside another."""
+    hand = sk.load_hand(name)
+    rng = np.random.default_rng(0)
+    limit = SelfCollisionLimit()
+    done = 0
+    for _ in range(2000):
+        q_from = _postures(hand, rng, lambda d: 0.0 < d < limit.reach)
+        state = HandState(hand, q_from, collisions=True)
+        rows = limit.constraint(state, DT)
+        if rows is None:
+            continue
+        direction = rng.normal(size=hand.nq)
+        for scale in np.linspace(0.05, 1.5, 30):
+            q_to = np.clip(q_from + scale * direction, hand.lower, hand.upper)
+            after = HandState(hand, q_to, True).distances(1.0)
+            inside = [pd.pair for pd in after if pd.distance < 0]
+            if inside:
+                break
+        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, True).distances(1.0)}
+        predicted = dict(zip(limit.pairs, -(rows.G @ (q_to - q_from)), strict=True))
+        if not inside or not all(
+            k in predicted and start[k] + predicted[k] > 6e-3 for k in inside
+        ):
+            continue
+        q = limit.correct(state, q_from, q_to)
+        # coal's distance to 1e-9 m
+        assert min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) >= -1e-8
+        done += 1
+        if done == 3:
+            return
+    raise AssertionError(f"only {done} such steps found")
+
+
 def test_a_finger_already_inside_another_does_not_stop_the_hand():
     """A start with links inside each other (a posture given, a limit that could not hold): a
     step of another finger, which leaves that overlap as it is, is taken whole (refusing every

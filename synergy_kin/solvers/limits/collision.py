@@ -12,15 +12,15 @@ solved (the broad phase's bound): the rows are added as the solutions need them
 (:meth:`SelfCollisionLimit.missing_rows`), and most steps build none.
 
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
-the true distance can fall below the prediction (by up to 2-3 mm on the Allegro hand's boxes at
-30 frames per second). :meth:`SelfCollisionLimit.correct` checks the constrained pairs whose
-predicted distance at the step's end is within :data:`SLACK` of the margin, and every pair
-beyond ``reach`` at the step's start that the step may have brought into contact by the broad
-phase's bound (:meth:`HandState.unsure_pairs <synergy_kin.hands.state.HandState.unsure_pairs>`),
-and shortens the step (halving it, at most :data:`BACKTRACKS` times, else no step) until none
-overlaps, so no link ends inside another. A pair that already overlaps (a start inside another
-link) may not go deeper, but need not come out in one step: demanding it would stop the hand for
-good.
+the true distance can fall below the prediction, by millimetres in a long step (7.5 mm for a
+thumb and index tip on the Allegro hand, in one step of the shared video at a 5 mm reach).
+:meth:`SelfCollisionLimit.correct` therefore trusts no prediction: it checks every pair that the
+step may have brought into contact by the broad phase's bound (its distance when last computed
+less the most its links can have moved since, :meth:`HandState.unsure_pairs
+<synergy_kin.hands.state.HandState.unsure_pairs>`), with or without a row, and shortens the step
+(halving it, at most :data:`BACKTRACKS` times, else no step) until none overlaps, so no link ends
+inside another. A pair that already overlaps (a start inside another link) may not go deeper, but
+need not come out in one step: demanding it would stop the hand for good.
 """
 
 from __future__ import annotations
@@ -36,12 +36,10 @@ from synergy_kin.solvers.problem import Constraint
 if TYPE_CHECKING:
     from synergy_kin.hands.state import HandState
 
-__all__ = ["BACKTRACKS", "DEPTH_TOLERANCE", "SLACK", "SMOOTH_GAIN", "SelfCollisionLimit"]
+__all__ = ["BACKTRACKS", "DEPTH_TOLERANCE", "SMOOTH_GAIN", "SelfCollisionLimit"]
 
 #: How many times a step that ends in an overlap is halved before it is dropped.
 BACKTRACKS = 4
-#: How far [m] above the margin a pair's predicted distance must be to be left unchecked.
-SLACK = 5e-3
 #: How much deeper [m] an overlap already there may come back from coal while no deeper (EPA's
 #: own tolerance is coarser than GJK's 1e-9 m).
 DEPTH_TOLERANCE = 1e-6
@@ -86,7 +84,6 @@ class SelfCollisionLimit(Limit):
         self.smooth_gain = float(smooth_gain)
         self._near: list[int] = []
         self._distance = np.zeros(0)
-        self._rows = np.zeros((0, 0))
         # the step's pairs within reach, their distances, the room each may close [m], and
         # which of them have rows
         self._candidates = np.zeros(0, dtype=np.int64)
@@ -142,41 +139,31 @@ class SelfCollisionLimit(Limit):
         G = -state.distance_jacobians(near)
         h = self._room[which] / dt
         d = self._candidate_distance[which]
-        if self._near:
-            self._distance = np.concatenate([self._distance, d])
-            self._rows = np.vstack([self._rows, G])
-        else:
-            self._distance, self._rows = d, G
+        self._distance = np.concatenate([self._distance, d]) if self._near else d
         self._near = self._near + [pd.pair for pd in near]
         return Constraint(G, h)
-
-    def _unseen(self, state: HandState, q: np.ndarray) -> list[int]:
-        """The pairs out of reach at the step's start (no row) that may touch at ``q``."""
-        near = self._near
-        return [k for k in state.unsure_pairs(q, 0.0).tolist() if k not in near]
 
     def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
         """``q_to``, or the step toward it shortened until no pair overlaps that did not, and
         none that did goes deeper (see the module docstring)."""
-        close = []
-        if self._near:
-            predicted = self._distance - self._rows @ (q_to - q_from)
-            close = [k for k, d in zip(self._near, predicted, strict=True)
-                     if d < self.margin + SLACK]  # fmt: skip
-        if not close and not self._unseen(state, q_to):
+        q, step = q_to, q_to - q_from
+        maybe = state.unsure_pairs(q, 0.0)
+        if maybe.shape[0] == 0:
             return q_to
-        # pair -> the least distance [m] it may end at: 0, or where it starts if it overlaps
-        # (less EPA's tolerance: a depth unchanged may come back a little deeper)
+        # pair with a row -> the least distance [m] it may end at: 0, or where it starts if it
+        # overlaps (less EPA's tolerance: a depth unchanged may come back a little deeper)
         floor = {k: min(0.0, d - DEPTH_TOLERANCE)
                  for k, d in zip(self._near, self._distance, strict=True)}  # fmt: skip
-        step = q_to - q_from
         for _ in range(BACKTRACKS + 1):
-            q = q_from + step
             state.update(q)
-            ends = state.pair_distances(close)
+            pairs = maybe.tolist()
+            measured = [k for k in pairs if k in floor]
+            ends = state.pair_distances(measured)
             if all(pd.distance >= floor[pd.pair] for pd in ends) and not state.touching(
-                self._unseen(state, q)
+                [k for k in pairs if k not in floor]
             ):
                 return q
             step = 0.5 * step
+            q = q_from + step
+            maybe = state.unsure_pairs(q, 0.0)
         return q_from
