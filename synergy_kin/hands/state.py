@@ -133,6 +133,13 @@ class HandState:
             return False
         return self.collision.touching(self.geometry_data, pairs)
 
+    def distance_values(self, pairs: Sequence[int]) -> np.ndarray:
+        """The signed distances [m] now of the collision pairs ``pairs`` (their indices), without
+        witness points (cheaper: the check of a step needs only these)."""
+        if self.collision is None or self.geometry_data is None:
+            return np.zeros(0)
+        return self.collision.distance_values(self.geometry_data, pairs)
+
     def pair_distances(self, pairs: Sequence[int]) -> list[PairDistance]:
         """The signed distances now of the collision pairs ``pairs`` (their indices)."""
         if self.collision is None or self.geometry_data is None:

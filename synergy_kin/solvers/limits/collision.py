@@ -158,9 +158,9 @@ class SelfCollisionLimit(Limit):
             state.update(q)
             pairs = maybe.tolist()
             measured = [k for k in pairs if k in floor]
-            ends = state.pair_distances(measured)
-            if all(pd.distance >= floor[pd.pair] for pd in ends) and not state.touching(
-                [k for k in pairs if k not in floor]
+            ends = state.distance_values(measured)
+            if all(d >= floor[k] for k, d in zip(measured, ends.tolist(), strict=True)) and (
+                not state.touching([k for k in pairs if k not in floor])
             ):
                 return q
             step = 0.5 * step
