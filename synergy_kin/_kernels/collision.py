@@ -57,7 +57,6 @@ def unsure_pairs(q, ref_q, last, first, second, sweep, reach):
     return out[:n]
 
 
-
 @kernel
 def pairs_moving_beyond(step, pairs, skip, room, first, second, sweep):
     """Indices k (into ``pairs``, ``skip[k]`` False) of the pairs whose distance may change by
