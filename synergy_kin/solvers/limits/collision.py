@@ -56,7 +56,7 @@ class SelfCollisionLimit(Limit):
     Parameters
     ----------
     reach
-        Pairs whose bounding spheres are within this distance [m] are checked.
+        Pairs within this distance [m] (coal's, between their geometries) may get rows.
     margin
         The smallest distance kept [m] (> 0: the linearised step keeps clear of contact).
     gain
