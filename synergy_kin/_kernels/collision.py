@@ -6,7 +6,7 @@ import numpy as np
 
 from synergy_kin._kernels.jit import kernel
 
-__all__ = ["distance_rows", "pairs_moving_beyond", "unsure_pairs"]
+__all__ = ["distance_rows", "pair_motion", "pairs_moving_beyond", "unsure_pairs"]
 
 
 @kernel
@@ -37,6 +37,19 @@ def distance_rows(J6, supports_a, supports_b, points_a, points_b, normals):
 
 
 @kernel
+def pair_motion(sweep, a, b, q, ref):
+    """The most [m] the distance of geometries a and b can change between joints ``ref`` and
+    ``q`` (nq,): ``sum_j (sweep[a, j] + sweep[b, j]) |q_j - ref_j|`` (``sweep`` (G, nq), the
+    broad phase's bound), an unbounded sweep (inf) counting only where its joint moved."""
+    moved = 0.0
+    for j in range(q.shape[0]):
+        change = abs(q[j] - ref[j])
+        if change > 0.0:
+            moved += (sweep[a, j] + sweep[b, j]) * change
+    return moved
+
+
+@kernel
 def unsure_pairs(q, ref_q, last, first, second, sweep, reach):
     """Indices of the pairs that may be within ``reach`` [m] now: those whose distance when last
     computed (``last``, at joints ``ref_q`` (P, nq)) less the most their geometries can have
@@ -45,13 +58,7 @@ def unsure_pairs(q, ref_q, last, first, second, sweep, reach):
     out = np.empty(first.shape[0], dtype=np.int64)
     n = 0
     for k in range(first.shape[0]):
-        a, b = first[k], second[k]
-        moved = 0.0
-        for j in range(q.shape[0]):
-            change = abs(q[j] - ref_q[k, j])
-            if change > 0.0:  # an unbounded sweep (inf) counts only when its joint moved
-                moved += (sweep[a, j] + sweep[b, j]) * change
-        if not last[k] - moved >= reach:
+        if not last[k] - pair_motion(sweep, first[k], second[k], q, ref_q[k]) >= reach:
             out[n] = k
             n += 1
     return out[:n]
@@ -64,17 +71,12 @@ def pairs_moving_beyond(step, pairs, skip, room, first, second, sweep):
     (sweep[a, j] + sweep[b, j]) |step_j|`` for geometries a, b (``first``, ``second`` of each
     pair), an unbounded sweep (inf) counting only where its joint moves."""
     out = np.empty(pairs.shape[0], dtype=np.int64)
+    start = np.zeros(step.shape[0])
     n = 0
     for k in range(pairs.shape[0]):
         if skip[k]:
             continue
-        a, b = first[pairs[k]], second[pairs[k]]
-        moved = 0.0
-        for j in range(step.shape[0]):
-            change = abs(step[j])
-            if change > 0.0:
-                moved += (sweep[a, j] + sweep[b, j]) * change
-        if moved > room[k]:
+        if pair_motion(sweep, first[pairs[k]], second[pairs[k]], step, start) > room[k]:
             out[n] = k
             n += 1
     return out[:n]
