@@ -20,7 +20,7 @@ from synergy_kin.cli.values import (
     positive_float,
 )
 from synergy_kin.errors import UsageError
-from synergy_kin.human.routes import CALIBRATIONS
+from synergy_kin.human.calibrations import CALIBRATIONS
 from synergy_kin.solvers.solver import solver_names
 
 if TYPE_CHECKING:

@@ -13,7 +13,8 @@ import argparse
 from collections.abc import Sequence
 
 from synergy_kin.cli.values import nonnegative_float, positive_float, positive_int
-from synergy_kin.human.routes import CALIBRATIONS, ROUTES
+from synergy_kin.human.calibrations import CALIBRATIONS
+from synergy_kin.human.routes import route_names
 from synergy_kin.solvers.qp import QP_BACKENDS
 
 __all__ = ["add_settings_options"]
@@ -27,7 +28,7 @@ def add_settings_options(
     p.add_argument(
         "--settings", metavar="FILE.toml", help="retargeting settings (options given override)"
     )
-    p.add_argument("--route", choices=ROUTES, help="(default: object; synergies for angles)")
+    p.add_argument("--route", choices=route_names(), help="(default: object; synergies for angles)")
     p.add_argument("--method", choices=("ellipsoid", "sphere"), help="(default: ellipsoid)")
     if solvers is None:
         p.add_argument(

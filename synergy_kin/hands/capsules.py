@@ -10,14 +10,11 @@ axis less the two end caps.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import coal
 import numpy as np
 import pinocchio as pin
 
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.model import HandModel
 
 __all__ = ["shape_points", "fitted_capsule", "add_fitted_capsules"]
 
@@ -73,7 +70,7 @@ def fitted_capsule(points: np.ndarray) -> tuple[coal.Capsule, pin.SE3] | None:
     return coal.Capsule(radius, length), pin.SE3(rotation, centre)
 
 
-def add_fitted_capsules(hand: Hand, collision: pin.GeometryModel) -> pin.GeometryModel:
+def add_fitted_capsules(hand: HandModel, collision: pin.GeometryModel) -> pin.GeometryModel:
     """``collision`` with a fitted capsule added for every link that has visual geometry but
     no collision geometry (each link's visual shapes fitted together)."""
     covered = {obj.parentFrame for obj in collision.geometryObjects}

@@ -17,16 +17,16 @@ pairs that may have come within reach since it last did (:attr:`CollisionModel.s
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import coal
 import numpy as np
 import pinocchio as pin
 
 from synergy_kin.errors import HandError
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.capsules import add_fitted_capsules
+from synergy_kin.hands.frame import own_chain
+from synergy_kin.hands.model import HandModel
 
 __all__ = ["GJK_TOLERANCE", "CollisionModel", "PairDistance"]
 
@@ -79,10 +79,7 @@ class CollisionModel:
         Where the geometry came from, for messages.
     """
 
-    def __init__(self, hand: Hand) -> None:
-        from synergy_kin.hands.capsules import add_fitted_capsules
-        from synergy_kin.hands.frame import own_chain
-
+    def __init__(self, hand: HandModel) -> None:
         self.hand = hand
         geometry, self.source = _collision_geometry(hand)
         self.geometry = add_fitted_capsules(hand, geometry)
@@ -227,7 +224,7 @@ class CollisionModel:
         return out
 
 
-def _collision_geometry(hand: Hand) -> tuple[pin.GeometryModel, str]:
+def _collision_geometry(hand: HandModel) -> tuple[pin.GeometryModel, str]:
     """The URDF's collision geometry, meshes included when they are found."""
     meshes = not hand.missing_meshes
     geometry = hand.geometry_model("collision", meshes=meshes)

@@ -23,15 +23,13 @@ all the same.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from synergy_kin.hands.frame import FingerGeometry, finger_geometry, is_thumb_name
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.ranges import open_configuration
 
 __all__ = [
     "FINGER_NAMES",
@@ -118,7 +116,7 @@ def name_fingers(hand: Hand) -> HandFingers:
     """
     geometry = finger_geometry(hand)
     # model world -> the common frame (directions; positions up to a translation)
-    to_common = hand.hand_frame @ hand._base_rot.T
+    to_common = hand.hand_frame @ hand.base_pose[0].T
     bases = np.array([to_common @ g.base for g in geometry]).reshape(-1, 3)
     thumb, how = _thumb(geometry, bases, to_common)
     others = [i for i in range(len(geometry)) if i != thumb]
@@ -132,9 +130,7 @@ def name_fingers(hand: Hand) -> HandFingers:
     names: dict[int, str] = {} if thumb is None else {thumb: "thumb"}
     for k, i in enumerate(order):
         names[i] = FINGER_NAMES[1 + k] if k < 4 else f"finger_{k + 2}"
-    fingers = tuple(
-        Finger(names[i], g.tip.frame, tuple(g.chain)) for i, g in enumerate(geometry)
-    )
+    fingers = tuple(Finger(names[i], g.tip.frame, tuple(g.chain)) for i, g in enumerate(geometry))
     listed = ", ".join(f"{f.name} {f.tip}" for f in sorted(fingers, key=_rank))
     if thumb is None:
         how = f"no thumb found ({how}): {listed}, named along the common x"
@@ -186,8 +182,6 @@ def paradigmatic_joints(hand: Hand, named: HandFingers) -> dict[str, str | None]
 def _axes_at_open(hand: Hand) -> dict[str, tuple[str, np.ndarray]]:
     """Each movable joint's kind (``revolute`` or ``prismatic``) and unit axis in the model's
     world at the open posture (from its Jacobian column: the angular part, or the linear one)."""
-    from synergy_kin.hands.frame import open_configuration
-
     model, data = hand.model, hand.model.createData()
     q_open = hand.to_pinocchio(open_configuration(hand.lower, hand.upper))
     pin.computeJointJacobians(model, data, q_open)

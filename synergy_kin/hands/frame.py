@@ -16,18 +16,15 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
+from synergy_kin.hands.model import HandModel
+from synergy_kin.hands.ranges import open_configuration
 from synergy_kin.hands.tips import TipChoice
 
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
-
 __all__ = [
-    "open_configuration",
     "estimate_hand_frame",
     "FingerGeometry",
     "finger_geometry",
@@ -36,12 +33,6 @@ __all__ = [
 ]
 
 _THUMB = re.compile(r"thumb|(^|[_\W])th(\d|[_\W]|$|j\d|distal|middle|proximal|tip|base|hub)", re.I)
-
-
-def open_configuration(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Every joint at the value in its range nearest zero [rad]: the open, straight hand of most
-    URDFs."""
-    return np.clip(np.zeros_like(lower), lower, upper)
 
 
 def is_thumb_name(names: Sequence[str]) -> bool:
@@ -75,7 +66,7 @@ class FingerGeometry:
     flexion: np.ndarray
 
 
-def finger_geometry(hand: Hand) -> list[FingerGeometry]:
+def finger_geometry(hand: HandModel) -> list[FingerGeometry]:
     """Every finger of ``hand`` (one per tip choice, in their order) at the open posture."""
     model, data = hand.model, hand.model.createData()
     q_open = open_configuration(hand.lower, hand.upper)
@@ -92,7 +83,7 @@ def finger_geometry(hand: Hand) -> list[FingerGeometry]:
     return fingers
 
 
-def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
+def estimate_hand_frame(hand: HandModel) -> tuple[np.ndarray, str]:
     """The rotation from the hand's base frame to the common frame (rows: common x, y, z in base
     coordinates), and how it was found. Raises ValueError when the kinematics do not tell (fewer
     than two fingers, or no flexion)."""
@@ -119,14 +110,14 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     z = _unit(z)
     x = np.cross(y, z)
     R_world = np.vstack([x, y, z])  # rows in the model's world coordinates
-    R = R_world @ hand._base_rot  # rows in the hand's base coordinates
+    R = R_world @ hand.base_pose[0]  # rows in the hand's base coordinates
     return R, (
         f"estimated at the open posture: y along {len(rest)} fingers, z away from their flexion, "
         f"{how}"
     )
 
 
-def own_chain(hand: Hand, last: str) -> list[str]:
+def own_chain(hand: HandModel, last: str) -> list[str]:
     """The finger's own movable joints, root to ``last``: the joints supporting it that support
     no other finger's end."""
     model = hand.model
@@ -139,7 +130,7 @@ def own_chain(hand: Hand, last: str) -> list[str]:
     return own or [last]
 
 
-def _flexion(hand: Hand, data: pin.Data, choice: object, tip: np.ndarray, q_open: np.ndarray):
+def _flexion(hand: HandModel, data: pin.Data, choice: object, tip: np.ndarray, q_open: np.ndarray):
     """The tip's motion [m/rad] when the finger's last joint moves from the open posture toward
     the far end of its range (flexion, for the fingers of a hand)."""
     model = hand.model

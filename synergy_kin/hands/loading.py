@@ -1,7 +1,12 @@
-"""load_hand: the one entry point that builds a :class:`~synergy_kin.hands.Hand`."""
+"""load_hand: the one entry point that builds a :class:`~synergy_kin.hands.Hand`.
+
+A hand is immutable, so a process loads each one once: the same source with the same options
+(and the file unchanged: its size and modification time) gives the same :class:`Hand` back.
+"""
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -10,7 +15,7 @@ from synergy_kin.hands.builtin import BUILTIN_HANDS, builtin_config_path, packag
 from synergy_kin.hands.config import HandConfig, read_config
 from synergy_kin.hands.description import read_description
 from synergy_kin.hands.hand import Hand
-from synergy_kin.hands.reference import ReferencePointLike
+from synergy_kin.hands.reference import ReferencePoint, ReferencePointLike
 
 __all__ = ["load_hand"]
 
@@ -38,7 +43,8 @@ def load_hand(
     xacro_args
         xacro arguments, added to (and overriding) the config's.
     start
-        Start configuration in the hand's joint order [rad]; default: the config's, else mid-limits.
+        Start configuration in the hand's joint order [rad]; default: the config's, else chosen
+        away from the limits.
     mimic
         ``False`` loads ``<mimic>`` joints as independent joints; default: the config's (True).
     name
@@ -54,7 +60,63 @@ def load_hand(
     Returns
     -------
     Hand
+        The same object for the same arguments while the file is unchanged (hands are
+        immutable).
     """
+    points = None if reference_points is None else _points_key(reference_points)
+    return _load(
+        str(source), _file_key(source), points,
+        tuple(sorted((str(k), str(v)) for k, v in (xacro_args or {}).items())),
+        None if start is None else tuple(float(v) for v in start),
+        mimic, name, root_link, tuple(str(d) for d in package_dirs or ()),
+    )  # fmt: skip
+
+
+def _points_key(points: Sequence[ReferencePointLike] | str) -> tuple[ReferencePoint, ...]:
+    return tuple(
+        ReferencePoint.coerce(p) for p in ([points] if isinstance(points, str) else points)
+    )
+
+
+def _file_key(source: str | Path) -> tuple[int, int] | None:
+    """The file's size and modification time (None for a built-in name or a missing file)."""
+    if str(source) in BUILTIN_HANDS:
+        return None
+    try:
+        stat = Path(source).stat()
+    except OSError:
+        return None
+    return stat.st_size, stat.st_mtime_ns
+
+
+@functools.lru_cache(maxsize=64)
+def _load(
+    source: str,
+    file_key: tuple[int, int] | None,
+    reference_points: tuple[ReferencePoint, ...] | None,
+    xacro_args: tuple[tuple[str, str], ...],
+    start: tuple[float, ...] | None,
+    mimic: bool | None,
+    name: str | None,
+    root_link: str | None,
+    package_dirs: tuple[str, ...],
+) -> Hand:
+    """:func:`load_hand` of hashable arguments, once per process for each (``file_key``: the
+    file as it is now)."""
+    return _build(source, reference_points, dict(xacro_args), start, mimic, name, root_link,
+                  package_dirs)  # fmt: skip
+
+
+def _build(
+    source: str | Path,
+    reference_points: Sequence[ReferencePointLike] | None,
+    xacro_args: Mapping[str, str] | None,
+    start: Sequence[float] | None,
+    mimic: bool | None,
+    name: str | None,
+    root_link: str | None,
+    package_dirs: Sequence[str | Path] | None,
+) -> Hand:
     text = str(source)
     if text in BUILTIN_HANDS:
         cfg = read_config(builtin_config_path(text))

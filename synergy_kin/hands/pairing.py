@@ -4,12 +4,9 @@ name_fingers` on both hands), else by name, else by position in the list."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from synergy_kin.errors import MappingError
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.fingers import name_fingers, point_fingers
+from synergy_kin.hands.hand import Hand
 
 __all__ = ["point_pairs"]
 
@@ -18,8 +15,6 @@ def point_pairs(human: Hand, robot: Hand) -> tuple[list[int], tuple[str, ...]]:
     """For each of ``robot``'s reference points, the index of the ``human`` reference point it
     follows, and how each pair was found (``[point_pairs]``, ``same finger: index``, ``by
     name``, ``by position``)."""
-    from synergy_kin.hands.fingers import name_fingers, point_fingers
-
     names = human.point_names
     config = robot.point_pairs
     for r, h in config.items():

@@ -10,16 +10,14 @@ tasks and limits.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from synergy_kin._kernels import collision as kernels
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.collision import CollisionModel, PairDistance
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.collision import CollisionModel, PairDistance
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.points import PointSet
 
 __all__ = ["HandState"]
 
@@ -32,18 +30,39 @@ class HandState:
     hand
         The hand model.
     q
-        The configuration [rad], hand joint order (checked once here).
+        The configuration [rad], hand joint order (checked once here); default: the hand's start.
+    points
+        The points whose positions and Jacobian each update computes (:attr:`points`,
+        :attr:`jacobian`); default: the hand's reference points. Other sets are read from the
+        same update with :meth:`point_kinematics`.
     collisions
         Keep the self-collision geometry's placements up to date too
         (:meth:`synergy_kin.Hand.collision_model`).
+
+    Attributes
+    ----------
+    q
+        The configuration now [rad].
+    data
+        Pinocchio's data at :attr:`q` (forward kinematics and joint Jacobians).
+    points, jacobian
+        The points (n, 3) [m, base frame] and their Jacobian (3n, nq) at :attr:`q`.
     """
 
-    def __init__(self, hand: Hand, q: np.ndarray, collisions: bool = False) -> None:
+    def __init__(
+        self,
+        hand: Hand,
+        q: np.ndarray | None = None,
+        *,
+        points: PointSet | None = None,
+        collisions: bool = False,
+    ) -> None:
         self.hand = hand
+        self.point_set = hand.reference_set if points is None else points
         self.data = hand.model.createData()
         self.collision: CollisionModel | None = hand.collision_model() if collisions else None
         self.reset()
-        self.update(hand.as_configuration(q))
+        self.update(hand.as_configuration(hand.start if q is None else q))
 
     def reset(self) -> None:
         """Forget what the collision queries remember (coal's starting guesses, the distances
@@ -68,11 +87,16 @@ class HandState:
         self._placed = q.copy()
         hand = self.hand
         pin.computeJointJacobians(hand.model, self.data, hand.to_pinocchio_unchecked(q))
-        self.points, self.jacobian = hand.point_kinematics(self.data)
+        self.points, self.jacobian = hand.point_kinematics(self.data, self.point_set)
         if self.collision is not None:
             pin.updateGeometryPlacements(
                 hand.model, self.data, self.collision.geometry, self.geometry_data
             )
+
+    def point_kinematics(self, points: PointSet) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (n, 3) [m, base frame] and Jacobian (3n, nq) of other ``points`` at
+        :attr:`q`, from this state's kinematics."""
+        return self.hand.point_kinematics(self.data, points)
 
     def distances(self, reach: float) -> list[PairDistance]:
         """The self-collision pairs within ``reach`` [m] now, with their signed distances and

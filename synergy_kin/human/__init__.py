@@ -40,6 +40,7 @@ if TYPE_CHECKING:
     )
     from synergy_kin.human.routes import (
         ROUTES,
+        route_names,
     )
     from synergy_kin.human.smoothing import (
         Smoothing,
@@ -73,6 +74,7 @@ __getattr__, __dir__ = lazy_attributes(
         "FittedPostures": "synergy_kin.human.postures",
         "postures_from_keypoints": "synergy_kin.human.postures",
         "ROUTES": "synergy_kin.human.routes",
+        "route_names": "synergy_kin.human.routes",
         "Smoothing": "synergy_kin.human.smoothing",
         "TrackedRecording": "synergy_kin.human.sources.tracked",
         "Retargeter": "synergy_kin.human.retargeter",
@@ -101,6 +103,7 @@ __all__ = [
     "read_joint_angles",
     "read_keypoint_frames",
     "read_keypoints",
+    "route_names",
     "FittedPostures",
     "postures_from_keypoints",
     "synthetic_recording",

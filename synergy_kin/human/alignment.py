@@ -21,8 +21,11 @@ decides nothing and a recording's side is that of two thirds of the frames that 
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
+from synergy_kin.errors import SynergyKinWarning
 from synergy_kin.human.landmarks import keypoint_frame, mirror_left
 
 __all__ = [
@@ -33,6 +36,7 @@ __all__ = [
     "to_wrist_frame",
     "thumb_side",
     "hand_side",
+    "warn_if_left",
 ]
 
 #: The palm gives no frame when the MCP row (little to index) makes an angle whose sine is below
@@ -112,3 +116,17 @@ def hand_side(keypoints: np.ndarray) -> str:
     if left >= _SIDE_MAJORITY * decided:
         return "left"
     return ""
+
+
+def warn_if_left(keypoints: np.ndarray, rotation: np.ndarray | None) -> None:
+    """Warn when a recording (T, 21, 3) given as a right hand looks like a left one (the thumb's
+    side of the palm), as a mirrored recording does; ``rotation`` turns it into the keypoint
+    frame first."""
+    rotated = keypoints if rotation is None else keypoints @ rotation.T
+    if hand_side(rotated) == "left":
+        warnings.warn(
+            "the keypoints look like a left hand (the thumb on the other side of the palm); "
+            "if they are, say so (left=True, --left), else check their frame",
+            SynergyKinWarning,
+            stacklevel=4,
+        )

@@ -15,23 +15,27 @@ mid-range), which a real hand's shape rarely matches.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 
 from synergy_kin.errors import MappingError
-from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.fingers import name_fingers
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.ranges import open_configuration
+from synergy_kin.hands.state import HandState
 from synergy_kin.human.landmarks import N_LANDMARKS
-
-if TYPE_CHECKING:
-    from synergy_kin.hands import Hand
+from synergy_kin.solvers.damping import Damping
+from synergy_kin.solvers.dls import DlsSolver
+from synergy_kin.solvers.solve import solve
+from synergy_kin.solvers.tasks.points import ShapeTask
+from synergy_kin.solvers.tasks.posture import PostureTask
 
 __all__ = [
     "FINGER_LANDMARKS",
     "human_finger_lengths",
     "robot_finger_lengths",
     "hand_scale",
+    "paired_scale",
     "fit_posture",
 ]
 
@@ -45,6 +49,9 @@ FINGER_LANDMARKS: dict[str, tuple[int, ...]] = {
 }
 #: The pull toward the middle of the joint ranges, against the fit's [m² per rad²].
 POSTURE_WEIGHT = 1e-6
+#: The fit's damping [m]: a floor under the posture's pull.
+FIT_DAMPING = Damping.constant(np.sqrt(1e-9))
+_SOLVER = DlsSolver()
 
 
 def human_finger_lengths(keypoints: np.ndarray, fingers: Sequence[str | None]) -> np.ndarray:
@@ -65,15 +72,12 @@ def human_finger_lengths(keypoints: np.ndarray, fingers: Sequence[str | None]) -
 def robot_finger_lengths(robot: Hand) -> np.ndarray:
     """Each reference point's finger length [m]: from the first joint of its own chain through
     the chain's joints to the point, at the open posture (NaN for a point on no finger)."""
-    from synergy_kin.hands.fingers import name_fingers
-
     named = name_fingers(robot)
-    model, data = robot.model, robot.model.createData()
-    pin.framesForwardKinematics(
-        model, data, robot.to_pinocchio(open_configuration(robot.lower, robot.upper))
-    )
-    base_rot, base_pos = robot._base_rot, robot._base_pos
-    points = robot.positions(open_configuration(robot.lower, robot.upper)) @ base_rot.T + base_pos
+    model = robot.model
+    state = HandState(robot, open_configuration(robot.lower, robot.upper))
+    data = state.data
+    base_rot, base_pos = robot.base_pose
+    points = state.points @ base_rot.T + base_pos
     out = np.full(robot.n_points, np.nan)
     for i, ref in enumerate(robot.reference_points):
         joint = str(model.names[model.frames[model.getFrameId(ref.frame)].parentJoint])
@@ -84,6 +88,19 @@ def robot_finger_lengths(robot: Hand) -> np.ndarray:
         path = np.vstack([*chain, points[i]])
         out[i] = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
     return out
+
+
+def paired_scale(
+    robot_lengths: np.ndarray, landmarks: np.ndarray, fingers: Sequence[str | None]
+) -> float | None:
+    """The robot's size against the human's by their paired fingers (:func:`hand_scale`: the
+    robot's finger lengths ``robot_lengths`` against those of the human ``landmarks`` (21, 3),
+    ``fingers`` the human finger of each robot point), None when no finger pairs (then the
+    enclosing spheres' ratio, the paper's k_sc, is taken)."""
+    try:
+        return hand_scale(robot_lengths, human_finger_lengths(landmarks, fingers))
+    except MappingError:
+        return None
 
 
 def hand_scale(robot_lengths: np.ndarray, human_lengths: np.ndarray) -> float:
@@ -125,23 +142,18 @@ def fit_posture(
         )
     middle = 0.5 * (robot.lower + robot.upper)
     q = robot.clip(np.asarray(robot.start if q_init is None else q_init, dtype=float))
-    lam2 = POSTURE_WEIGHT
+    state = HandState(robot, q)
+    shape = ShapeTask(targets)
+    tasks = [shape, PostureTask(middle, POSTURE_WEIGHT)]
     for _ in range(iterations):
-        points, J = robot.kinematics(q, check=False)
-        misfit = points - targets
-        offset = misfit.mean(axis=0)
-        e = (offset - misfit).reshape(-1)
-        # the offset follows the points: project the rigid translation out of J's rows
-        n = robot.n_points
-        Jc = (J.reshape(n, 3, -1) - J.reshape(n, 3, -1).mean(axis=0)).reshape(3 * n, -1)
-        H = Jc.T @ Jc + (lam2 + 1e-9) * np.eye(robot.nq)
-        step = np.linalg.solve(H, Jc.T @ e + lam2 * (middle - q))
+        state.update(q)
+        step = solve(state, tasks, (), 1.0, _SOLVER, damping=FIT_DAMPING).qdot
         new = robot.clip(q + step)
         if np.max(np.abs(new - q)) < tolerance:
             q = new
             break
         q = new
-    points = robot.positions(q)
-    offset = (points - targets).mean(axis=0)
-    rms = float(np.sqrt(np.mean(np.sum((points - targets - offset) ** 2, axis=1))))
+    state.update(q)
+    misfit, offset = shape.misfit(state)
+    rms = float(np.sqrt(np.mean(np.sum(misfit**2, axis=1))))
     return q, offset, rms

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from synergy_kin.errors import MappingError
-from synergy_kin.human.routes import CALIBRATIONS, ROUTES
+from synergy_kin.human.calibrations import CALIBRATIONS
+from synergy_kin.human.routes.registry import route_names
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -106,8 +107,10 @@ class RetargetConfig:
             if value is not None:
                 cast = int if key == "human_keypoints" else float
                 object.__setattr__(self, key, tuple(cast(v) for v in value))
-        if self.route not in ROUTES:
-            raise MappingError(f"unknown route {self.route!r}; choose one of {', '.join(ROUTES)}")
+        if self.route not in route_names():
+            raise MappingError(
+                f"unknown route {self.route!r}; choose one of {', '.join(route_names())}"
+            )
         if self.method not in ("ellipsoid", "sphere"):
             raise MappingError(
                 f"unknown virtual object {self.method!r}; choose ellipsoid or sphere"
@@ -147,6 +150,18 @@ class RetargetConfig:
     def replace(self, **changes: Any) -> RetargetConfig:
         """A copy with ``changes`` (checked)."""
         return dataclasses.replace(self, **_coerced(changes))
+
+    def with_arguments(
+        self, options: dict[str, Any], **given: Any
+    ) -> tuple[RetargetConfig, dict[str, Any]]:
+        """A copy with the settings among ``options`` and the arguments ``given`` that are not
+        None (the Retargeter's: a route, a solver name, a calibration name or number, a basis
+        file, a posture), and the options that are no setting (a solver's)."""
+        known = {f.name for f in fields(self)}
+        settings = {k: v for k, v in options.items() if k in known}
+        settings.update({k: v for k, v in given.items() if v is not None})
+        rest = {k: v for k, v in options.items() if k not in known}
+        return self.replace(**settings), rest
 
     @classmethod
     def from_options(cls, **options: Any) -> RetargetConfig:
@@ -208,8 +223,7 @@ def _coerced(options: Mapping[str, Any]) -> dict[str, Any]:
                 if key == "human_keypoints" and (isinstance(value, str) or np.ndim(value) != 1):
                     raise ValueError(value)
                 out[key] = tuple(
-                    (int(v) if key == "human_keypoints" else float(v))
-                    for v in _flat(value)
+                    (int(v) if key == "human_keypoints" else float(v)) for v in _flat(value)
                 )
             except (TypeError, ValueError):
                 if key == "human_keypoints":

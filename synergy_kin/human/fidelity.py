@@ -172,8 +172,11 @@ def limit_binding(robot: Hand, q_r: np.ndarray, t: np.ndarray, velocity: np.ndar
     return {
         "position": dict(zip(names, at_position.mean(axis=0).tolist(), strict=True)),
         "velocity": dict(
-            zip(names, (at_velocity.mean(axis=0) if ok.any() else np.zeros(len(names))).tolist(),
-                strict=True)  # fmt: skip
+            zip(
+                names,
+                (at_velocity.mean(axis=0) if ok.any() else np.zeros(len(names))).tolist(),
+                strict=True,
+            )  # fmt: skip
         ),
         "frames_with_3_pinned": float(np.mean(at_position.sum(axis=1) >= 3)) if q.size else 0.0,
     }

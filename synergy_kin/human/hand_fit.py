@@ -26,12 +26,20 @@ from contextlib import contextmanager
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.hands import Hand, load_hand
-from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.loading import load_hand
+from synergy_kin.hands.ranges import open_configuration
+from synergy_kin.hands.state import HandState
 from synergy_kin.human.landmarks import BONES, PARADIGMATIC_FRAMES, keypoint_frame
-from synergy_kin.solvers import DlsSolver
+from synergy_kin.solvers.damping import Damping
+from synergy_kin.solvers.dls import DlsSolver
+from synergy_kin.solvers.solve import solve
+from synergy_kin.solvers.tasks.points import PointsTask
 
-__all__ = ["HandFit"]
+__all__ = ["HandFit", "FIT_SOLVER"]
+
+#: The fits' solver: damped least squares, each fit giving its damping.
+FIT_SOLVER = DlsSolver()
 
 
 class HandFit:
@@ -50,11 +58,15 @@ class HandFit:
     def __init__(
         self, iterations: int = 2, damping: float = 5e-3, cold_iterations: int = 50
     ) -> None:
-        self.hand: Hand = load_hand("paradigmatic", reference_points=list(PARADIGMATIC_FRAMES))
+        #: the paradigmatic hand, its reference points the 21 landmarks (MediaPipe's order)
+        self.hand: Hand = load_hand("paradigmatic").with_reference_points(PARADIGMATIC_FRAMES)
+        self.landmarks = self.hand.reference_set
         self.iterations, self.cold_iterations = int(iterations), int(cold_iterations)
-        self._solver = DlsSolver(damping=damping, singular_threshold=0.0)
+        self.damping = Damping.constant(damping)
         q_open = open_configuration(self.hand.lower, self.hand.upper)
-        model_points = self.hand.positions(q_open)
+        #: the model's state in the fit (its landmarks)
+        self.state = HandState(self.hand, q_open, points=self.landmarks)
+        model_points = self.state.points
         #: rows: the model's keypoint frame in its base coordinates
         self.frame = keypoint_frame(model_points)
         #: the rotation from the keypoint frame to the human's common hand frame
@@ -69,12 +81,13 @@ class HandFit:
         self._lengths = np.linalg.norm(np.diff(model_points[self._fingers], axis=1), axis=2)
         self.scale: float | None = None
         self.q = q_open
-        self._q_open = q_open
+        #: the open hand [rad] (the first frame's start)
+        self.q_open = q_open
         self._warm = False
 
     def reset(self) -> None:
         """Forget the person's scale and the warm start."""
-        self.scale, self.q, self._warm = None, self._q_open.copy(), False
+        self.scale, self.q, self._warm = None, self.q_open.copy(), False
 
     def to_model(self, keypoints: np.ndarray) -> np.ndarray:
         """Keypoints (21, 3) in the keypoint frame -> the model's base frame, at the model's size
@@ -97,7 +110,7 @@ class HandFit:
         bone lengths (a bone with a lost end keeps the person's)."""
         points = self.to_model(keypoints)
         if model_points is None:
-            model_points = self.hand.positions(self.q)
+            model_points = self.landmarks_at(self.q)
         fingers = self._fingers
         bones = np.diff(points[fingers], axis=1)  # (5, 3, 3)
         norms = np.linalg.norm(bones, axis=2, keepdims=True)
@@ -107,6 +120,12 @@ class HandFit:
         out[fingers[:, 0]] = model_points[fingers[:, 0]]
         out[fingers[:, 1:]] = model_points[fingers[:, :1]] + np.cumsum(scaled, axis=1)
         return out
+
+    def landmarks_at(self, q: np.ndarray) -> np.ndarray:
+        """The model's 21 landmarks (21, 3) [m, its base frame] at ``q`` [rad] (the fit's state
+        moved there)."""
+        self.state.update(q)
+        return self.state.points
 
     @contextmanager
     def alone(self) -> Iterator[None]:
@@ -129,16 +148,16 @@ class HandFit:
         """Joint angles [rad] of the paradigmatic hand fitted to ``keypoints`` (21, 3), and the
         RMS landmark distance left [m, model size] (by the last step's linear model: one
         kinematics call fewer per frame)."""
-        hand, q = self.hand, self.q
-        points, J = hand.kinematics(q, check=False)
-        target = self.proportioned(keypoints, points).reshape(-1)
-        error = np.zeros_like(target)
+        hand, q, state = self.hand, self.q, self.state
+        task = PointsTask(self.proportioned(keypoints, self.landmarks_at(q)))
+        error = np.zeros(3 * len(self.landmarks))
         for step in range(self.iterations if self._warm else self.cold_iterations):
             if step:
-                points, J = hand.kinematics(q, check=False)
-            error = target - points.reshape(-1)
-            q_next = np.clip(q + self._solver.solve(J, error), hand.lower, hand.upper)
-            error = error - J @ (q_next - q)
+                state.update(q)
+            error = task.error(state)
+            step_q = solve(state, [task], (), 1.0, FIT_SOLVER, damping=self.damping).qdot
+            q_next = np.clip(q + step_q, hand.lower, hand.upper)
+            error = error - state.jacobian @ (q_next - q)
             q = q_next
         self.q, self._warm = q, True
         return q, float(np.sqrt(np.mean(np.sum(error.reshape(-1, 3) ** 2, axis=1))))

@@ -95,6 +95,4 @@ def postures_from_keypoints(
         raise ConfigurationError(
             "no frame of the keypoint recordings has every landmark tracked; check the files"
         )
-    return FittedPostures(
-        np.array(postures), tuple(fit.hand.joint_names), np.array(residual), lost
-    )
+    return FittedPostures(np.array(postures), tuple(fit.hand.joint_names), np.array(residual), lost)

@@ -16,9 +16,13 @@ from __future__ import annotations
 import numpy as np
 
 from synergy_kin.errors import MappingError
+from synergy_kin.hands.state import HandState
 from synergy_kin.human.hand_fit import HandFit
-from synergy_kin.solvers.problem import Constraint
-from synergy_kin.solvers.qp import Daqp
+from synergy_kin.solvers.damping import Damping
+from synergy_kin.solvers.limits.box import BoxLimit
+from synergy_kin.solvers.qp import QpSolver
+from synergy_kin.solvers.solve import solve
+from synergy_kin.solvers.tasks.points import PointsTask
 
 __all__ = ["SynergyFit"]
 
@@ -60,13 +64,12 @@ class SynergyFit:
             raise MappingError("the synergies' mean posture is outside the joint limits; clip it")
         self.fit, self.S, self.mean = fit, np.ascontiguousarray(S, dtype=float), mean.copy()
         self.iterations, self.cold_iterations = int(iterations), int(cold_iterations)
-        k = self.S.shape[1]
-        # the joint limits as rows on a step dz: S dz <= upper - q, -S dz <= q - lower
-        self._G = np.ascontiguousarray(np.vstack([self.S, -self.S]))
-        self._free = np.full(k, 1e30)  # dz itself is not boxed
-        self._qp = Daqp()
-        self._damping = float(damping) ** 2 * np.eye(k)  # λ² I
-        self.z = np.zeros(k)
+        self.damping = Damping.constant(damping)
+        self._qp = QpSolver()
+        # the model's landmarks along the synergies (a state of its own: the free fit's moves
+        # between the two fits of a frame)
+        self.state = HandState(hand, mean, points=fit.landmarks)
+        self.z = np.zeros(self.S.shape[1])
         self._warm = False
 
     def reset(self) -> None:
@@ -93,26 +96,20 @@ class SynergyFit:
     def fit_frame(self, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The posture [rad] and the synergy coordinates ``z`` fitted to ``keypoints`` (21, 3)
         (a whole frame, in the keypoint frame)."""
-        hand, S, z = self.fit.hand, self.S, self.z.copy()
-        target: np.ndarray | None = None
+        hand, S, z, state = self.fit.hand, self.S, self.z.copy(), self.state
+        task: PointsTask | None = None
         for _ in range(self.iterations if self._warm else self.cold_iterations):
             raw = self.mean + S @ z
-            points, J = hand.kinematics(np.clip(raw, hand.lower, hand.upper), check=False)
-            if target is None:
-                target = self.fit.proportioned(keypoints, points).reshape(-1)
-            A = J @ S
-            g = A.T @ (target - points.reshape(-1))
-            P = A.T @ A + self._damping
-            dz = np.linalg.solve(P, g)  # the damped step; the QP only where it leaves the limits
-            step = S @ dz
-            if np.any(raw + step > hand.upper) or np.any(raw + step < hand.lower):
-                # from the posture itself, not its clipped copy: a step that ends outside by the
-                # QP's feasibility tolerance is brought back by the next, never piles up
-                h = np.concatenate([hand.upper - raw, raw - hand.lower])
-                kept = self._qp.rows(P, -g, -self._free, self._free, Constraint(self._G, h))
-                if kept is None or not np.isfinite(kept).all():
-                    break  # no step keeps the limits (rounding at a vertex): stay
-                dz = kept
-            z = z + dz
+            state.update(np.clip(raw, hand.lower, hand.upper))
+            if task is None:
+                task = PointsTask(self.fit.proportioned(keypoints, state.points))
+            # the limits from the posture itself, not its clipped copy: a step that ends outside
+            # by the QP's feasibility tolerance is brought back by the next, never piles up
+            within = BoxLimit(hand.lower - raw, hand.upper - raw)
+            solution = solve(state, [task], [within], 1.0, self._qp, damping=self.damping,
+                             subspace=S)  # fmt: skip
+            if not solution.feasible:
+                break  # no step keeps the limits (rounding at a vertex): stay
+            z = z + solution.variables
         self.z, self._warm = z, True
         return self.posture(z), z.copy()

@@ -22,7 +22,7 @@ MOTIONS: tuple[str, ...] = ("synergies", "fingers", "pinch", "power")
 
 def _posture(hand_lower: np.ndarray, hand_upper: np.ndarray, **joints: float) -> np.ndarray:
     """A paradigmatic posture: named joint values [rad], others at the open hand (0, clipped)."""
-    from synergy_kin.hands.frame import open_configuration
+    from synergy_kin.hands.ranges import open_configuration
 
     q = open_configuration(hand_lower, hand_upper)
     names = _JOINTS

@@ -33,19 +33,21 @@ benchmark of ``scripts/bench_retarget.py`` (see the README).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 
 from synergy_kin._kernels import tracking as kernels
-from synergy_kin.errors import MappingError
-from synergy_kin.hands import Hand
+from synergy_kin.errors import MappingError, SynergyKinWarning
+from synergy_kin.hands.hand import Hand
 from synergy_kin.hands.state import HandState
 from synergy_kin.objects import VirtualObject, VirtualShape, fit_shape, fit_virtual_object
-from synergy_kin.solvers import JointLimits, Solver
-from synergy_kin.solvers.limits import Limit
-from synergy_kin.solvers.problem import Objective
+from synergy_kin.solvers.damping import Damping
+from synergy_kin.solvers.limits import JointLimits, Limit
+from synergy_kin.solvers.solve import Solution, solve
+from synergy_kin.solvers.solver import Solver
+from synergy_kin.solvers.tasks import Task, TrackingTask
 
 __all__ = ["Calibration", "ObjectTracker"]
 
@@ -115,31 +117,37 @@ class ObjectTracker:
     velocity_scale
         The robot's joint velocity limits times this (0: none).
     limits
-        Rows the solve keeps besides the joint box (e.g.
+        Limits the solve keeps besides the joint limits (e.g.
         :class:`synergy_kin.solvers.limits.SelfCollisionLimit`), for a solver that enforces
         limits.
     tasks
-        Tasks solved with the tracking's (each ``objective(state, dt)`` -> an
-        :class:`~synergy_kin.solvers.problem.Objective` or None).
+        Tasks solved with the tracking's (:class:`~synergy_kin.solvers.tasks.Task`, e.g. the
+        pinch).
+    damping
+        The tracking solve's damping (default: the solver's own).
+
+    Attributes
+    ----------
+    last
+        The last step's :class:`~synergy_kin.solvers.Solution` (None before the first).
+    infeasible
+        The steps since the last reset whose limits' rows could not be kept within the joint
+        limits (the first is warned about: a :class:`~synergy_kin.errors.SynergyKinWarning`).
     """
 
     def __init__(self, robot: Hand, solver: Solver, kind: str = "ellipsoid", gain: float = 1.0,
                  center_weight: float = 0.3, pad: float = 0.3,
                  pairs: Sequence[int] | np.ndarray | None = None, tip_weight: float = 0.0,
                  velocity_scale: float = 1.0, limits: Sequence[Limit] = (),
-                 tasks: Sequence[Any] = ()) -> None:  # fmt: skip
-        if not 0.0 < gain <= 1.0:
-            raise MappingError(f"gain must be in (0, 1], got {gain!r}")
-        if not (np.isfinite(center_weight) and center_weight > 0.0):
-            raise MappingError(f"center_weight must be a finite number > 0, got {center_weight!r}")
+                 tasks: Sequence[Task] = (), damping: Damping | None = None) -> None:  # fmt: skip
+        self.tracking = TrackingTask(center_weight, gain)
         if not (np.isfinite(pad) and pad >= 0.0):
             raise MappingError(f"pad must be a finite number >= 0, got {pad!r}")
         if kind not in ("ellipsoid", "sphere"):
             raise MappingError(f"unknown virtual object {kind!r}; choose ellipsoid or sphere")
         if not (velocity_scale >= 0.0):
             raise MappingError(f"velocity_scale must be >= 0, got {velocity_scale!r}")
-        self.robot, self.solver, self.kind = robot, solver, kind
-        self.gain, self.center_weight, self.pad = float(gain), float(center_weight), float(pad)
+        self.robot, self.solver, self.kind, self.pad = robot, solver, kind, float(pad)
         self.tip_weight = float(tip_weight)
         self.pairs = np.full(robot.n_points, -1, dtype=np.int64)
         if pairs is not None:
@@ -147,11 +155,15 @@ class ObjectTracker:
         velocity = robot.velocity_limit * velocity_scale if velocity_scale > 0 else np.full(
             robot.nq, np.inf
         )  # fmt: skip
-        self.limits = JointLimits(robot.lower, robot.upper, velocity)
-        self.rows = tuple(limits) if solver.enforces_limits else ()
+        self.joint_limits = JointLimits(robot.lower, robot.upper, velocity)
+        self.limits: tuple[Limit, ...] = (self.joint_limits, *limits)
         self.tasks = tuple(tasks)
-        needs = any(getattr(x, "needs_collisions", False) for x in (*self.rows, *self.tasks))
+        self.damping = damping
+        needs = solver.enforces_limits and any(limit.needs_collisions for limit in limits)
+        needs = needs or any(task.needs_collisions for task in self.tasks)
         self.state = HandState(robot, robot.start, collisions=needs)
+        self.last: Solution | None = None
+        self.infeasible = 0
         self._frame = np.ascontiguousarray(robot.hand_frame, dtype=float)
         self.calibration: Calibration | None = None
         self._warm: object = None
@@ -161,6 +173,7 @@ class ObjectTracker:
         self.calibration = None
         self._warm = None
         self.state.reset()
+        self.last, self.infeasible = None, 0
 
     def human_object(self, points: np.ndarray) -> VirtualShape:
         """The human object's shape of ``points`` (finite, contiguous (n, 3) [m], common frame),
@@ -204,24 +217,22 @@ class ObjectTracker:
 
     def step(self, targets: np.ndarray, q_r: np.ndarray, dt: float) -> np.ndarray:
         """The robot configuration [rad] after one correction from ``q_r`` toward ``targets``
-        (with the tasks and under the limits)."""
+        (with the tasks and under the limits; :attr:`last` says how the solve went)."""
         state = self.state
         state.update(q_r)
-        task, err = kernels.tracking_task(
-            targets, state.points, state.jacobian, self.center_weight, self.gain
-        )
-        objectives = [Objective(task, err / dt)]
-        for extra in self.tasks:
-            objective = extra.objective(state, dt)
-            if objective is not None:
-                objectives.append(objective)
-        qdot = self.solver.solve_limited(
-            objectives, q_r, self.limits, dt, self.rows, state, self.robot.generic_rank
-        )
-        q = q_r + dt * qdot
-        if not self.solver.enforces_limits:
-            return q
-        q = self.limits.clip(q)
-        for limit in self.rows:
-            q = limit.correct(state, q_r, q)
-        return q
+        self.tracking.set_targets(targets)
+        self.last = solve(
+            state, (self.tracking, *self.tasks), self.limits, dt, self.solver,
+            damping=self.damping, rank=self.robot.generic_rank,
+        )  # fmt: skip
+        if not self.last.feasible:
+            self.infeasible += 1
+            if self.infeasible == 1:
+                warnings.warn(
+                    "a step's self-collision rows could not be kept within the joint limits (the "
+                    "fingers start inside each other?): it kept the joint limits alone, and the "
+                    "collision check shortened it; such steps are counted (infeasible_steps)",
+                    SynergyKinWarning,
+                    stacklevel=3,
+                )
+        return self.last.integrate(q_r, dt)

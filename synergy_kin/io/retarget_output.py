@@ -105,7 +105,7 @@ def retarget_record(
         "within_limits": bool(
             np.all((traj.q_r >= robot.lower - 1e-9) & (traj.q_r <= robot.upper + 1e-9))
         ),
-        "limits": limit_binding(robot, traj.q_r, traj.t, retargeter.tracker.limits.velocity),
+        "limits": limit_binding(robot, traj.q_r, traj.t, retargeter.tracker.joint_limits.velocity),
         "notes": list(retargeter.notes),
     }
     if robot.has_geometry():

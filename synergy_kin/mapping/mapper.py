@@ -20,13 +20,17 @@ import numpy as np
 
 from synergy_kin._kernels import step as kernels
 from synergy_kin.errors import ConfigurationError, MappingError, SynergyError
-from synergy_kin.hands import Hand
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.mapping.method import MappingMethod, method_class
 from synergy_kin.mapping.recorder import Recorder
 from synergy_kin.mapping.state import MappingState
 from synergy_kin.mapping.trajectory import Trajectory
 from synergy_kin.objects import VirtualObject, fit_virtual_object
-from synergy_kin.solvers import JointLimits, Solver, make_solver
+from synergy_kin.solvers.limits import JointLimits
+from synergy_kin.solvers.solve import solve
+from synergy_kin.solvers.solver import Solver, make_solver
+from synergy_kin.solvers.tasks import VelocityTask
 from synergy_kin.synergies.arrays import synergy_arrays
 
 __all__ = ["MAX_STEPS", "Mapper"]
@@ -52,7 +56,8 @@ class Mapper:
     Parameters
     ----------
     human, robot
-        The hands; their reference points are the ones used (``Hand.set_reference_points``).
+        The hands; their reference points are the ones used (a hand with others:
+        ``Hand.with_reference_points``).
     method
         A registered method name (:func:`synergy_kin.mapping.method_names`: ``"ellipsoid"``, the
         paper; ``"sphere"``, T-RO 2013 / SynGrasp; ``"joint_to_joint"``; ``"fingertip"``) or a
@@ -134,6 +139,10 @@ class Mapper:
         self.method: MappingMethod = cls(human, robot, self.R_rh, **method_options)
         self._joint_target = cls.target == "joints"
         self._rank_r = robot.generic_rank
+        # both hands' states (their points and Jacobians), and the robot's point velocity task
+        self._state_h = HandState(human, self.human_q0)
+        self._state_r = HandState(robot, self.robot_q0)
+        self._task = VelocityTask()
         self.reset()
 
     # --------------------------------------------------------------------------------- state
@@ -178,8 +187,10 @@ class Mapper:
 
     def _evaluate(self) -> MappingState:
         kind = self.method.object_kind
-        p_h, J_h = self.human.kinematics(self.q_h, check=False)  # q_h, q_r are checked arrays
-        p_r, J_r = self.robot.kinematics(self.q_r, check=False)
+        self._state_h.update(self.q_h)  # q_h, q_r are checked arrays
+        self._state_r.update(self.q_r)
+        p_h, J_h = self._state_h.points, self._state_h.jacobian
+        p_r, J_r = self._state_r.points, self._state_r.jacobian
         # kinematics returns finite, contiguous (n, 3) arrays for the checked q_h, q_r
         obj_h = fit_virtual_object(kind, p_h, self._prev_h, check=False)
         obj_r = fit_virtual_object(kind, p_r, self._prev_r, check=False)
@@ -238,7 +249,10 @@ class Mapper:
         """Robot joint velocity for the human joint velocity ``qdot_h`` (checked inputs)."""
         target = self.method.robot_target(st, qdot_h)
         if not self._joint_target:
-            return self.solver.solve(st.J_r, target, self.q_r, self.limits, dt, self._rank_r)
+            self._task.set_target(target)
+            return solve(
+                self._state_r, (self._task,), (self.limits,), dt, self.solver, rank=self._rank_r
+            ).qdot
         if self.solver.enforces_limits:
             return self.limits.clip_velocity(self.q_r, target, dt)
         return target

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.grasp.surface import surface_targets
 from synergy_kin.hands import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.solvers import Solver, make_solver
 
 __all__ = ["Placement", "place_points_on_object"]
@@ -103,8 +104,10 @@ def place_points_on_object(
     n_pose = (6 if obj.kind == "box" else 3) if move_object else 0
     eye = np.eye(3)
     residual, it = math.inf, 0
+    state = HandState(hand, q)
     for it in range(int(max_iter) + 1):
-        p, J = hand.kinematics(q, check=False)
+        state.update(q)
+        p, J = state.points, state.jacobian
         tgt, d_pt, d_c, d_w = surface_targets(obj, p, faces, margin)
         err = tgt - p
         residual = float(np.linalg.norm(err, axis=1).max())
@@ -120,7 +123,8 @@ def place_points_on_object(
                 jac[rows, nq + 3 :] = d_w[i]
         rank = int(np.linalg.matrix_rank(jac))
         # the residual is linear in the step to first order: e + jac dx = 0
-        dx = slv.solve(jac, -err.reshape(-1), None, None, None, rank)
+        dx = slv.problem(jac, -err.reshape(-1), rank).solve()
+        assert dx is not None
         q = hand.clip(q + dx[:nq])
         if n_pose:
             obj = obj.displaced(

@@ -256,8 +256,7 @@ class GraspSetup:
 
 def _load(hand: str | Hand, points: Sequence[str]) -> Hand:
     if isinstance(hand, Hand):
-        hand.set_reference_points(list(points))
-        return hand
+        return hand.with_reference_points(list(points))
     return load_hand(hand, reference_points=list(points))
 
 

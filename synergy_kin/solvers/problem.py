@@ -1,10 +1,10 @@
 """What a solve is made of: least-squares objectives from tasks and linear constraints from
-limits (mink's ``Objective`` and ``Constraint``).
+limits (mink's ``Objective`` and ``Constraint``), and the joint box.
 
 A task asks the joint velocity ``q̇`` [rad/s] for ``J q̇ ≈ e`` with a weight; a limit asks
-``G q̇ <= h``. A solver stacks every objective (rows scaled by the square root of their weight)
-into one least-squares problem and keeps the joint box and the constraints (a solver that enforces
-limits) or ignores them (one that does not).
+``G q̇ <= h`` or ``lb <= q̇ <= ub`` (a box). A solve stacks every objective (rows scaled by the
+square root of their weight) into one least-squares problem and keeps the box and the
+constraints (a solver that enforces limits) or ignores them (one that does not).
 """
 
 from __future__ import annotations
@@ -16,7 +16,10 @@ import numpy as np
 
 from synergy_kin.errors import SolverError
 
-__all__ = ["Objective", "Constraint", "stack_objectives", "stack_constraints"]
+__all__ = ["Objective", "Constraint", "Box", "stack_objectives", "stack_constraints", "meet"]
+
+#: ``(lb, ub)``: bounds on the joint velocity [rad/s], one of each per joint.
+Box = tuple[np.ndarray, np.ndarray]
 
 
 class Objective(NamedTuple):
@@ -53,7 +56,17 @@ def stack_constraints(constraints: Sequence[Constraint | None], nq: int) -> Cons
     live = [c for c in constraints if c is not None and c.G.shape[0] > 0]
     if not live:
         return None
-    G = np.vstack([c.G for c in live])
+    G = np.vstack([c.G for c in live]) if len(live) > 1 else live[0].G
     if G.shape[1] != nq:
         raise SolverError(f"a constraint has {G.shape[1]} columns for {nq} joints")
-    return Constraint(np.ascontiguousarray(G), np.concatenate([c.h for c in live]))
+    h = np.concatenate([c.h for c in live]) if len(live) > 1 else live[0].h
+    return Constraint(np.ascontiguousarray(G), h)
+
+
+def meet(a: Box | None, b: Box | None) -> Box | None:
+    """The intersection of two boxes (None: unbounded); an empty one keeps ``lb <= ub`` at the
+    upper bound (a configuration past a limit may only move back)."""
+    if a is None or b is None:
+        return b if a is None else a
+    ub = np.minimum(a[1], b[1])
+    return np.minimum(np.maximum(a[0], b[0]), ub), ub

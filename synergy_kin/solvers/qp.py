@@ -1,16 +1,17 @@
-"""The joint-limit QP: the damped least-squares objective under the limits reachable in one step.
+"""The joint-limit QP: the damped least-squares objective under the joint box and any rows.
 
-``min ||J q̇ - ṗ*||² + λ² ||q̇||²`` subject to the position limits reachable in one step ``dt`` and
-the velocity limits. The objective is the DLS one (:mod:`synergy_kin.solvers.dls`, the same λ²),
-so with no limit active the QP returns the DLS solution. ``daqp`` (the default) is called through
-its own interface, the fastest path for a box-constrained QP; any other backend installed for
-qpsolvers (``proxqp``, ...) through qpsolvers. The output is projected onto the bounds, so a
-backend's tolerance never leaks out as a limit violation.
+``min ||J q̇ - ṗ*||² + λ² ||q̇||²`` subject to the box ``lb <= q̇ <= ub`` (the position limits
+reachable in one step and the velocity limits, :class:`~synergy_kin.solvers.limits.JointLimits`)
+and rows ``G q̇ <= h`` (other limits). The objective is the DLS one (the same λ²,
+:mod:`synergy_kin.solvers.damping`), so with no limit active the QP returns the DLS solution.
+``daqp`` (the default) is called through its own interface, the fastest path for a
+box-constrained QP; any other backend installed for qpsolvers (``proxqp``, ...) through
+qpsolvers. The output is projected onto the box, so a backend's tolerance never leaks out as a
+limit violation.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
 from ctypes import c_int
 from typing import Any
 
@@ -18,30 +19,25 @@ import numpy as np
 
 from synergy_kin._kernels import solve as kernels
 from synergy_kin.errors import SolverError
-from synergy_kin.solvers.dls import (
+from synergy_kin.solvers.damping import (
     DEFAULT_DAMPING,
     DEFAULT_MAX_DAMPING,
     DEFAULT_SINGULAR_THRESHOLD,
-    DlsSolver,
+    Damping,
     check_system,
     rank_arg,
 )
-from synergy_kin.solvers.limits import JointLimits
-from synergy_kin.solvers.problem import (
-    Constraint,
-    Objective,
-    stack_constraints,
-    stack_objectives,
-)
-from synergy_kin.solvers.solver import register_solver
+from synergy_kin.solvers.dls import dls_solve
+from synergy_kin.solvers.problem import Box, Constraint
+from synergy_kin.solvers.solver import Problem, Solver, register_solver
 
-__all__ = ["QP_BACKENDS", "Daqp", "qp_backends", "QpSolver"]
+__all__ = ["QP_BACKENDS", "NO_BOUND", "Daqp", "qp_backends", "QpSolver"]
 
 #: The QP backends the project tests; the first is the default (fastest, exact on boxes).
 QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
 
-# a row's lower bound that binds nothing (daqp takes no infinities)
-_NO_BOUND = 1e30
+#: A bound that binds nothing (daqp takes no infinities).
+NO_BOUND = 1e30
 
 # Backend options: proxqp stops at its tolerance; tighten it so that the projection onto the
 # bounds moves the solution by no more than rounding.
@@ -87,16 +83,37 @@ class Daqp:
         """The box and the rows ``G x <= h`` (daqp: simple bounds first, then the rows)."""
         k = rows.h.shape[0]
         upper = np.concatenate([ub, rows.h])
-        lower = np.concatenate([lb, np.full(k, -_NO_BOUND)])
+        lower = np.concatenate([lb, np.full(k, -NO_BOUND)])
         sense = np.zeros(lb.shape[0] + k, dtype=c_int)
         x, _, exitflag, _ = self._solve(P, c, np.ascontiguousarray(rows.G), upper, lower, sense)
         return np.asarray(x) if exitflag > 0 else None
 
 
+class _QpProblem(Problem):
+    """``P``, ``c`` and the box of one step, solved under any rows."""
+
+    def __init__(self, solver: QpSolver, P: np.ndarray, c: np.ndarray, box: Box) -> None:
+        self.solver, self.P, self.c = solver, P, c
+        self.lb, self.ub = box
+
+    def solve(self, rows: Constraint | None = None) -> np.ndarray | None:
+        P, c, lb, ub, solver = self.P, self.c, self.lb, self.ub, self.solver
+        if rows is None:
+            x = solver.box_solve(P, c, lb, ub)
+            if x is None or not np.isfinite(x).all():
+                raise SolverError(
+                    f"QP backend {solver.backend} found no solution; try another backend or dls"
+                )
+        else:
+            x = solver.rows_solve(P, c, lb, ub, rows)
+            if x is None or not np.isfinite(x).all():
+                return None
+        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+
+
 @register_solver
-class QpSolver(DlsSolver):
-    """The DLS objective with joint position (one step ahead) and velocity limits; its output
-    never leaves the limits.
+class QpSolver(Solver):
+    """The DLS objective under the joint box and any rows; its output never leaves the box.
 
     Parameters
     ----------
@@ -117,7 +134,7 @@ class QpSolver(DlsSolver):
         singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
         max_damping: float = DEFAULT_MAX_DAMPING,
     ) -> None:
-        super().__init__(damping, singular_threshold, max_damping)
+        self.damping = Damping(damping, singular_threshold, max_damping)
         if backend != QP_BACKENDS[0] and backend not in qp_backends():
             known = ", ".join(qp_backends()) or "none"
             if backend in QP_BACKENDS:
@@ -126,110 +143,47 @@ class QpSolver(DlsSolver):
         self.backend = backend
         self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
         self._daqp = Daqp() if backend == "daqp" else None
-        #: Steps whose constraint rows could not be kept with the box (solved without them).
-        self.infeasible = 0
 
-    def _solve_box(
+    def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
+        return dls_solve(J, np.eye(np.shape(J)[0]), rank, self.damping)
+
+    def problem(
+        self,
+        J: np.ndarray,
+        e: np.ndarray,
+        rank: int | None = None,
+        damping: Damping | None = None,
+        box: Box | None = None,
+    ) -> Problem:
+        J, e = check_system(J, e, columns=False)
+        d = damping or self.damping
+        r = rank_arg(rank)
+        P, c, status = kernels.qp_objective(J, e, r, d.damping, d.singular_threshold, -1.0)
+        if status == kernels.DLS_NEEDS_SIGMA:
+            P, c, _ = kernels.qp_objective(J, e, r, d.damping, 0.0, d.lam2(J, r))
+        if box is None:
+            free = np.full(J.shape[1], NO_BOUND)
+            box = (-free, free)
+        return _QpProblem(self, P, c, box)
+
+    def box_solve(
         self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
     ) -> np.ndarray | None:
+        """``min ½ x^T P x + c^T x`` in the box (None: the backend found no solution)."""
         if self._daqp is not None:
             return self._daqp(P, c, lb, ub)
         import qpsolvers
 
         return qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver=self.backend, **self._options)
 
-    def _objective(
-        self, J: np.ndarray, target: np.ndarray, rank: int | None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The QP's ``P`` and ``c`` (the DLS objective) of a checked system."""
-        r = rank_arg(rank)
-        P, c, status = kernels.qp_objective(
-            J, target, r, self.damping, self.singular_threshold, -1.0
+    def rows_solve(
+        self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, rows: Constraint
+    ) -> np.ndarray | None:
+        """:meth:`box_solve` under the rows too (None: no common point, or no solution)."""
+        if self._daqp is not None:
+            return self._daqp.rows(P, c, lb, ub, rows)
+        import qpsolvers
+
+        return qpsolvers.solve_qp(
+            P, c, G=rows.G, h=rows.h, lb=lb, ub=ub, solver=self.backend, **self._options
         )
-        if status == kernels.DLS_NEEDS_SIGMA:
-            P, c, _ = kernels.qp_objective(J, target, r, self.damping, 0.0, self.lam2(J, r))
-        return P, c
-
-    def _solve_qp(
-        self,
-        P: np.ndarray,
-        c: np.ndarray,
-        lb: np.ndarray,
-        ub: np.ndarray,
-        rows: Constraint | None,
-    ) -> np.ndarray:
-        """The QP's solution in the box (and under ``rows``), projected onto the box. Where the
-        rows and the box have no common point, the box-only solution (:attr:`infeasible`
-        counts it)."""
-        if rows is None:
-            x = self._solve_box(P, c, lb, ub)
-            if x is None or not np.isfinite(x).all():
-                raise SolverError(
-                    f"QP backend {self.backend} found no solution; try another backend or dls"
-                )
-        else:
-            if self._daqp is not None:
-                x = self._daqp.rows(P, c, lb, ub, rows)
-            else:
-                import qpsolvers
-
-                x = qpsolvers.solve_qp(
-                    P, c, G=rows.G, h=rows.h, lb=lb, ub=ub, solver=self.backend, **self._options
-                )
-            if x is None or not np.isfinite(x).all():
-                self.infeasible += 1
-                return self._solve_qp(P, c, lb, ub, None)
-        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
-
-    def _bounds(
-        self, q: np.ndarray | None, limits: JointLimits | None, dt: float | None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        if q is None or limits is None or dt is None:
-            raise SolverError("the qp solver needs q, limits and dt; pass them or use dls")
-        return limits.step_bounds(q, dt)
-
-    def solve(
-        self,
-        J: np.ndarray,
-        target: np.ndarray,
-        q: np.ndarray | None = None,
-        limits: JointLimits | None = None,
-        dt: float | None = None,
-        rank: int | None = None,
-    ) -> np.ndarray:
-        lb, ub = self._bounds(q, limits, dt)
-        J, target = check_system(J, target, columns=False)
-        P, c = self._objective(J, target, rank)
-        return self._solve_qp(P, c, lb, ub, None)
-
-    def solve_with_rows(
-        self,
-        J: np.ndarray,
-        target: np.ndarray,
-        rows: Constraint,
-        q: np.ndarray | None = None,
-        limits: JointLimits | None = None,
-        dt: float | None = None,
-        rank: int | None = None,
-    ) -> np.ndarray:
-        """:meth:`solve` under the rows ``G q̇ <= h`` too. Where the rows and the box have no
-        common point (a step cannot undo a penetration within the joint limits), the box-only
-        solution is returned and :attr:`infeasible` counts it."""
-        lb, ub = self._bounds(q, limits, dt)
-        J, target = check_system(J, target, columns=False)
-        P, c = self._objective(J, target, rank)
-        return self._solve_qp(P, c, lb, ub, rows)
-
-    def problem_solver(
-        self,
-        objectives: Sequence[Objective],
-        q: np.ndarray,
-        limits: JointLimits,
-        dt: float,
-        rank: int | None = None,
-    ) -> Callable[[Sequence[Constraint | None]], np.ndarray]:
-        # the objective and the box built once for every round
-        lb, ub = self._bounds(q, limits, dt)
-        J, e = check_system(*stack_objectives(objectives), columns=False)
-        P, c = self._objective(J, e, rank)
-        return lambda given: self._solve_qp(P, c, lb, ub, stack_constraints(given, J.shape[1]))

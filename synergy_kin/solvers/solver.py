@@ -1,43 +1,56 @@
 """The solver interface, the registry of solvers by name, and :func:`make_solver`.
 
-A solver finds the robot's joint velocity ``q̇`` with ``J q̇ ≈ ṗ*`` for a target velocity ``ṗ*`` of
-its reference points (the ``J_r^#`` of eq. 19). It declares what it enforces: a solver with
-``enforces_limits = True`` keeps the joint limits one step ahead, and the
-:class:`synergy_kin.Mapper` then keeps every configuration inside them (it never asks a solver its
-name to decide). A new solver is one file: a :class:`Solver` subclass decorated with
-:func:`register_solver`.
+A solver is the numerical back end of :func:`synergy_kin.solvers.solve`: for one step's stacked
+least-squares task ``min |J q̇ - e|² + λ² |q̇|²`` (λ its :class:`~synergy_kin.solvers.damping.
+Damping`, or the damping a solve asks for) it builds a :class:`Problem`, whose one method finds
+``q̇`` under any rows ``G q̇ <= h`` (and the joint box) when the solver enforces limits, or
+ignores both when it does not (it declares which with ``enforces_limits``). Its
+:meth:`Solver.matrix` is the linear map ``ṗ* -> q̇`` (the ``J_r^#`` of eq. 19, for ``S_r``). A new
+solver is one file: a :class:`Solver` subclass decorated with :func:`register_solver`.
 """
 
 from __future__ import annotations
 
 import importlib
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
 from synergy_kin.errors import SolverError
-from synergy_kin.solvers.limits import JointLimits
-from synergy_kin.solvers.problem import (
-    Constraint,
-    Objective,
-    stack_constraints,
-    stack_objectives,
-)
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.state import HandState
-    from synergy_kin.solvers.limits import Limit
+from synergy_kin.solvers.damping import Damping
+from synergy_kin.solvers.problem import Box, Constraint
 
 __all__ = [
     "BUILTIN_SOLVERS",
+    "Problem",
+    "Solved",
     "Solver",
     "register_solver",
     "make_solver",
     "solver_names",
     "solver_class",
 ]
+
+
+class Problem(ABC):
+    """One step's least-squares problem, built once for the rounds of rows it is solved with."""
+
+    @abstractmethod
+    def solve(self, rows: Constraint | None = None) -> np.ndarray | None:
+        """Joint velocity [rad/s] under ``rows`` (and the box) for a solver that enforces
+        limits, without them for one that does not; None when the rows and the box have no
+        common point."""
+
+
+class Solved(Problem):
+    """The problem of a solver that keeps no rows: its solution, whatever the rows."""
+
+    def __init__(self, x: np.ndarray) -> None:
+        self.x = x
+
+    def solve(self, rows: Constraint | None = None) -> np.ndarray:
+        return self.x
 
 
 class Solver(ABC):
@@ -48,125 +61,44 @@ class Solver(ABC):
     name
         The registered name.
     enforces_limits
-        Whether :meth:`solve` returns only velocities that keep ``q + q̇ dt`` within the joint
-        limits (it then needs ``q``, ``limits`` and ``dt``).
+        Whether its problems keep the joint box and the rows (a solve then gives them).
+    damping
+        Its damping schedule (:class:`~synergy_kin.solvers.damping.Damping`).
     """
 
     name: ClassVar[str] = "solver"
     enforces_limits: ClassVar[bool] = False
+    damping: Damping = Damping()
 
     @abstractmethod
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
-        """The linear map ``ṗ* -> q̇`` at ``J`` (nq, 3n), used for ``S_r``: the unconstrained one
+        """The linear map ``ṗ* -> q̇`` at ``J`` (3n, nq), used for ``S_r``: the unconstrained one
         for a solver that enforces limits. ``rank`` is J's generic rank."""
 
-    def solve(
+    @abstractmethod
+    def problem(
         self,
         J: np.ndarray,
-        target: np.ndarray,
-        q: np.ndarray | None = None,
-        limits: JointLimits | None = None,
-        dt: float | None = None,
+        e: np.ndarray,
         rank: int | None = None,
-    ) -> np.ndarray:
-        """Joint velocity [rad/s] for the reference-point velocity ``target`` [m/s].
+        damping: Damping | None = None,
+        box: Box | None = None,
+    ) -> Problem:
+        """The problem ``min |J q̇ - e|² + λ² |q̇|²`` (subject to ``lb <= q̇ <= ub`` of ``box``
+        for a solver that enforces limits).
 
         Parameters
         ----------
-        J
-            The reference points' Jacobian (3n, nq).
-        target
-            Reference-point velocity (3n,) [m/s].
-        q, limits, dt
-            Configuration [rad], joint limits and step [s]; needed by a solver that enforces
-            limits.
+        J, e
+            The stacked task (m, nq) and its target (m,) [the task's units per second].
         rank
             J's generic rank (the damping near singularities reacts to its smallest singular
             value).
+        damping
+            The damping schedule; default the solver's own.
+        box
+            ``(lb, ub)`` [rad/s]; None: unbounded.
         """
-        return self.matrix(J, rank) @ target
-
-    def solve_problem(
-        self,
-        objectives: Sequence[Objective],
-        q: np.ndarray | None = None,
-        limits: JointLimits | None = None,
-        dt: float | None = None,
-        constraints: Sequence[Constraint | None] = (),
-        rank: int | None = None,
-    ) -> np.ndarray:
-        """Joint velocity [rad/s] for several weighted tasks at once (the sum of their costs),
-        under the joint box and the ``constraints`` rows when the solver enforces limits (a
-        solver that does not ignores both).
-
-        Parameters
-        ----------
-        objectives
-            The tasks' objectives (:class:`synergy_kin.solvers.problem.Objective`).
-        q, limits, dt
-            As :meth:`solve`.
-        constraints
-            Rows ``G q̇ <= h`` of the limits (None entries: nothing binds).
-        rank
-            As :meth:`solve`, for the stacked system.
-        """
-        J, e = stack_objectives(objectives)
-        rows = stack_constraints(constraints, J.shape[1]) if self.enforces_limits else None
-        if rows is None:
-            return self.solve(J, e, q, limits, dt, rank)
-        return self.solve_with_rows(J, e, rows, q, limits, dt, rank)
-
-    def solve_limited(
-        self,
-        objectives: Sequence[Objective],
-        q: np.ndarray,
-        limits: JointLimits,
-        dt: float,
-        rows: Sequence[Limit],
-        state: HandState,
-        rank: int | None = None,
-    ) -> np.ndarray:
-        """:meth:`solve_problem` under the rows of the limits ``rows`` at ``state``, each added
-        as a solution may break it (row generation: :meth:`Limit.missing_rows
-        <synergy_kin.solvers.limits.Limit.missing_rows>`). The problem is convex, so the
-        solution that every row left out holds at is the solution with all of them; a solver
-        that keeps no rows solves once, without them."""
-        if not self.enforces_limits or not rows:
-            return self.solve_problem(objectives, q, limits, dt, (), rank)
-        solve = self.problem_solver(objectives, q, limits, dt, rank)
-        given = [limit.initial_rows(state, dt) for limit in rows]
-        while True:  # each round adds rows, of finitely many
-            qdot = solve(given)
-            more = [limit.missing_rows(state, dt, qdot) for limit in rows]
-            if all(c is None for c in more):
-                return qdot
-            given += more
-
-    def problem_solver(
-        self,
-        objectives: Sequence[Objective],
-        q: np.ndarray,
-        limits: JointLimits,
-        dt: float,
-        rank: int | None = None,
-    ) -> Callable[[Sequence[Constraint | None]], np.ndarray]:
-        """The solve of one step's problem under any rows (:meth:`solve_limited`'s rounds); a
-        solver may build what the rounds share once."""
-        return lambda given: self.solve_problem(objectives, q, limits, dt, given, rank)
-
-    def solve_with_rows(
-        self,
-        J: np.ndarray,
-        target: np.ndarray,
-        rows: Constraint,
-        q: np.ndarray | None = None,
-        limits: JointLimits | None = None,
-        dt: float | None = None,
-        rank: int | None = None,
-    ) -> np.ndarray:
-        """:meth:`solve` under the extra rows ``G q̇ <= h``; a solver that enforces limits
-        implements it."""
-        raise SolverError(f"the {self.name} solver keeps no constraint rows; use qp")
 
 
 _REGISTRY: dict[str, type[Solver]] = {}

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from synergy_kin.hands import Hand
-from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.ranges import open_configuration
 from synergy_kin.objects import fit_virtual_object
 from synergy_kin.viz._transforms import _transform
 from synergy_kin.viz.camera import _view

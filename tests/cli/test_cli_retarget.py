@@ -19,7 +19,7 @@ from cli_cases import GOOD_URDF, error_lines, run
 
 import synergy_kin
 from synergy_kin.hands import load_hand
-from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.ranges import open_configuration
 from synergy_kin.human import synthetic_recording
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.synergies import default_synergies

@@ -109,7 +109,8 @@ def _pinching(seconds: float = 4.0, fps: float = 30.0) -> sk.Recording:
             u = (p[0] - p[1]) / np.linalg.norm(p[0] - p[1])
             mid = p.mean(axis=0)
             target = np.vstack([mid + 0.5 * gap * u, mid - 0.5 * gap * u])
-            q = np.clip(q + solver.solve(J, (target - p).reshape(-1)), model.lower, model.upper)
+            step = solver.problem(J, (target - p).reshape(-1)).solve()
+            q = np.clip(q + step, model.lower, model.upper)
         frames.append(1.1 * (model.positions(q) @ fit.frame.T))
     return sk.Recording("keypoints", np.array(frames), np.arange(n) / fps, "pinching")
 

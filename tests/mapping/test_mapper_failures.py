@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import synergy_kin as sk
+from synergy_kin.solvers.solver import Solved
 from synergy_kin.solvers import Solver
 
 
@@ -20,10 +21,10 @@ class _Exploding(Solver):
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
         return np.linalg.pinv(J)
 
-    def solve(self, J, target, q=None, limits=None, dt=None, rank=None):  # noqa: ANN001
+    def problem(self, J, e, rank=None, damping=None, box=None):  # noqa: ANN001
         self.calls += 1
-        out = self.matrix(J) @ target
-        return out * np.nan if self.calls >= 3 else out
+        out = self.matrix(J) @ e
+        return Solved(out * np.nan if self.calls >= 3 else out)
 
 
 @pytest.fixture(scope="module")

@@ -52,7 +52,7 @@ def test_the_command_line_offers_registered_methods():
 def test_method_options_go_to_the_method_and_the_rest_to_the_solver():
     human, robot = sk.load_hand("paradigmatic"), sk.load_hand("modular")
     mapper = sk.Mapper(human, robot, "test_centroid_follow", "dls", gain=3.0, damping=0.02)
-    assert mapper.method.gain == 3.0 and mapper.solver.damping == 0.02
+    assert mapper.method.gain == 3.0 and mapper.solver.damping.damping == 0.02
     with pytest.raises(sk.SolverError, match="bad option"):
         sk.Mapper(human, robot, "ellipsoid", "dls", gain=3.0)  # not an ellipsoid option
     with pytest.raises(sk.MappingError, match="unknown method"):

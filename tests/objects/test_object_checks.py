@@ -74,11 +74,11 @@ def test_compiled_kernels_get_checked_shapes(rng):
         (sk.GeometryError, lambda: ellipsoid_matrix(pts, np.zeros(2), np.eye(3))),
         (sk.GeometryError, lambda: ellipsoid_matrix(pts, np.zeros(3), np.eye(2))),
         (sk.GeometryError, lambda: sphere_matrix(pts[:, :2], np.zeros(3))),
-        (sk.SolverError, lambda: DlsSolver().solve(rng.normal(size=(12, 16)), np.zeros(9))),
+        (sk.SolverError, lambda: DlsSolver().problem(rng.normal(size=(12, 16)), np.zeros(9))),
         (sk.SolverError, lambda: smallest_singular_value(np.zeros(3))),
         (sk.SolverError, lambda: JointLimits(np.zeros(3), np.ones(3), np.ones(2))),
         (sk.SolverError, lambda: wide.step_bounds(np.zeros(2), 0.01)),
-        (sk.SolverError, lambda: QpSolver().solve(np.eye(3), np.zeros(2), np.zeros(3), wide, 0.01)),
+        (sk.SolverError, lambda: QpSolver().problem(np.eye(3), np.zeros(2))),
     ]
     bad_prev = EllipsoidFit(np.zeros(3), np.ones(2), np.eye(2), 3, 0, np.ones(4) / 4, 0.0, True)
     cases.append((sk.GeometryError, lambda: mvee(pts, previous=bad_prev)))

@@ -9,35 +9,43 @@ import pytest
 import synergy_kin as sk
 from synergy_kin.errors import SolverError
 from synergy_kin.hands.state import HandState
-from synergy_kin.solvers import JointLimits, Solver, make_solver
-from synergy_kin.solvers.limits import SelfCollisionLimit
-from synergy_kin.solvers.problem import Objective
-from synergy_kin.solvers.qp import QpSolver
+from synergy_kin.solvers import JointLimits, make_solver, solve
+from synergy_kin.solvers.limits import Limit, LimitStep, SelfCollisionLimit
+from synergy_kin.solvers.tasks import DampingTask, PointsTask
 
 DT = 1.0 / 30.0
 
 
+class AllAtOnce(Limit):
+    """A limit's every row given to the first solve (no rows generated, no step check)."""
+
+    needs_collisions = True
+
+    def __init__(self, limit: SelfCollisionLimit) -> None:
+        self.limit = limit
+
+    def step(self, state, dt):  # noqa: ANN001
+        return LimitStep(rows=self.limit.step(state, dt).rest())
+
+
 def _drive(hand, q, use_limit, steps=45, generated=False):
     """Every reference point pulled to their common centroid from ``q``; the smallest distance
-    between fingers over the motion [m] (every pair, from coal). ``generated``: the limit's rows
-    added as each solution needs them (:meth:`Solver.solve_limited`), else all at once."""
+    between fingers over the motion [m] (every pair, from coal), and the steps whose rows could
+    not be met. ``generated``: the limit's rows added as each solution needs them, else all at
+    once."""
     solver = make_solver("qp", damping=0.3, singular_threshold=0.0)
-    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
-    limit = SelfCollisionLimit()
+    limits = [JointLimits(hand.lower, hand.upper, hand.velocity_limit)]
+    if use_limit:
+        limits.append(SelfCollisionLimit() if generated else AllAtOnce(SelfCollisionLimit()))
     state = HandState(hand, q, collisions=True)
-    target = np.tile(state.points.mean(axis=0), (hand.n_points, 1))
-    low = np.inf
+    task = PointsTask(np.tile(state.points.mean(axis=0), (hand.n_points, 1)))
+    low, infeasible = np.inf, 0
     for _ in range(steps):
-        e = (target - state.points).reshape(-1) / DT
-        objectives = [Objective(state.jacobian, e)]
-        if generated:
-            qdot = solver.solve_limited(objectives, state.q, limits, DT, [limit], state)
-        else:
-            rows = [limit.constraint(state, DT)] if use_limit else []
-            qdot = solver.solve_problem(objectives, state.q, limits, DT, rows)
-        state.update(np.clip(state.q + DT * qdot, hand.lower, hand.upper))
+        solution = solve(state, [task], limits, DT, solver)
+        infeasible += not solution.feasible
+        state.update(np.clip(state.q + DT * solution.qdot, hand.lower, hand.upper))
         low = min(low, min(pd.distance for pd in state.distances(1.0)))
-    return low, solver.infeasible
+    return low, infeasible
 
 
 @pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
@@ -47,7 +55,7 @@ def test_fingers_driven_into_each_other_stop_at_the_margin(name):
     for _ in range(3):
         while True:  # a random posture with the fingers apart
             q = rng.uniform(hand.lower, hand.upper)
-            if min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) > 2e-3:
+            if min(pd.distance for pd in HandState(hand, q, collisions=True).distances(1.0)) > 2e-3:
                 break
         without, _ = _drive(hand, q, False)
         for generated in (False, True):
@@ -66,7 +74,7 @@ def test_the_rows_are_the_velocity_damper():
     q = hand.start.copy()
     state = HandState(hand, q, collisions=True)
     limit = SelfCollisionLimit(reach=1.0, margin=1e-3, gain=0.25, smooth_gain=0.75)
-    rows = limit.constraint(state, DT)
+    rows = limit.step(state, DT).rest()
     near = state.distances(1.0)
     assert state.collision is not None
     smooth = state.collision.smooth_pairs
@@ -79,14 +87,8 @@ def test_the_rows_are_the_velocity_damper():
         gain = 0.75 if smooth[pd.pair] else 0.25
         # h is (d - margin) gain / dt: d to coal's 1e-9 m, over dt
         assert rows.h[i] == pytest.approx(gain * (pd.distance - 1e-3) / DT, abs=1e-7)
-    close = SelfCollisionLimit(reach=0.0).constraint(state, DT)  # bounding spheres overlapping
+    close = SelfCollisionLimit(reach=0.0).step(state, DT).rest()  # bounding spheres overlapping
     assert close is None or close.G.shape[0] < rows.G.shape[0]
-
-
-class _Generic(QpSolver):
-    """The QP with the solver interface's own rounds of rows (each a solve_problem)."""
-
-    problem_solver = Solver.problem_solver
 
 
 @pytest.mark.parametrize("name", ["allegro_right", "dlr_hit2"])
@@ -96,38 +98,38 @@ def test_rows_added_as_the_solution_needs_them_give_the_solve_with_all_rows(name
     hand = sk.load_hand(name)
     rng = np.random.default_rng(3)
     solver = make_solver("qp", damping=0.3, singular_threshold=0.0)
-    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    joints = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    limit = SelfCollisionLimit()  # one instance for every solve: it keeps nothing of a step
     left_out = 0
     for _ in range(8):
         q = _postures(hand, rng, lambda d: 0.0 < d < 0.01)
         state = HandState(hand, q, collisions=True)
-        target = np.tile(state.points.mean(axis=0), (hand.n_points, 1))
-        e = (target - state.points).reshape(-1) / DT
-        objectives = [Objective(state.jacobian, e)]
-        all_rows = SelfCollisionLimit()
-        every = all_rows.constraint(state, DT)
+        task = PointsTask(np.tile(state.points.mean(axis=0), (hand.n_points, 1)))
+        e = task.error(state) / DT
+        every_step = limit.step(state, DT)
+        every = every_step.rest()
         assert every is not None
-        full = solver.solve_problem(objectives, q, limits, DT, [every])
-        limit = SelfCollisionLimit()
-        generated = solver.solve_limited(objectives, q, limits, DT, [limit], state)
-        assert limit.missing_rows(state, DT, generated) is None
+        full = solve(state, [task], [joints, AllAtOnce(limit)], DT, solver).qdot
+        solution = solve(state, [task], [joints, limit], DT, solver)
+        generated, step = solution.qdot, solution.steps[1]
+        assert step.missing(generated) is None
         # every row left out holds at the solution (the bound keeps it, not the QP's
         # tolerance; the rows here from queries of their own, to coal's 1e-9 m on the witness
         # points, times the joint speeds); the rows given are daqp's to keep, as with all
-        given = np.isin(all_rows.pairs, limit.pairs)
+        given = np.isin(every_step.pairs, step.pairs)
         slack = (every.G @ generated - every.h)[~given]
         assert np.all(slack <= 1e-9 * np.abs(generated).sum()), slack.max()
-        # the rounds through solve_problem (any solver's) as the QP's own rounds
-        generic = _Generic(damping=0.3, singular_threshold=0.0)
-        again = generic.solve_limited(objectives, q, limits, DT, [SelfCollisionLimit()], state)
+        # one round, then every row left at once (the cap on the rounds)
+        capped = solve(state, [task], [joints, limit], DT, solver, max_rounds=1)
+        assert capped.rounds <= 2 and capped.feasible
         # solutions each within daqp's tolerance of their active rows (different working sets,
         # and coal's witness points to its 1e-9 m, each query starting from the last one's
         # guess): their costs, of (0.3 m/s)² per point, agree to that tolerance's effect
         costs = [float(np.sum((state.jacobian @ v - e) ** 2) + 0.09 * np.sum(v**2))
-                 for v in (generated, again, full)]  # fmt: skip
+                 for v in (generated, capped.qdot, full)]  # fmt: skip
         assert costs[0] == pytest.approx(costs[2], rel=1e-4)
         assert costs[1] == pytest.approx(costs[2], rel=1e-4)
-        left_out += every.G.shape[0] - len(limit.pairs)
+        left_out += every.G.shape[0] - len(step.pairs)
     assert left_out > 0
 
 
@@ -143,26 +145,26 @@ def test_bad_parameters_are_refused(kwargs):
 def test_solvers_that_ignore_limits_ignore_the_rows_and_the_qp_keeps_them():
     hand = sk.load_hand("allegro_right")
     state = HandState(hand, hand.start, collisions=True)
-    limits = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
-    e = np.ones(state.jacobian.shape[0])
-    rows = SelfCollisionLimit(reach=1.0).constraint(state, DT)
+    joints = JointLimits(hand.lower, hand.upper, hand.velocity_limit)
+    every = AllAtOnce(SelfCollisionLimit(reach=1.0))
+    task = PointsTask(state.points + DT)  # e = 1 on every row
+    e = task.error(state) / DT
+    rows = every.step(state, DT).rows
     assert rows is not None
     dls = make_solver("dls")
     np.testing.assert_array_equal(
-        dls.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, [rows]),
-        dls.solve(state.jacobian, e),
+        solve(state, [task], [joints, every], DT, dls).qdot,
+        dls.problem(state.jacobian, e).solve(),
     )
     qp = make_solver("qp")
-    qdot = qp.solve_problem([Objective(state.jacobian, e)], state.q, limits, DT, [rows])
+    qdot = solve(state, [task], [joints, every], DT, qp).qdot
     assert np.all(rows.G @ qdot <= rows.h + 1e-9)
-    # two weighted objectives are the stacked one
-    both = qp.solve_problem(
-        [Objective(state.jacobian, e, 4.0), Objective(np.eye(hand.nq), np.zeros(hand.nq), 1.0)],
-        state.q, limits, DT,
-    )  # fmt: skip
+    # two weighted tasks are the stacked one
+    both = solve(state, [PointsTask(state.points + DT, 4.0), DampingTask(1.0)], [joints], DT, qp)
     J = np.vstack([2.0 * state.jacobian, np.eye(hand.nq)])
+    box = joints.step_bounds(state.q, DT)
     np.testing.assert_allclose(
-        both, qp.solve(J, np.concatenate([2.0 * e, np.zeros(hand.nq)]), state.q, limits, DT),
+        both.qdot, qp.problem(J, np.concatenate([2.0 * e, np.zeros(hand.nq)]), box=box).solve(),
         rtol=0, atol=1e-12,
     )  # fmt: skip
 
@@ -171,7 +173,7 @@ def _postures(hand, rng, keep, tries=4000):
     """A random posture inside the limits whose least finger distance [m] ``keep`` accepts."""
     for _ in range(tries):
         q = rng.uniform(hand.lower, hand.upper)
-        if keep(min(pd.distance for pd in HandState(hand, q, True).distances(1.0))):
+        if keep(min(pd.distance for pd in HandState(hand, q, collisions=True).distances(1.0))):
             return q
     raise AssertionError("no such posture found")
 
@@ -188,15 +190,16 @@ def test_a_step_longer_than_the_reach_does_not_end_inside(name):
     while done < 3:
         q_from = _postures(hand, rng, lambda d: d > 2e-3)
         q_to = _postures(hand, rng, lambda d: d < -2e-3)
-        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, True).distances(1.0)}
-        inside = [pd.pair for pd in HandState(hand, q_to, True).distances(1.0) if pd.distance < 0]
+        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, collisions=True).distances(1.0)}
+        inside = [pd.pair for pd in HandState(hand, q_to, collisions=True).distances(1.0) if pd.distance < 0]
         if min(start[k] for k in inside) <= limit.reach:
             continue  # a pair with a row: the other tests' case
         state = HandState(hand, q_from, collisions=True)
-        limit.constraint(state, DT)
-        q = limit.correct(state, q_from, q_to)
+        step = limit.step(state, DT)
+        step.rest()
+        q = step.correct(q_from, q_to)
         # coal's distance to 1e-9 m
-        assert min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) >= -1e-8
+        assert min(pd.distance for pd in HandState(hand, q, collisions=True).distances(1.0)) >= -1e-8
         done += 1
 
 
@@ -212,25 +215,26 @@ def test_a_step_whose_rows_predict_room_but_that_ends_inside_is_shortened(name):
     for _ in range(2000):
         q_from = _postures(hand, rng, lambda d: 0.0 < d < limit.reach)
         state = HandState(hand, q_from, collisions=True)
-        rows = limit.constraint(state, DT)
+        step = limit.step(state, DT)
+        rows = step.rest()
         if rows is None:
             continue
         direction = rng.normal(size=hand.nq)
         for scale in np.linspace(0.05, 1.5, 30):
             q_to = np.clip(q_from + scale * direction, hand.lower, hand.upper)
-            after = HandState(hand, q_to, True).distances(1.0)
+            after = HandState(hand, q_to, collisions=True).distances(1.0)
             inside = [pd.pair for pd in after if pd.distance < 0]
             if inside:
                 break
-        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, True).distances(1.0)}
-        predicted = dict(zip(limit.pairs, -(rows.G @ (q_to - q_from)), strict=True))
+        start = {pd.pair: pd.distance for pd in HandState(hand, q_from, collisions=True).distances(1.0)}
+        predicted = dict(zip(step.pairs, -(rows.G @ (q_to - q_from)), strict=True))
         if not inside or not all(
             k in predicted and start[k] + predicted[k] > 6e-3 for k in inside
         ):
             continue
-        q = limit.correct(state, q_from, q_to)
+        q = step.correct(q_from, q_to)
         # coal's distance to 1e-9 m
-        assert min(pd.distance for pd in HandState(hand, q, True).distances(1.0)) >= -1e-8
+        assert min(pd.distance for pd in HandState(hand, q, collisions=True).distances(1.0)) >= -1e-8
         done += 1
         if done == 3:
             return
@@ -246,7 +250,8 @@ def test_a_finger_already_inside_another_does_not_stop_the_hand():
     limit = SelfCollisionLimit()
     q_from = _postures(hand, rng, lambda d: -6e-3 < d < -1e-3)
     state = HandState(hand, q_from, collisions=True)
-    limit.constraint(state, DT)
+    step = limit.step(state, DT)
+    step.rest()
     model = state.collision
     assert model is not None
     inside = [pd.pair for pd in state.distances(1.0) if pd.distance < 0]
@@ -257,7 +262,7 @@ def test_a_finger_already_inside_another_does_not_stop_the_hand():
     assert free
     q_to = q_from.copy()
     q_to[free] += 0.1 * (0.5 * (hand.lower + hand.upper)[free] - q_from[free])
-    q = limit.correct(state, q_from, q_to)
+    q = step.correct(q_from, q_to)
     assert np.array_equal(q, q_to)
 
 
@@ -268,8 +273,9 @@ def test_a_step_with_no_pair_in_reach_after_one_with_some():
     limit = SelfCollisionLimit(reach=2e-3)
     near = _postures(hand, rng, lambda d: d < 1e-3)
     apart = _postures(hand, rng, lambda d: d > 4e-3)
-    assert limit.constraint(HandState(hand, near, collisions=True), DT) is not None
+    assert limit.step(HandState(hand, near, collisions=True), DT).rest() is not None
     state = HandState(hand, apart, collisions=True)
-    assert limit.constraint(state, DT) is None
+    step = limit.step(state, DT)
+    assert step.rest() is None
     q_to = apart + 1e-3 * (hand.start - apart)
-    assert np.array_equal(limit.correct(state, apart, q_to), q_to)
+    assert np.array_equal(step.correct(apart, q_to), q_to)

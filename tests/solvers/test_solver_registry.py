@@ -7,6 +7,7 @@ import pytest
 
 import synergy_kin as sk
 from synergy_kin.solvers import DlsSolver, Solver, make_solver, register_solver, solver_names
+from synergy_kin.solvers.solver import Solved
 
 
 @register_solver
@@ -19,9 +20,9 @@ class ClippedPinv(Solver):
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
         return np.linalg.pinv(J)
 
-    def solve(self, J, target, q=None, limits=None, dt=None, rank=None):  # noqa: ANN001
-        assert q is not None and limits is not None and dt is not None
-        return limits.clip_velocity(q, self.matrix(J) @ target, dt)
+    def problem(self, J, e, rank=None, damping=None, box=None):  # noqa: ANN001
+        assert box is not None
+        return Solved(np.clip(self.matrix(J) @ e, *box))
 
 
 def test_options_with_a_solver_instance_are_an_error():

@@ -16,10 +16,11 @@ def test_qp_without_active_limits_is_dls(rng):
     from synergy_kin.solvers import JointLimits
 
     wide = JointLimits(np.full(16, -10.0), np.full(16, 10.0), np.full(16, 100.0))
-    dls = DlsSolver().solve(J, target)
+    dls = DlsSolver().problem(J, target).solve()
+    box = wide.step_bounds(np.zeros(16), 0.01)
     # daqp solves the box QP exactly; proxqp stops at its (tightened) tolerance
     for backend, rtol in (("daqp", 1e-10), ("proxqp", 1e-5)):
-        qp = QpSolver(backend=backend).solve(J, target, np.zeros(16), wide, 0.01)
+        qp = QpSolver(backend=backend).problem(J, target, box=box).solve()
         assert np.linalg.norm(qp - dls) <= rtol * np.linalg.norm(dls)
 
 
@@ -32,11 +33,12 @@ def test_dls_is_the_damped_normal_equations(rng, m, n, scale):
         J = rng.normal(scale=scale, size=(m, n))
         target = rng.normal(scale=0.01, size=m)
         sigma = np.linalg.svd(J, compute_uv=False)[-1]
-        lam2 = solver.damping**2
-        if sigma < solver.singular_threshold:
-            lam2 += solver.max_damping**2 * (1 - (sigma / solver.singular_threshold) ** 2)
+        d = solver.damping
+        lam2 = d.damping**2
+        if sigma < d.singular_threshold:
+            lam2 += d.max_damping**2 * (1 - (sigma / d.singular_threshold) ** 2)
         ref = J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(m), target)
-        got = solver.solve(J, target)
+        got = solver.problem(J, target).solve()
         assert np.linalg.norm(got - ref) <= 1e-10 * np.linalg.norm(ref)
         np.testing.assert_allclose(solver.matrix(J) @ target, got, rtol=1e-10, atol=1e-14)
 
@@ -48,8 +50,8 @@ def test_dls_bounded_where_pinv_is_not_at_straight_fingers():
     q[2::3] = 1e-7  # PIP
     _, J = robot.kinematics(q)
     target = np.tile([1e-3, 0.0, 0.0], robot.n_points)  # 1 mm/s on every tip, x
-    pinv = make_solver("pinv").solve(J, target)
-    dls = make_solver("dls").solve(J, target)
+    pinv = make_solver("pinv").problem(J, target).solve()
+    dls = make_solver("dls").problem(J, target).solve()
     assert np.abs(pinv).max() > 1e3
     assert np.abs(dls).max() < 1.0
 
@@ -67,10 +69,9 @@ def test_adaptive_damping_ignores_structural_zeros():
     target = J @ np.random.default_rng(1).normal(size=robot.nq) * 0.01
     # only the constant 1 mm damping acts: (1e-3 / 0.0346)^2 ~ 8e-4 relative, not the 25 % of
     # the raised damping (which a rank-blind σ_min = 0 would switch on)
-    dq = dls.solve(J, target, rank=robot.generic_rank)
+    dq = dls.problem(J, target, robot.generic_rank).solve()
     assert np.linalg.norm(J @ dq - target) <= 1e-3 * np.linalg.norm(target)
-    assert np.linalg.norm(dq - pinv.solve(J, target)) <= 1e-3 * np.linalg.norm(
-        pinv.solve(J, target)
-    )
-    blind = dls.solve(J, target)
+    free = pinv.problem(J, target).solve()
+    assert np.linalg.norm(dq - free) <= 1e-3 * np.linalg.norm(free)
+    blind = dls.problem(J, target).solve()
     assert np.linalg.norm(J @ blind - target) > 0.1 * np.linalg.norm(target)

@@ -32,7 +32,7 @@ from test_viz_browser import (  # the browser tests' pixel checks, shared
 import synergy_kin as sk
 from synergy_kin import viz
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.hands.frame import open_configuration
+from synergy_kin.hands.ranges import open_configuration
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.human.landmarks import BONES, LANDMARKS, TIPS
 from synergy_kin.mapping import Trajectory

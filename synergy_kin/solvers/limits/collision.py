@@ -9,12 +9,12 @@ again). A pair beyond ``reach`` has no row: a step rarely closes it (0.6 m/s of 
 at 30 frames per second for 20 mm), and the step's check below catches the one that does. Nor
 does a pair within reach whose distance cannot change by the room its row leaves for the step
 solved (the broad phase's bound): the rows are added as the solutions need them
-(:meth:`SelfCollisionLimit.missing_rows`), and most steps build none.
+(:meth:`CollisionStep.missing`), and most steps build none.
 
 The rows are the distances' first order: where a step turns a box's edge or face toward another,
 the true distance can fall below the prediction, by millimetres in a long step (7.5 mm for a
 thumb and index tip on the Allegro hand, in one step of the shared video at a 5 mm reach).
-:meth:`SelfCollisionLimit.correct` therefore trusts no prediction: it checks every pair that the
+:meth:`CollisionStep.correct` therefore trusts no prediction: it checks every pair that the
 step may have brought into contact by the broad phase's bound (its distance when last computed
 less the most its links can have moved since, :meth:`HandState.unsure_pairs
 <synergy_kin.hands.state.HandState.unsure_pairs>`), with or without a row, and shortens the step
@@ -25,18 +25,14 @@ need not come out in one step: demanding it would stop the hand for good.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from synergy_kin.errors import SolverError
-from synergy_kin.solvers.limits.limit import Limit
+from synergy_kin.hands.state import HandState
+from synergy_kin.solvers.limits.limit import Limit, LimitStep
 from synergy_kin.solvers.problem import Constraint
 
-if TYPE_CHECKING:
-    from synergy_kin.hands.state import HandState
-
-__all__ = ["BACKTRACKS", "DEPTH_TOLERANCE", "SMOOTH_GAIN", "SelfCollisionLimit"]
+__all__ = ["BACKTRACKS", "DEPTH_TOLERANCE", "SMOOTH_GAIN", "CollisionStep", "SelfCollisionLimit"]
 
 #: How many times a step that ends in an overlap is halved before it is dropped.
 BACKTRACKS = 4
@@ -46,8 +42,6 @@ DEPTH_TOLERANCE = 1e-6
 #: The gain of a pair of round shapes (spheres, capsules): their distance is smooth, its first
 #: order holds over a step, and they may close faster (a pinch's fingertips).
 SMOOTH_GAIN = 0.9
-# the distances of a step with no row yet (never written to)
-_NO_DISTANCES = np.zeros(0)
 
 
 class SelfCollisionLimit(Limit):
@@ -82,70 +76,83 @@ class SelfCollisionLimit(Limit):
                 raise SolverError(f"{label} must be in (0, 1], got {value!r}")
         self.reach, self.margin, self.gain = float(reach), float(margin), float(gain)
         self.smooth_gain = float(smooth_gain)
-        self._near: list[int] = []
-        self._distance = np.zeros(0)
-        # the step's pairs within reach, their distances, the room each may close [m], and
-        # which of them have rows
-        self._candidates = np.zeros(0, dtype=np.int64)
-        self._candidate_distance = np.zeros(0)
-        self._room = np.zeros(0)
-        self._given = np.zeros(0, dtype=bool)
-        self._pending = 0
 
-    @property
-    def pairs(self) -> tuple[int, ...]:
-        """The pairs (indices into the collision model's) given rows this step, in row order."""
-        return tuple(self._near)
+    def step(self, state: HandState, dt: float) -> CollisionStep:
+        return CollisionStep(self, state, dt)
 
-    def constraint(self, state: HandState, dt: float) -> Constraint | None:
-        self._prepare(state)
-        return self._add(state, np.arange(self._candidates.shape[0]), dt)
 
-    def initial_rows(self, state: HandState, dt: float) -> Constraint | None:
-        """No row yet: the step's pairs within reach, their distances and rooms, for
-        :meth:`missing_rows` (a row given before the first solution would be built in the many
-        steps none binds)."""
-        self._prepare(state)
+class CollisionStep(LimitStep):
+    """One step of a :class:`SelfCollisionLimit`: the pairs within reach, their distances and the
+    room each may close, the rows given so far (none at first), and the step's check.
+
+    Parameters
+    ----------
+    limit
+        The limit.
+    state
+        The hand's state at the step's start (with its collision geometry).
+    dt
+        The step [s].
+    """
+
+    def __init__(self, limit: SelfCollisionLimit, state: HandState, dt: float) -> None:
+        super().__init__()
+        self.state, self.dt = state, dt
+        pairs, d = state.near_pairs(limit.reach)
+        self.candidates, self.candidate_distance = pairs, d
+        self.pending = pairs.shape[0]
+        #: the pairs (indices into the collision model's) given rows, in row order, and their
+        #: distances at the step's start [m]
+        self.pairs: list[int] = []
+        self.distance = np.zeros(0)
+        self.room = np.zeros(0)
+        self.given = np.zeros(0, dtype=bool)
+        if self.pending and state.collision is not None:
+            smooth = state.collision.smooth_pairs[pairs]
+            gain = np.where(smooth, limit.smooth_gain, limit.gain)
+            self.room = gain * (d - limit.margin)
+            self.given = np.zeros(self.pending, dtype=bool)
+
+    def first(self) -> Constraint | None:
+        """No row yet: a row given before the first solution would be built in the many steps
+        none binds."""
         return None
 
-    def missing_rows(self, state: HandState, dt: float, qdot: np.ndarray) -> Constraint | None:
+    def missing(self, qdot: np.ndarray) -> Constraint | None:
         """The rows of the pairs within reach that ``qdot`` may break: those whose distance
         may change by more than the room the row leaves them (the broad phase's bound, which
         holds for the row's first order too); a pair within that room keeps its row at
         ``qdot`` without it."""
-        if self._pending == 0:
+        if self.pending == 0:
             return None
-        moving = state.pairs_moving_beyond(self._candidates, dt * qdot, self._room, self._given)
-        return self._add(state, moving, dt)
+        moving = self.state.pairs_moving_beyond(
+            self.candidates, self.dt * qdot, self.room, self.given
+        )
+        return self._add(moving)
 
-    def _prepare(self, state: HandState) -> None:
-        """The step's pairs within reach, their distances and rooms; no rows yet."""
-        pairs, d = state.near_pairs(self.reach)
-        self._candidates, self._candidate_distance = pairs, d
-        self._pending = pairs.shape[0]
-        self._near, self._distance = [], _NO_DISTANCES
-        if self._pending and state.collision is not None:
-            smooth = state.collision.smooth_pairs[pairs]
-            self._room = np.where(smooth, self.smooth_gain, self.gain) * (d - self.margin)
-            self._given = np.zeros(self._pending, dtype=bool)
+    def rest(self) -> Constraint | None:
+        """The rows of every pair within reach not given one yet."""
+        return self._add(np.flatnonzero(~self.given)) if self.pending else None
 
-    def _add(self, state: HandState, which: np.ndarray, dt: float) -> Constraint | None:
+    def _add(self, which: np.ndarray) -> Constraint | None:
         """The rows of the candidates ``which`` (indices into the step's candidates)."""
         if which.shape[0] == 0:
             return None
-        self._given[which] = True
-        self._pending -= which.shape[0]
-        near = state.last_results(self._candidates[which])
+        state = self.state
+        self.given[which] = True
+        self.pending -= which.shape[0]
+        near = state.last_results(self.candidates[which])
         G = -state.distance_jacobians(near)
-        h = self._room[which] / dt
-        d = self._candidate_distance[which]
-        self._distance = np.concatenate([self._distance, d]) if self._near else d
-        self._near = self._near + [pd.pair for pd in near]
+        h = self.room[which] / self.dt
+        d = self.candidate_distance[which]
+        self.distance = np.concatenate([self.distance, d]) if self.pairs else d
+        self.pairs = self.pairs + [pd.pair for pd in near]
         return Constraint(G, h)
 
-    def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+    def correct(self, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
         """``q_to``, or the step toward it shortened until no pair overlaps that did not, and
         none that did goes deeper (see the module docstring)."""
+        state = self.state
         q, step = q_to, q_to - q_from
         maybe = state.unsure_pairs(q, 0.0)
         if maybe.shape[0] == 0:
@@ -153,7 +160,7 @@ class SelfCollisionLimit(Limit):
         # pair with a row -> the least distance [m] it may end at: 0, or where it starts if it
         # overlaps (less EPA's tolerance: a depth unchanged may come back a little deeper)
         floor = {k: min(0.0, d - DEPTH_TOLERANCE)
-                 for k, d in zip(self._near, self._distance, strict=True)}  # fmt: skip
+                 for k, d in zip(self.pairs, self.distance, strict=True)}  # fmt: skip
         for _ in range(BACKTRACKS + 1):
             state.update(q)
             pairs = maybe.tolist()

@@ -1,4 +1,4 @@
-"""Joint limits of a robot hand and the joint-velocity bounds they allow in one step."""
+"""Joint limits of a robot hand: the joint-velocity box they allow in one step."""
 
 from __future__ import annotations
 
@@ -8,13 +8,28 @@ import numpy as np
 
 from synergy_kin._kernels import solve as kernels
 from synergy_kin.errors import SolverError
+from synergy_kin.hands.state import HandState
+from synergy_kin.solvers.limits.limit import Limit, LimitStep
 
 __all__ = ["JointLimits"]
 
 
-@dataclass(frozen=True)
-class JointLimits:
-    """Position [rad] and velocity [rad/s] limits, in the hand's joint order.
+class _Box(LimitStep):
+    """A step of the joint limits: their box, and the end of the step clipped to the
+    position limits (rounding in ``q + ((upper - q) / dt) dt`` must not cross them)."""
+
+    def __init__(self, limits: JointLimits, box: tuple[np.ndarray, np.ndarray]) -> None:
+        super().__init__(box)
+        self.limits = limits
+
+    def correct(self, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+        return self.limits.clip(q_to)
+
+
+@dataclass(frozen=True, eq=False)
+class JointLimits(Limit):
+    """Position [rad] and velocity [rad/s] limits, in the hand's joint order: the box of one step
+    keeps ``q + q̇ dt`` within the position limits and ``|q̇|`` within the velocity limits.
 
     The three vectors are converted to contiguous float arrays once, here, and checked to have one
     value per joint (the compiled bounds read them without checks).
@@ -39,6 +54,9 @@ class JointLimits:
     def n(self) -> int:
         """Number of joints."""
         return int(self.lower.shape[0])
+
+    def step(self, state: HandState, dt: float) -> LimitStep:
+        return _Box(self, self.step_bounds(state.q, dt))
 
     def step_bounds(self, q: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Joint-velocity bounds [rad/s] that keep ``q + q̇ dt`` within the position limits and

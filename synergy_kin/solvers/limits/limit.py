@@ -1,47 +1,70 @@
-"""The limit interface: rows ``G q̇ <= h`` a solve must keep, from a hand's state.
+"""The limit interface: what a limit asks of one step of a solve.
 
-A limit may give its rows all at once (:meth:`Limit.constraint`) or as a solution needs them
-(:meth:`Limit.initial_rows`, then :meth:`Limit.missing_rows` of each solution): a limit with many
-rows that rarely bind (a pair of links far apart) builds only those a solution may break, and
-the solve of :meth:`Solver.solve_limited <synergy_kin.solvers.Solver.solve_limited>` is the
-one with every row (the rows left out hold at it).
+A limit has one method, :meth:`Limit.step`: from the hand's state and the step ``dt`` it gives a
+:class:`LimitStep`, which holds everything the limit knows about that step and nothing after it
+(so one limit serves any number of loops). A step may bound the joint velocity by a box (the
+joint limits: a QP takes it as its bounds), give rows ``G q̇ <= h`` at once
+(:meth:`LimitStep.first`), or as a solution needs them (:meth:`LimitStep.missing`: a limit with
+many rows that rarely bind, such as pairs of links far apart, builds only those a solution may
+break; the problem is convex, so the solution every row left out holds at is the solution with
+all of them), and correct the configuration the step ends at where its linear rows stand for
+something that is not linear (:meth:`LimitStep.correct`).
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from typing import ClassVar
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from synergy_kin.hands.state import HandState
-    from synergy_kin.solvers.problem import Constraint
+from synergy_kin.hands.state import HandState
+from synergy_kin.solvers.problem import Box, Constraint
 
-__all__ = ["Limit"]
+__all__ = ["Limit", "LimitStep"]
+
+
+class LimitStep:
+    """One step of a limit: a box, rows given at first, none later, no correction (the
+    default of each part).
+
+    Parameters
+    ----------
+    box
+        ``(lb, ub)`` [rad/s], or None.
+    rows
+        Rows ``G q̇ <= h`` given to the first solve, or None.
+    """
+
+    def __init__(self, box: Box | None = None, rows: Constraint | None = None) -> None:
+        self.box, self.rows = box, rows
+
+    def first(self) -> Constraint | None:
+        """The rows the first solve of the step is given."""
+        return self.rows
+
+    def missing(self, qdot: np.ndarray) -> Constraint | None:
+        """Rows not given yet that ``qdot`` [rad/s] may break, or None when every row left out
+        holds at it."""
+        return None
+
+    def rest(self) -> Constraint | None:
+        """Every row not given yet (a solve that ran out of rounds takes them all)."""
+        return None
+
+    def correct(self, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+        """The configuration the step from ``q_from`` ends at, for ``q_to`` [rad] the solution
+        reaches (default: ``q_to``). May move the state."""
+        return q_to
 
 
 class Limit(ABC):
-    """A limit on the joint velocity of one step: linear rows at the hand's state."""
+    """A limit on the joint velocity of each step, from the hand's state."""
 
     #: Whether the hand's state must keep its collision placements up to date for this limit.
-    needs_collisions: bool = False
+    needs_collisions: ClassVar[bool] = False
 
     @abstractmethod
-    def constraint(self, state: HandState, dt: float) -> Constraint | None:
-        """``G q̇ <= h`` (q̇ [rad/s] in the hand's joint order) for the step ``dt`` [s] from
-        ``state``, or None when nothing binds."""
-
-    def initial_rows(self, state: HandState, dt: float) -> Constraint | None:
-        """The rows the first solve of a step is given (default: all of :meth:`constraint`)."""
-        return self.constraint(state, dt)
-
-    def missing_rows(self, state: HandState, dt: float, qdot: np.ndarray) -> Constraint | None:
-        """Rows not given yet this step that ``qdot`` [rad/s] may break, or None when every row
-        left out holds at it (default: None, :meth:`initial_rows` gave them all)."""
-        return None
-
-    def correct(self, state: HandState, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
-        """The configuration the step ends at, where the linearised rows let ``q_to`` break
-        what they stand for (default: ``q_to``). May move ``state``."""
-        return q_to
+    def step(self, state: HandState, dt: float) -> LimitStep:
+        """What the limit asks of the step ``dt`` [s] from ``state`` (q̇ [rad/s] in the hand's
+        joint order)."""

@@ -14,16 +14,14 @@ hand does and opens again with it.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from synergy_kin.errors import MappingError
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.solvers.problem import Objective
-
-if TYPE_CHECKING:
-    from synergy_kin.hands import Hand
-    from synergy_kin.hands.state import HandState
+from synergy_kin.solvers.tasks.task import Task
 
 __all__ = ["PinchTask", "GRIP", "RELEASE", "GAP"]
 
@@ -35,7 +33,7 @@ RELEASE = 0.045
 GAP = 2e-3
 
 
-class PinchTask:
+class PinchTask(Task):
     """Pull the robot's ``thumb`` and ``index`` reference points' fingertip geometry to touch
     while the human pinches (see the module docstring).
 
