@@ -148,7 +148,7 @@ def shape_ceiling(robot: sk.Hand, data: list) -> dict:
     for _, rec in data:
         rt = Retargeter(robot)
         rt.run(rec.frames[:2], t=rec.t[:2])  # the scale and the pairs
-        tracked, to_common, scale = rt.human_keypoints[rt.pairs], rt._to_common, rt.scale
+        tracked, to_common, scale = rt.human_keypoints[rt.pairs], rt.human.to_common, rt.scale
         q, out = robot.start.copy(), []
         for frame in rec.frames:
             if np.isfinite(frame[tracked]).all():

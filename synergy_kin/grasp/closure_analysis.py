@@ -20,6 +20,7 @@ from synergy_kin.errors import GeometryError
 from synergy_kin.grasp.analysis import GraspAnalysis, analyse_grasp
 from synergy_kin.grasp.closing import Closure
 from synergy_kin.grasp.synergy_field import synergy_matrix
+from synergy_kin.hands.state import HandState
 
 if TYPE_CHECKING:
     from synergy_kin.hands.hand import Hand
@@ -39,8 +40,8 @@ def closure_jacobian(hand: Hand, closure: Closure) -> np.ndarray:
     collision = hand.collision_model()
     names = collision.names
     objects = collision.geometry.geometryObjects
-    model, data = hand.model, hand.model.createData()
-    pin.computeJointJacobians(model, data, hand.to_pinocchio(closure.q))
+    state = HandState(hand, closure.q)
+    model, data = hand.model, state.data
     R, p0 = hand.base_pose
     C = hand.velocity_coupling
     rows = []

@@ -10,7 +10,6 @@ stops a closing finger as the object's does.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import coal
 import numpy as np
@@ -19,9 +18,8 @@ import pinocchio as pin
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.hands.collision import GJK_TOLERANCE
-
-if TYPE_CHECKING:
-    from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.state import HandState
 
 __all__ = ["ObjectScene"]
 
@@ -65,8 +63,8 @@ class ObjectScene:
             )
         #: the number of items: geometries against the object, then the pairs
         self.n_items = n + len(self.pairs)
-        self.data = hand.model.createData()
-        self.geometry_data = pin.GeometryData(model)
+        #: the hand placed (its geometries' placements; no Jacobians)
+        self.state = HandState(hand, collisions=True, jacobians=False)
         # the hand's base frame in Pinocchio's world (not the identity for a hand cut out of a
         # larger model at a root link)
         self.base_rot, self.base_pos = hand.base_pose
@@ -89,13 +87,16 @@ class ObjectScene:
         self.placement = pin.SE3(self.base_rot @ obj.rotation, centre)
         self.object_centre = self.placement.translation.copy()
 
+    @property
+    def geometry_data(self) -> pin.GeometryData:
+        """The hand's geometries' placements (the state's)."""
+        data = self.state.geometry_data
+        assert data is not None
+        return data
+
     def place(self, q: np.ndarray) -> None:
-        """Put the hand's geometries at ``q`` (hand order)."""
-        hand = self.hand
-        q_pin = hand.to_pinocchio_unchecked(q)
-        pin.updateGeometryPlacements(
-            hand.model, self.data, self.collision.geometry, self.geometry_data, q_pin
-        )
+        """Put the hand's geometries at ``q`` (hand order, a float array)."""
+        self.state.update(q)
 
     def lower_bounds(self, items: np.ndarray) -> np.ndarray:
         """A lower bound on each item's distance [m]: the distance of the bounding spheres of

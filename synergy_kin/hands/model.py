@@ -366,6 +366,12 @@ class HandModel:
             self._coupling_gains, self._base_rot, self._base_pos, self.nq,
         )  # fmt: skip
 
+    def point_positions(self, data: pin.Data, points: PointSet) -> np.ndarray:
+        """Positions (n, 3) [m] of ``points`` in the base frame, from ``data`` after forward
+        kinematics."""
+        R, t = self._base_rot, self._base_pos
+        return (points.world(self.model, data) - t) @ R
+
     def geometry_model(self, kind: str = "visual", meshes: bool = True) -> pin.GeometryModel:
         """The hand's visual or collision geometry, meshes resolved through ``package_dirs``.
 

@@ -38,6 +38,11 @@ class HandState:
     collisions
         Keep the self-collision geometry's placements up to date too
         (:meth:`synergy_kin.Hand.collision_model`).
+    jacobians
+        Compute the joint Jacobians and the points' Jacobian each update (default); ``False``
+        for a loop that only places the hand (forward kinematics, the points' positions, the
+        collision placements: a grasp's closing, a run's measures), where :attr:`jacobian` is
+        empty.
 
     Attributes
     ----------
@@ -56,8 +61,9 @@ class HandState:
         *,
         points: PointSet | None = None,
         collisions: bool = False,
+        jacobians: bool = True,
     ) -> None:
-        self.hand = hand
+        self.hand, self.jacobians = hand, jacobians
         self.point_set = hand.reference_set if points is None else points
         self.data = hand.model.createData()
         self.collision: CollisionModel | None = hand.collision_model() if collisions else None
@@ -86,8 +92,13 @@ class HandState:
             return  # a step's check left the data here: the next step starts from them
         self._placed = q.copy()
         hand = self.hand
-        pin.computeJointJacobians(hand.model, self.data, hand.to_pinocchio_unchecked(q))
-        self.points, self.jacobian = hand.point_kinematics(self.data, self.point_set)
+        if self.jacobians:
+            pin.computeJointJacobians(hand.model, self.data, hand.to_pinocchio_unchecked(q))
+            self.points, self.jacobian = hand.point_kinematics(self.data, self.point_set)
+        else:
+            pin.forwardKinematics(hand.model, self.data, hand.to_pinocchio_unchecked(q))
+            self.points = hand.point_positions(self.data, self.point_set)
+            self.jacobian = np.zeros((0, hand.nq))
         if self.collision is not None:
             pin.updateGeometryPlacements(
                 hand.model, self.data, self.collision.geometry, self.geometry_data

@@ -19,8 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.hands import Hand
 from synergy_kin.hands.frame import is_thumb_name
+from synergy_kin.hands.hand import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.human.landmarks import INDEX_TIP, THUMB_TIP, TIPS
 
 __all__ = [
@@ -99,8 +100,6 @@ def pinch_closure(robot: Hand, q_r: np.ndarray, landmarks: np.ndarray, thumb: in
     within ``aperture`` [m]: the share where the robot's ``thumb`` and ``index`` fingertips (the
     collision geometry on their links) are within ``touch`` [m], and their median gap [m]
     (``frames``: how many such frames; NaN measures without any)."""
-    from synergy_kin.hands.state import HandState
-
     human = np.linalg.norm(landmarks[:, THUMB_TIP] - landmarks[:, INDEX_TIP], axis=1)
     frames = np.flatnonzero(np.isfinite(human) & (human < aperture) & np.isfinite(q_r).all(1))
     out = {"frames": float(frames.size), "closed": float("nan"), "median_gap": float("nan")}
@@ -131,26 +130,24 @@ def pinch_closure(robot: Hand, q_r: np.ndarray, landmarks: np.ndarray, thumb: in
 def penetration(robot: Hand, q_r: np.ndarray) -> float:
     """The deepest any link of a finger goes into a link of another over a run (T, nq) [m]
     (0: none), from the hand's collision geometry (:mod:`synergy_kin.hands.collision`)."""
-    import pinocchio as pin
-
     rows = q_r[np.isfinite(q_r).all(axis=1)]
     model = robot.collision_model()
     if rows.size == 0 or not model.pairs:
         return 0.0
-    data, geometry_data = robot.model.createData(), model.data()
+    state = HandState(robot, collisions=True, jacobians=False)
     first = np.array([a for a, _ in model.pairs])
     second = np.array([b for _, b in model.pairs])
     reach = model.radius[first] + model.radius[second]
     deepest = 0.0
     for q in rows:
-        pin.forwardKinematics(robot.model, data, robot.to_pinocchio_unchecked(robot.clip(q)))
-        pin.updateGeometryPlacements(robot.model, data, model.geometry, geometry_data)
-        centres = np.array([m.translation for m in geometry_data.oMg])
+        state.update(robot.clip(q))
+        assert state.geometry_data is not None
+        centres = np.array([m.translation for m in state.geometry_data.oMg])
         # only pairs whose bounding spheres overlap can overlap
         apart = np.linalg.norm(centres[first] - centres[second], axis=1)
         maybe = np.flatnonzero(apart < reach)
         if maybe.size:
-            near = model.pair_distances(geometry_data, maybe.tolist())
+            near = state.pair_distances(maybe.tolist())
             deepest = max(deepest, -min(pd.distance for pd in near))
     return deepest
 

@@ -115,7 +115,7 @@ def synthetic_recording(
     t = np.arange(int(round(seconds * fps))) / fps
     angles = motion_angles(motion, t, hand.lower, hand.upper)
     rng = np.random.default_rng(seed)
-    keypoints = np.array([hand.positions(q) @ fit.frame.T for q in angles]) * scale
+    keypoints = np.array([fit.landmarks_at(q) @ fit.frame.T for q in angles]) * scale
     keypoints += rng.normal(scale=noise, size=keypoints.shape)
     lost = rng.random(len(t)) < dropped
     lost[0] = False  # the first frame calibrates

@@ -30,6 +30,7 @@ from meshcat.commands import Delete, SetObject, SetTransform
 
 from synergy_kin.errors import ConfigurationError, SynergyKinError
 from synergy_kin.hands import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.human.landmarks import N_LANDMARKS, TIPS
 from synergy_kin.objects import VirtualObject, fit_virtual_object
 from synergy_kin.viz._meshcat_server import _server_call, _start_server, _stop_server
@@ -168,6 +169,7 @@ class LiveRetargetView:
             )
         color = _color(robot_color, "robot_color")
         self.robot, self.method, self._tracked = robot, method, tracked
+        self._state = HandState(robot, jacobians=False)  # the robot's points, frame by frame
         self._radius = float(point_radius)
         self._interval = 0.0 if max_rate is None else 1.0 / float(max_rate)
         self.labels = {**hand_labels(robot.name, route, synergies_k), "time": "waiting for frames"}
@@ -309,7 +311,8 @@ class LiveRetargetView:
                 paths["geoms"], drawing.geometry_placements(q), drawing.scales, strict=True
             )
         ]
-        p_r = self.robot.positions(q)
+        self._state.update(np.asarray(q, dtype=float))
+        p_r = self._state.points
         moves += [(p, _translation(x)) for p, x in zip(paths["points"], p_r, strict=True)]
         cmds, obj_moves = self._object("robot", p_r)
         moves += obj_moves

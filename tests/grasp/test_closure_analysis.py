@@ -34,18 +34,13 @@ def closed():
 
 def _reference_point_jacobian(hand, closure):
     """The contacts as the hand's reference points (link frame + offset): Hand.kinematics."""
-    pin.framesForwardKinematics(hand.model, hand.data, hand.to_pinocchio(closure.q))
+    data = hand.model.createData()
+    pin.framesForwardKinematics(hand.model, data, hand.to_pinocchio(closure.q))
     points = []
     for link, p in zip(closure.contacts.links, closure.contacts.points, strict=True):
-        frame = hand.data.oMf[hand.model.getFrameId(link)]
+        frame = data.oMf[hand.model.getFrameId(link)]
         points.append((link, tuple(frame.actInv(np.asarray(p)))))
-    tips = hand.tip_frames
-    hand.set_reference_points(points)
-    try:
-        positions, J = hand.kinematics(closure.q)
-    finally:
-        hand.set_reference_points(list(tips))
-    return positions, J
+    return hand.with_reference_points(points).kinematics(closure.q)
 
 
 def test_the_jacobian_is_the_reference_points(closed):
