@@ -34,15 +34,15 @@ def _median_p90_us(times: list[int]) -> tuple[float, float]:
     return statistics.median(times) / 1e3, times[int(0.9 * len(times))] / 1e3
 
 
-def kinematics_floor(hands: list[sk.Hand], qs: list[np.ndarray]) -> None:
+def kinematics_floor(hands: list[sk.Hand], qs: list[np.ndarray], datas: list[pin.Data]) -> None:
     """Pinocchio's share of a step: joint Jacobians, frame placements, frame Jacobians."""
-    for hand, q in zip(hands, qs, strict=True):
-        model, data = hand.model, hand.data
+    for hand, q, data in zip(hands, qs, datas, strict=True):
+        model = hand.model
         qp = hand.to_pinocchio(q)
         pin.computeJointJacobians(model, data, qp)
-        for fid in hand._ref_ids:
-            pin.updateFramePlacement(model, data, fid)
-            pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        for fid in hand.reference_set.frames:
+            pin.updateFramePlacement(model, data, int(fid))
+            pin.getFrameJacobian(model, data, int(fid), pin.LOCAL_WORLD_ALIGNED)
 
 
 def main() -> None:
@@ -67,7 +67,10 @@ def main() -> None:
         ("joint_to_joint", "dls", {}),
     ]
     floor_label = "kinematics only (floor)"
-    timed = {floor_label: lambda: kinematics_floor([human, robot], [human.start, robot.start])}
+    datas = [human.model.createData(), robot.model.createData()]
+    timed = {
+        floor_label: lambda: kinematics_floor([human, robot], [human.start, robot.start], datas)
+    }
     for method, solver, opts in cases:
         mapper = sk.Mapper(human, robot, method, solver, basis, **opts)
         for _ in range(50):  # warm-up, and get the ellipsoid warm starts going

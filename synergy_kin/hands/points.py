@@ -11,6 +11,7 @@ on its joint first), so both agree with Pinocchio to the last bit.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -105,11 +106,34 @@ class PointSet:
     def world(self, model: pin.Model, data: pin.Data) -> np.ndarray:
         """The points in the model's world frame (n, 3) [m], from ``data`` after forward
         kinematics."""
-        upd, oMi = pin.updateFramePlacement, data.oMi
+        upd = pin.updateFramePlacement
+        if not self.any_offset:  # a loop's usual set: frames' origins
+            return np.array([upd(model, data, f).translation for f in self.frame_ids])
+        oMi = data.oMi
         return np.array([
-            oMi[int(j)].act(t) if off else upd(model, data, int(f)).translation
-            for f, j, t, off in zip(self.frames, self.joints, self.local, self.offset, strict=True)
+            oMi[j].act(t) if off else upd(model, data, f).translation
+            for f, j, t, off in zip(self.frame_ids, self.joint_ids, self.local, self.offset,
+                                    strict=True)
         ])  # fmt: skip
+
+    @property
+    def frame_ids(self) -> list[int]:
+        """The frame ids as Python ints (what Pinocchio's bindings take fastest)."""
+        return self._ids[0]
+
+    @property
+    def joint_ids(self) -> list[int]:
+        """The parent joint ids as Python ints."""
+        return self._ids[1]
+
+    @property
+    def any_offset(self) -> bool:
+        """Whether any point is at an offset from its frame's origin."""
+        return self._ids[2]
+
+    @functools.cached_property
+    def _ids(self) -> tuple[list[int], list[int], bool]:
+        return self.frames.tolist(), self.joints.tolist(), bool(self.offset.any())
 
     def subset(self, indices: Sequence[int]) -> PointSet:
         """The points ``indices`` of this set, in that order."""

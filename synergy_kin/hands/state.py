@@ -74,7 +74,7 @@ class HandState:
         """Forget what the collision queries remember (coal's starting guesses, the distances
         last computed), so that a loop run again computes exactly what it did."""
         self.geometry_data = self.collision.data() if self.collision is not None else None
-        self._placed: np.ndarray | None = None  # the joints the data were last computed at
+        self._placed: bytes | None = None  # the joints the data were last computed at
         if self.collision is not None:
             # each pair's distance when last computed, and the joints then (the broad phase)
             n_pairs = len(self.collision.pairs)
@@ -88,9 +88,10 @@ class HandState:
         kinematics, joint Jacobians, the reference points and the collision placements (none
         computed again for the joints they were last computed at)."""
         self.q = q
-        if self._placed is not None and np.array_equal(q, self._placed):
+        placed = q.tobytes()  # cheaper to compare than the values (a loop's every step)
+        if placed == self._placed:
             return  # a step's check left the data here: the next step starts from them
-        self._placed = q.copy()
+        self._placed = placed
         hand = self.hand
         if self.jacobians:
             pin.computeJointJacobians(hand.model, self.data, hand.to_pinocchio_unchecked(q))
