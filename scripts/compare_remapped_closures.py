@@ -18,11 +18,15 @@ import synergy_kin as sk
 from synergy_kin.grasp.closing import CONTACT_TOLERANCE, Closure, close_hand
 from synergy_kin.grasp.epsilon import ferrari_canny
 from synergy_kin.grasp.remapped import RemappedSynergies
-from synergy_kin.paper import grasp_setup
-from synergy_kin.paper._shared import prepare
+from synergy_kin.paper import (
+    COLUMN_METHODS,
+    QualityParameters,
+    closing_sign,
+    grasp_setup,
+    mapped_synergy_matrices,
+)
 from synergy_kin.paper.closed_objects import closing_object, field_path
-from synergy_kin.paper.closed_tables import closing_sign
-from synergy_kin.paper.tables import COLUMN_METHODS, QualityParameters, mapped_synergy_matrices
+from synergy_kin.paper.common import prepare
 from synergy_kin.synergies import SynergyBasis
 
 COLUMNS = ("VE", "VS", "F")

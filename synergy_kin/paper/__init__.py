@@ -5,7 +5,9 @@ synergies (column P) against the grasps two robot hands make with the synergies 
 the virtual ellipsoid (VE, the paper's method), the virtual sphere (VS, the T-RO 2013 / SynGrasp
 variant), joint-to-joint (JtJ) and fingertip (F) mappings. Each cell is the minimum of SynGrasp's
 force-closure cost (:func:`synergy_kin.grasp.analyse_grasp`) over the internal forces the synergy
-subset can control, or "-" when force closure is not achievable. Fig. 4 drives the paradigmatic
+subset can control, or "-" when force closure is not achievable. The grasps rated come from a
+grasp source: the contacts placed on the objects (the paper's tables) or the hands closed along
+synergy 1; one table builder and one report serve every source. Fig. 4 drives the paradigmatic
 hand along a rigid-body motion of its grasp (a constant synergy rate in the null space of the
 contact-force map) and compares the object-centre paths the mappings produce on the robots.
 Units are SI throughout (m, rad, N).
@@ -17,10 +19,14 @@ Modules, in the order of the flow:
 - :mod:`~synergy_kin.paper.placement`: :func:`place_points_on_object`, contacts onto the surface;
 - :mod:`~synergy_kin.paper.setups`: :func:`grasp_setup`, the set-ups and how they are built;
 - :mod:`~synergy_kin.paper.analysis`: :func:`analyse_hand_grasp`, one hand's grasp analysis;
-- :mod:`~synergy_kin.paper.tables`: :func:`quality_tables`, Tables I-II;
+- :mod:`~synergy_kin.paper.columns`: the tables' rows and columns, :func:`mapped_synergy_matrices`;
+- :mod:`~synergy_kin.paper.quality`: :class:`QualityTable` and the :class:`GraspSource` it is
+  built from;
+- :mod:`~synergy_kin.paper.placed_grasps`: :class:`PlacedGrasps`, the set-ups' hand-placed grasps;
 - :mod:`~synergy_kin.paper.closed_objects`: :func:`closing_object`, the objects hands close on;
-- :mod:`~synergy_kin.paper.closed_tables`: :func:`closed_quality_tables`, Tables I-II from grasps
-  made by closing the hands along synergy 1;
+- :mod:`~synergy_kin.paper.closed_grasps`: :class:`ClosedGrasps`, grasps made by closing the
+  hands along synergy 1;
+- :mod:`~synergy_kin.paper.tables`: :func:`quality_tables`, Tables I-II from any grasp source;
 - :mod:`~synergy_kin.paper.rigid_body`: :func:`rigid_body_experiment`, Fig. 4;
 - :mod:`~synergy_kin.paper.figure`: :func:`plot_rigid_body`, Fig. 4 drawn;
 - :mod:`~synergy_kin.paper.report`: :func:`write_quality_report`, Markdown, CSV and JSON.
@@ -37,15 +43,21 @@ if TYPE_CHECKING:
     from synergy_kin.paper.basis import (
         resolve_synergies,
     )
+    from synergy_kin.paper.closed_grasps import (
+        EPSILON_EDGES,
+        ClosedGrasp,
+        ClosedGrasps,
+        closing_sign,
+    )
     from synergy_kin.paper.closed_objects import (
         closing_object,
     )
-    from synergy_kin.paper.closed_tables import (
-        ClosedGrasp,
-        ClosedResults,
-        ClosedTable,
-        closed_quality_table,
-        closed_quality_tables,
+    from synergy_kin.paper.columns import (
+        COLUMN_METHODS,
+        COLUMNS,
+        ROWS,
+        TABLE_NAMES,
+        mapped_synergy_matrices,
     )
     from synergy_kin.paper.figure import (
         plot_rigid_body,
@@ -53,9 +65,20 @@ if TYPE_CHECKING:
     from synergy_kin.paper.parameters import (
         QualityParameters,
     )
+    from synergy_kin.paper.placed_grasps import (
+        PlacedGrasp,
+        PlacedGrasps,
+    )
     from synergy_kin.paper.placement import (
         Placement,
         place_points_on_object,
+    )
+    from synergy_kin.paper.quality import (
+        GraspSource,
+        QualityCell,
+        QualityResults,
+        QualityTable,
+        TableGrasp,
     )
     from synergy_kin.paper.report import (
         write_quality_report,
@@ -75,14 +98,7 @@ if TYPE_CHECKING:
         grasp_setup,
     )
     from synergy_kin.paper.tables import (
-        COLUMN_METHODS,
-        COLUMNS,
-        ROWS,
-        TABLE_NAMES,
-        QualityCell,
-        QualityResults,
-        QualityTable,
-        mapped_synergy_matrices,
+        closed_quality_tables,
         quality_table,
         quality_tables,
     )
@@ -92,17 +108,27 @@ __getattr__, __dir__ = lazy_attributes(
     {
         "analyse_hand_grasp": "synergy_kin.paper.analysis",
         "resolve_synergies": "synergy_kin.paper.basis",
+        "EPSILON_EDGES": "synergy_kin.paper.closed_grasps",
+        "ClosedGrasp": "synergy_kin.paper.closed_grasps",
+        "ClosedGrasps": "synergy_kin.paper.closed_grasps",
+        "closing_sign": "synergy_kin.paper.closed_grasps",
         "closing_object": "synergy_kin.paper.closed_objects",
-        "ClosedGrasp": "synergy_kin.paper.closed_tables",
-        "ClosedResults": "synergy_kin.paper.closed_tables",
-        "ClosedTable": "synergy_kin.paper.closed_tables",
-        "closed_quality_table": "synergy_kin.paper.closed_tables",
-        "closed_quality_tables": "synergy_kin.paper.closed_tables",
+        "COLUMN_METHODS": "synergy_kin.paper.columns",
+        "COLUMNS": "synergy_kin.paper.columns",
+        "ROWS": "synergy_kin.paper.columns",
+        "TABLE_NAMES": "synergy_kin.paper.columns",
+        "mapped_synergy_matrices": "synergy_kin.paper.columns",
         "plot_rigid_body": "synergy_kin.paper.figure",
-        "TABLE_OBJECTS": "synergy_kin.paper.setups",
         "QualityParameters": "synergy_kin.paper.parameters",
+        "PlacedGrasp": "synergy_kin.paper.placed_grasps",
+        "PlacedGrasps": "synergy_kin.paper.placed_grasps",
         "Placement": "synergy_kin.paper.placement",
         "place_points_on_object": "synergy_kin.paper.placement",
+        "GraspSource": "synergy_kin.paper.quality",
+        "QualityCell": "synergy_kin.paper.quality",
+        "QualityResults": "synergy_kin.paper.quality",
+        "QualityTable": "synergy_kin.paper.quality",
+        "TableGrasp": "synergy_kin.paper.quality",
         "write_quality_report": "synergy_kin.paper.report",
         "RigidBodyResults": "synergy_kin.paper.rigid_body",
         "RigidBodyRun": "synergy_kin.paper.rigid_body",
@@ -110,17 +136,11 @@ __getattr__, __dir__ = lazy_attributes(
         "HUMAN_CONTACTS": "synergy_kin.paper.setups",
         "HUMAN_HAND": "synergy_kin.paper.setups",
         "ROBOT_CONTACTS": "synergy_kin.paper.setups",
+        "TABLE_OBJECTS": "synergy_kin.paper.setups",
         "GraspSetup": "synergy_kin.paper.setups",
         "HandGrasp": "synergy_kin.paper.setups",
         "grasp_setup": "synergy_kin.paper.setups",
-        "COLUMN_METHODS": "synergy_kin.paper.tables",
-        "COLUMNS": "synergy_kin.paper.tables",
-        "ROWS": "synergy_kin.paper.tables",
-        "TABLE_NAMES": "synergy_kin.paper.tables",
-        "QualityCell": "synergy_kin.paper.tables",
-        "QualityResults": "synergy_kin.paper.tables",
-        "QualityTable": "synergy_kin.paper.tables",
-        "mapped_synergy_matrices": "synergy_kin.paper.tables",
+        "closed_quality_tables": "synergy_kin.paper.tables",
         "quality_table": "synergy_kin.paper.tables",
         "quality_tables": "synergy_kin.paper.tables",
     },
@@ -135,6 +155,7 @@ __all__ = [
     "COLUMN_METHODS",
     "ROWS",
     "TABLE_NAMES",
+    "EPSILON_EDGES",
     "QualityParameters",
     "Placement",
     "HandGrasp",
@@ -142,6 +163,12 @@ __all__ = [
     "QualityCell",
     "QualityTable",
     "QualityResults",
+    "TableGrasp",
+    "GraspSource",
+    "PlacedGrasp",
+    "PlacedGrasps",
+    "ClosedGrasp",
+    "ClosedGrasps",
     "RigidBodyRun",
     "RigidBodyResults",
     "resolve_synergies",
@@ -149,13 +176,10 @@ __all__ = [
     "grasp_setup",
     "analyse_hand_grasp",
     "mapped_synergy_matrices",
+    "closing_sign",
+    "closing_object",
     "quality_table",
     "quality_tables",
-    "ClosedGrasp",
-    "ClosedTable",
-    "ClosedResults",
-    "closing_object",
-    "closed_quality_table",
     "closed_quality_tables",
     "rigid_body_experiment",
     "plot_rigid_body",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from synergy_kin.paper._shared import ROBOT_TITLES
+from synergy_kin.paper.common import ROBOT_TITLES
 from synergy_kin.paper.rigid_body import RigidBodyResults
 
 __all__ = ["plot_rigid_body"]

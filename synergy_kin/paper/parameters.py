@@ -15,7 +15,25 @@ from typing import Any
 from synergy_kin.errors import MappingError
 from synergy_kin.solvers import make_solver
 
-__all__ = ["QualityParameters"]
+__all__ = ["PARAMETER_DOC", "QualityParameters"]
+
+#: What each field of :class:`QualityParameters` is, in the report's parameter list.
+PARAMETER_DOC = {
+    "mu": "friction coefficient",
+    "fmin": "minimum normal contact force [N]",
+    "fmax": "maximum contact force [N]",
+    "k": "SGVcost penalty margin [N]",
+    "Ks": "contact stiffness [N/m] (SynGrasp's 1 N/mm)",
+    "Kq": "joint stiffness [N m/rad] (SynGrasp's 1 N mm/rad)",
+    "Kz": "synergy stiffness [N m/unit] (SynGrasp's 1 N mm/unit)",
+    "solver": "inverse J_r^# of the mapping",
+    "ik_solver": "solver placing the contacts on the objects",
+    "ik_tol": "placement tolerance [m]",
+    "ik_max_iter": "placement iteration cap",
+    "face_margin": "cube contacts kept this fraction of the half side inside the face edges",
+    "move_object": "placement also solves for the object's pose (not its size)",
+    "length_scale": "placement: object translation [m] weighing like 1 rad of joint motion",
+}
 
 
 @dataclass(frozen=True)
@@ -106,6 +124,14 @@ class QualityParameters:
     def method_options(self, method: str) -> dict[str, Any]:
         """The mapping method's options of these parameters (the ellipsoid's ``pad``)."""
         return {"pad": self.ellipsoid_pad} if method == "ellipsoid" and self.ellipsoid_pad else {}
+
+    def describe(self) -> list[str]:
+        """One line per parameter, ``- name = value: what it means``, as the report lists them."""
+        values = self.as_dict().items()
+        return [f"- {key} = {value!r}: {self._meaning(key)}" for key, value in values]
+
+    def _meaning(self, key: str) -> str:
+        return PARAMETER_DOC.get(key, "")
 
     def as_dict(self) -> dict[str, Any]:
         """The parameters as a JSON-ready dictionary."""

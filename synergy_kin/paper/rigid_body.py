@@ -21,11 +21,11 @@ from synergy_kin.grasp import rigid_body_motions
 from synergy_kin.hands import Hand, load_hand
 from synergy_kin.mapping import Mapper
 from synergy_kin.objects import fit_ellipsoid
-from synergy_kin.paper._shared import prepare
 from synergy_kin.paper.analysis import analyse_hand_grasp
+from synergy_kin.paper.columns import COLUMN_METHODS
+from synergy_kin.paper.common import prepare
 from synergy_kin.paper.parameters import QualityParameters
 from synergy_kin.paper.setups import HUMAN_CONTACTS, HUMAN_HAND, GraspSetup, grasp_setup
-from synergy_kin.paper.tables import COLUMN_METHODS
 
 __all__ = ["RigidBodyRun", "RigidBodyResults", "rigid_body_experiment"]
 

@@ -19,8 +19,9 @@ from conftest import SYNGRASP
 
 from synergy_kin.paper import (
     TABLE_OBJECTS,
-    ClosedResults,
+    ClosedGrasp,
     GraspSetup,
+    PlacedGrasp,
     QualityResults,
     RigidBodyResults,
     closed_quality_tables,
@@ -62,7 +63,7 @@ def rigid() -> RigidBodyResults:
 
 
 @functools.cache
-def small_results() -> QualityResults:
+def small_results() -> QualityResults[PlacedGrasp]:
     """Table I of the modular hand only, with :func:`basis`."""
     return quality_tables(
         robots=("modular",), objects=("sphere",), synergies=basis(), synergy_name="test basis"
@@ -70,6 +71,6 @@ def small_results() -> QualityResults:
 
 
 @functools.cache
-def closed_results() -> ClosedResults:
+def closed_results() -> QualityResults[ClosedGrasp]:
     """The closed-grasp tables of every robot and object, with :func:`basis` and :func:`setups`."""
     return closed_quality_tables(synergies=basis(), synergy_name="test basis", setups=setups())

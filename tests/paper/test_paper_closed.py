@@ -19,25 +19,26 @@ from conftest import SYNGRASP
 from synergy_kin.errors import MappingError
 from synergy_kin.grasp import analyse_closure, ferrari_canny
 from synergy_kin.hands.collision import GJK_TOLERANCE
-from synergy_kin.paper import COLUMNS, ROWS, QualityParameters, closing_object
-from synergy_kin.paper.closed_objects import closing_path
-from synergy_kin.paper.closed_tables import (
-    EPSILON_EDGES,
-    ClosedGrasp,
-    ClosedResults,
-    closed_quality_table,
-    closing_sign,
+from synergy_kin.paper import (
+    COLUMNS,
+    ROWS,
+    QualityParameters,
+    QualityResults,
+    closing_object,
+    quality_table,
 )
+from synergy_kin.paper.closed_grasps import EPSILON_EDGES, ClosedGrasp, ClosedGrasps, closing_sign
+from synergy_kin.paper.closed_objects import closing_path
 
 
 @pytest.fixture(scope="module")
-def results() -> ClosedResults:
+def results() -> QualityResults[ClosedGrasp]:
     if not (SYNGRASP / "santello_synergies.csv").is_file():
         pytest.skip(f"Santello synergies not found in {SYNGRASP}")
     return cases.closed_results()
 
 
-def _grasps(results: ClosedResults) -> list[tuple[str, str, ClosedGrasp]]:
+def _grasps(results: QualityResults[ClosedGrasp]) -> list[tuple[str, str, ClosedGrasp]]:
     return [(t.robot, t.kind, g) for t in results.tables for g in t.grasps.values()]
 
 
@@ -158,7 +159,7 @@ def test_the_human_closes_along_synergy_1_and_the_sign_closes_it(results):
 def test_columns_must_start_with_the_human(results):
     setup = cases.setups()["modular", "sphere"]
     with pytest.raises(MappingError, match="start with P"):
-        closed_quality_table(setup, cases.basis()[0], columns=["VE", "P"])
+        quality_table(setup, cases.basis()[0], source=ClosedGrasps(), columns=["VE", "P"])
     with pytest.raises(MappingError, match="no closed-grasp table"):
         results.table("allegro", "sphere")
 
