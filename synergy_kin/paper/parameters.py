@@ -17,7 +17,8 @@ from synergy_kin.solvers import make_solver
 
 __all__ = ["PARAMETER_DOC", "QualityParameters"]
 
-#: What each field of :class:`QualityParameters` is, in the report's parameter list.
+#: What each field of :class:`QualityParameters` is, in the report's parameter list (the
+#: ellipsoid's pad is said with its value: :meth:`QualityParameters.describe`).
 PARAMETER_DOC = {
     "mu": "friction coefficient",
     "fmin": "minimum normal contact force [N]",
@@ -131,7 +132,14 @@ class QualityParameters:
         return [f"- {key} = {value!r}: {self._meaning(key)}" for key, value in values]
 
     def _meaning(self, key: str) -> str:
-        return PARAMETER_DOC.get(key, "")
+        if key != "ellipsoid_pad":
+            return PARAMETER_DOC[key]
+        if self.ellipsoid_pad == 0.0:
+            return "virtual-ellipsoid strain pad: none, the paper's set-up (each strain as it is)"
+        return (
+            "virtual-ellipsoid strain pad: each strain passed on as the rate of its semi-axis "
+            f"padded by {self.ellipsoid_pad:g} times the largest (the paper's set-up: none)"
+        )
 
     def as_dict(self) -> dict[str, Any]:
         """The parameters as a JSON-ready dictionary."""

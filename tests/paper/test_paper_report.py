@@ -9,7 +9,13 @@ import pytest
 
 import synergy_kin.paper.report as report_module
 from synergy_kin.io import MARKER
-from synergy_kin.paper import ROWS, QualityResults, RigidBodyResults, write_quality_report
+from synergy_kin.paper import (
+    ROWS,
+    QualityParameters,
+    QualityResults,
+    RigidBodyResults,
+    write_quality_report,
+)
 
 
 @pytest.fixture(scope="module")
@@ -64,3 +70,25 @@ def test_write_quality_report_is_atomic(tmp_path, small_results, rigid, monkeypa
         write_quality_report(old, results=small_results, rigid=rigid)
     assert [p.name for p in tmp_path.iterdir()] == ["old"]
     assert (old / "keep.txt").read_text() == "previous run"
+
+
+def test_every_parameter_line_says_what_the_parameter_means(tmp_path, small_results):
+    """Each parameter is listed as ``- name = value: meaning`` with a meaning (the ellipsoid's
+    pad was listed as a bare ``- ellipsoid_pad = 0.0: ``)."""
+    out = write_quality_report(tmp_path / "q", results=small_results, rigid_body=False)
+    lines = (out / "quality_report.md").read_text().splitlines()
+    for key, value in small_results.params.as_dict().items():
+        listed = [ln for ln in lines if ln.startswith(f"- {key} = {value!r}: ")]
+        assert listed, key
+        assert all(ln.split(": ", 1)[1].strip() for ln in listed), listed
+    pad = [ln for ln in lines if ln.startswith("- ellipsoid_pad = ")]
+    assert pad and all(ln.endswith("none, the paper's set-up (each strain as it is)") for ln in pad)
+
+
+def test_a_padded_ellipsoid_is_said_with_its_pad():
+    lines = QualityParameters(ellipsoid_pad=0.3).describe()
+    assert len(lines) == len(QualityParameters().as_dict())
+    assert [ln for ln in lines if ln.startswith("- ellipsoid_pad = ")] == [
+        "- ellipsoid_pad = 0.3: virtual-ellipsoid strain pad: each strain passed on as the rate of "
+        "its semi-axis padded by 0.3 times the largest (the paper's set-up: none)"
+    ]
