@@ -87,7 +87,7 @@ def tables_record(results: QualityResults[Any]) -> dict[str, Any]:
 def write_quality_report(
     out_dir: str | Path,
     *,
-    results: QualityResults | None = None,
+    results: QualityResults[Any] | None = None,
     rigid: RigidBodyResults | None = None,
     closed: QualityResults[Any] | None = None,
     synergies: Any = None,
