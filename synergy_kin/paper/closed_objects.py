@@ -42,6 +42,7 @@ from synergy_kin.grasp.object_scene import ObjectScene
 from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.grasp.synergy_field import SynergyField
 from synergy_kin.hands import Hand
+from synergy_kin.hands.state import HandState
 from synergy_kin.objects import min_enclosing_sphere
 from synergy_kin.paper.setups import cube_object
 
@@ -135,7 +136,11 @@ def field_path(
 
 
 def _path_of(hand: Hand, qs: np.ndarray) -> ClosingPath:
-    spheres = [min_enclosing_sphere(hand.positions(q)) for q in qs]
+    state = HandState(hand, jacobians=False)
+    spheres = []
+    for q in qs:
+        state.update(np.asarray(q, dtype=float))
+        spheres.append(min_enclosing_sphere(state.points))
     centres = np.array([c for c, _ in spheres], dtype=float)
     radii = np.array([r for _, r in spheres], dtype=float)
     return ClosingPath(qs, centres, radii)
