@@ -7,10 +7,11 @@
 ``DIR/retarget.json``
     settings (the :class:`~synergy_kin.human.config.RetargetConfig`), versions, the frame rate
     used and where it came from (``--fps`` or the file's ``t`` column), frames, frames held,
-    median and p90 time per frame [µs], the calibration (the robot's start and calibration
-    posture, the hands' scale, the point pairs), the fidelity measures (aperture and spread r,
-    jerk, the pinch, the deepest penetration: :mod:`synergy_kin.human.fidelity`), how often each
-    joint was at a position or velocity limit, for the synergies route the synergy
+    median and p90 time per frame [µs], the steps whose self-collision rows could not be met
+    within the joint limits (``infeasible_steps``), the calibration (the robot's start and
+    calibration posture, the hands' scale, the point pairs), the fidelity measures (aperture and
+    spread r, jerk, the pinch, the deepest penetration: :mod:`synergy_kin.human.fidelity`), how
+    often each joint was at a position or velocity limit, for the synergies route the synergy
     reconstruction error.
 ``DIR/keypoints.npz``
     for a video or camera input, the tracked recording (``synergy-kin track``'s format).
@@ -96,6 +97,9 @@ def retarget_record(
         "frame_rate": {"fps": recording.frame_rate, "from": recording.time_source},
         "frames": len(traj),
         "frames_held": int(traj.held.sum()),
+        # steps whose self-collision rows could not be met within the joint limits (each kept
+        # the limits alone; the step's collision check still shortened it)
+        "infeasible_steps": int(traj.meta.get("infeasible_steps", 0)),
         "us_per_frame": {"median": float(np.median(us)), "p90": float(np.percentile(us, 90))},
         "fidelity": {
             **fidelity(human, traj.p_r, traj.q_r, thumb, index),

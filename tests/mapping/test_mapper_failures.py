@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import synergy_kin as sk
-from synergy_kin.solvers.solver import Solved
 from synergy_kin.solvers import Solver
+from synergy_kin.solvers.solver import Solved
 
 
 class _Exploding(Solver):
