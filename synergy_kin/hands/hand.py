@@ -55,38 +55,25 @@ class Hand(HandModel):
 
     Parameters
     ----------
-    urdf_xml
-        The URDF document.
-    name
-        A label for messages and outputs.
+    urdf_xml, name, tip_frames, mimic, source, root_link
+        As :class:`~synergy_kin.hands.model.HandModel`.
+    package_dirs
+        As :class:`~synergy_kin.hands.model.HandModel`; a mesh found in none is warned about once,
+        here (a :class:`~synergy_kin.errors.HandWarning`), and the views then draw the hand from
+        its kinematics.
     reference_points
         Frames (or points in frames) whose positions define the virtual object; default: the tip
         frames.
-    tip_frames
-        The fingertip frames; default: the leaf links of the kinematic tree.
     start
         Start configuration in the hand's joint order [rad]; default: chosen away from the limits
         and singular configurations (:func:`synergy_kin.hands.start.choose_start`). For a hand
         loaded with ``mimic=False`` it may also list the coupled hand's joints only (a config
         written for the coupled hand): the mimic joints then follow their leaders.
-    mimic
-        Honour ``<mimic>`` joints (default). With ``False`` they are independent joints.
-    package_dirs
-        Directories that ``package://NAME/...`` URIs resolve against, as ``DIR/NAME/...``
-        (for meshes). A mesh found in none is warned about once, here (a
-        :class:`~synergy_kin.errors.HandWarning`); the views then draw the hand from its
-        kinematics.
-    source
-        Where the description came from (a path), kept for outputs.
     joint_to_joint
         For the joint-to-joint baseline when this hand is the robot: ``{joint: human_joint}`` or
         ``{joint: [human_joint, gain]}``.
     point_pairs
         For the fingertip baseline when this hand is the robot: ``{point: human_point}``.
-    root_link
-        Cut the hand out of a larger model (an arm, a humanoid): only the joints below this link
-        move; every other joint is fixed at its neutral value (zero) and the link's frame becomes
-        the hand's base frame.
     hand_frame
         Rotation R (3 x 3) from the base frame to the common hand frame, ``v_common = R v_base``:
         its rows are the common axes in base coordinates. The common frame is the paradigmatic

@@ -19,7 +19,7 @@ from synergy_kin.solvers.damping import (
 from synergy_kin.solvers.problem import Box
 from synergy_kin.solvers.solver import Problem, Solved, Solver, register_solver
 
-__all__ = ["DlsSolver", "dls_solve"]
+__all__ = ["DampedSolver", "DlsSolver", "dls_solve"]
 
 
 def dls_solve(J: np.ndarray, rhs: np.ndarray, rank: int | None, damping: Damping) -> np.ndarray:
@@ -39,10 +39,9 @@ def dls_solve(J: np.ndarray, rhs: np.ndarray, rank: int | None, damping: Damping
     return x
 
 
-@register_solver
-class DlsSolver(Solver):
-    """Damped least squares with damping raised near singular configurations; ignores joint
-    limits.
+class DampedSolver(Solver):
+    """A solver with a damping schedule (:class:`~synergy_kin.solvers.damping.Damping`), whose
+    linear map is the damped least-squares one.
 
     Parameters
     ----------
@@ -54,8 +53,6 @@ class DlsSolver(Solver):
         Extra damping [m] reached at σ_min = 0.
     """
 
-    name = "dls"
-
     def __init__(
         self,
         damping: float = DEFAULT_DAMPING,
@@ -66,6 +63,14 @@ class DlsSolver(Solver):
 
     def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
         return dls_solve(J, np.eye(np.shape(J)[0]), rank, self.damping)
+
+
+@register_solver
+class DlsSolver(DampedSolver):
+    """Damped least squares with damping raised near singular configurations (the parameters of
+    :class:`DampedSolver`); ignores joint limits."""
+
+    name = "dls"
 
     def problem(
         self,

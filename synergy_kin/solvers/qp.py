@@ -27,9 +27,9 @@ from synergy_kin.solvers.damping import (
     check_system,
     rank_arg,
 )
-from synergy_kin.solvers.dls import dls_solve
+from synergy_kin.solvers.dls import DampedSolver
 from synergy_kin.solvers.problem import Box, Constraint
-from synergy_kin.solvers.solver import Problem, Solver, register_solver
+from synergy_kin.solvers.solver import Problem, register_solver
 
 __all__ = ["QP_BACKENDS", "NO_BOUND", "Daqp", "qp_backends", "QpSolver"]
 
@@ -112,7 +112,7 @@ class _QpProblem(Problem):
 
 
 @register_solver
-class QpSolver(Solver):
+class QpSolver(DampedSolver):
     """The DLS objective under the joint box and any rows; its output never leaves the box.
 
     Parameters
@@ -120,8 +120,8 @@ class QpSolver(Solver):
     backend
         ``"daqp"`` (default) or another qpsolvers backend (:func:`qp_backends`).
     damping, singular_threshold, max_damping
-        As :class:`synergy_kin.solvers.DlsSolver` (the same λ², so that the unconstrained QP is
-        the DLS solve).
+        As :class:`~synergy_kin.solvers.dls.DampedSolver` (the same λ² as the DLS solver's, so
+        that the unconstrained QP is the DLS solve).
     """
 
     name = "qp"
@@ -134,7 +134,7 @@ class QpSolver(Solver):
         singular_threshold: float = DEFAULT_SINGULAR_THRESHOLD,
         max_damping: float = DEFAULT_MAX_DAMPING,
     ) -> None:
-        self.damping = Damping(damping, singular_threshold, max_damping)
+        super().__init__(damping, singular_threshold, max_damping)
         if backend != QP_BACKENDS[0] and backend not in qp_backends():
             known = ", ".join(qp_backends()) or "none"
             if backend in QP_BACKENDS:
@@ -143,9 +143,6 @@ class QpSolver(Solver):
         self.backend = backend
         self._options: dict[str, Any] = dict(_BACKEND_OPTIONS.get(backend, {}))
         self._daqp = Daqp() if backend == "daqp" else None
-
-    def matrix(self, J: np.ndarray, rank: int | None = None) -> np.ndarray:
-        return dls_solve(J, np.eye(np.shape(J)[0]), rank, self.damping)
 
     def problem(
         self,
