@@ -40,17 +40,12 @@ def dls_solve(J: np.ndarray, rhs: np.ndarray, rank: int | None, damping: Damping
 
 
 class DampedSolver(Solver):
-    """A solver with a damping schedule (:class:`~synergy_kin.solvers.damping.Damping`), whose
-    linear map is the damped least-squares one.
+    """A solver with a damping schedule, whose linear map is the damped least-squares one.
 
     Parameters
     ----------
-    damping
-        Constant damping λ [m].
-    singular_threshold
-        ε [m]: the damping rises when σ_min(J) < ε. Zero disables the rise.
-    max_damping
-        Extra damping [m] reached at σ_min = 0.
+    damping, singular_threshold, max_damping
+        The schedule (:class:`~synergy_kin.solvers.damping.Damping`) [m].
     """
 
     def __init__(
