@@ -11,21 +11,21 @@ import textwrap
 
 import pytest
 
-from synergy_kin import _signals
+from synergy_kin.cli import signals as cli_signals
 
 # A child process each: signal handlers and the unraisable hook are the process's own.
 _CHILD = textwrap.dedent(
     """
     import ctypes, signal, sys, time
-    from synergy_kin import _signals
+    from synergy_kin.cli import signals as cli_signals
 
-    _signals.quiet_swallowed()
+    cli_signals.quiet_swallowed()
     how, where = sys.argv[1], sys.argv[2]
     if how == "term":
-        signal.signal(signal.SIGTERM, _signals.raising(_signals.SignalExit))
+        signal.signal(signal.SIGTERM, cli_signals.raising(cli_signals.SignalExit))
         signum = signal.SIGTERM
     else:
-        signal.signal(signal.SIGINT, _signals.raising(lambda signum: KeyboardInterrupt()))
+        signal.signal(signal.SIGINT, cli_signals.raising(lambda signum: KeyboardInterrupt()))
         signum = signal.SIGINT
 
     def interrupted_here():
@@ -47,11 +47,16 @@ _CHILD = textwrap.dedent(
             try:
                 interrupted_here()
             except (KeyboardInterrupt, SystemExit):
-                _signals.acknowledge()
+                cli_signals.acknowledge()
                 print("stopped", flush=True)
         print("after it", flush=True)
-        if where != "stopped" and sys.argv[3:] == ["commit"]:
-            _signals.raise_pending()
+        if where != "stopped" and sys.argv[3:4] == ["commit"]:
+            # the command line's check before each commit (synergy_kin.cli.main)
+            from synergy_kin.io.atomic import FileKind, checked_commits, write_atomic
+
+            kind = FileKind("test file", "any", lambda path: True)
+            with checked_commits(cli_signals.raise_pending):
+                write_atomic(sys.argv[4], "written", kind)
             print("committed", flush=True)
         time.sleep(3)
         print("never interrupted again", flush=True)
@@ -81,9 +86,10 @@ def test_a_swallowed_interruption_arrives_again(how: str, last: str, where: str)
 
 
 @pytest.mark.parametrize(("how", "last"), _HOW)
-def test_raise_pending_stops_a_commit_before_it_arrives_again(how: str, last: str) -> None:
-    run = _child(how, "callback", "commit")
+def test_raise_pending_stops_a_commit_before_it_arrives_again(how, last, tmp_path) -> None:
+    run = _child(how, "callback", "commit", str(tmp_path / "out.txt"))
     assert run.stdout.splitlines() == ["after it", last], run.stdout + run.stderr
+    assert list(tmp_path.iterdir()) == []  # nothing written, no temporary left
 
 
 @pytest.mark.parametrize(("how", "last"), _HOW)
@@ -96,7 +102,7 @@ def test_an_acknowledged_interruption_is_not_sent_again(how: str, last: str) -> 
 
 def test_other_unraisable_exceptions_still_reach_the_previous_hook() -> None:
     seen: list[BaseException | None] = []
-    hook = _signals._hook(lambda unraisable: seen.append(unraisable.exc_value))
+    hook = cli_signals._hook(lambda unraisable: seen.append(unraisable.exc_value))
 
     class Unraisable:
         exc_value: BaseException = ValueError("not a signal")
@@ -108,8 +114,8 @@ def test_other_unraisable_exceptions_still_reach_the_previous_hook() -> None:
 
 
 def test_the_signal_of_an_exception() -> None:
-    assert _signals.signal_of(KeyboardInterrupt()) == signal.SIGINT
-    term = _signals.SignalExit(signal.SIGTERM)
-    assert _signals.signal_of(term) == signal.SIGTERM and term.code == 143
-    assert _signals.signal_of(SystemExit(0)) is None
-    assert _signals.signal_of(ValueError()) is None
+    assert cli_signals.signal_of(KeyboardInterrupt()) == signal.SIGINT
+    term = cli_signals.SignalExit(signal.SIGTERM)
+    assert cli_signals.signal_of(term) == signal.SIGTERM and term.code == 143
+    assert cli_signals.signal_of(SystemExit(0)) is None
+    assert cli_signals.signal_of(ValueError()) is None

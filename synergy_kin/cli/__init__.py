@@ -45,21 +45,25 @@ def _interrupted(exc: BaseException) -> bool:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``synergy-kin``; returns the exit code."""
-    with _ctrl_c_cannot_be_swallowed():
+    from synergy_kin.cli.signals import raise_pending
+    from synergy_kin.io.atomic import checked_commits
+
+    # an interruption swallowed on its way stops the command before any output is committed
+    with _ctrl_c_cannot_be_swallowed(), checked_commits(raise_pending):
         return _run(argv)
 
 
 @contextlib.contextmanager
 def _ctrl_c_cannot_be_swallowed() -> Iterator[None]:
-    """Ctrl-C through :func:`synergy_kin._signals.raising` (the command's own handler, put back
-    after it): swallowed on the way (a C callback, a guarded import), it arrives again."""
-    from synergy_kin import _signals
+    """Ctrl-C through :func:`synergy_kin.cli.signals.raising` (the command's own handler, put
+    back after it): swallowed on the way (a C callback, a guarded import), it arrives again."""
+    from synergy_kin.cli import signals
 
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    _signals.quiet_swallowed()
-    previous = signal.signal(signal.SIGINT, _signals.raising(lambda signum: KeyboardInterrupt()))
+    signals.quiet_swallowed()
+    previous = signal.signal(signal.SIGINT, signals.raising(lambda signum: KeyboardInterrupt()))
     try:
         yield
     finally:
@@ -68,8 +72,8 @@ def _ctrl_c_cannot_be_swallowed() -> Iterator[None]:
 
 
 def _run(argv: Sequence[str] | None) -> int:
-    from synergy_kin._signals import acknowledge
     from synergy_kin.cli.console import error
+    from synergy_kin.cli.signals import acknowledge
 
     try:
         from synergy_kin.cli.parser import build_parser

@@ -4,7 +4,13 @@ hands, on a local process pool or on Ray; each pair written as ``retarget`` writ
 
 Exit codes: 0 every pair done (now or by an earlier run), 1 one or more pairs failed (their rows
 in ``summary.csv`` say why), 2 a usage error (nothing started), 130 interrupted by Ctrl-C, 143 by
-SIGTERM (every pair that finished is kept: rerun the same command to complete the set).
+SIGTERM (every pair that finished is kept: rerun the same command to complete the set). An
+interrupted batch says how many pairs are complete (exactly those the rerun skips) and whether
+``summary.csv`` was written.
+
+The library's warnings are one line each on stderr, each distinct one once per run (a robot
+hand's, such as meshes not found, when the plan loads it); ``summary.csv`` has a robot's once, in
+its first row (:mod:`synergy_kin.datasets.summary`).
 """
 
 from __future__ import annotations
@@ -14,19 +20,21 @@ import contextlib
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+import warnings
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from synergy_kin._signals import raising
 from synergy_kin.cli.console import PREFIX, note
 from synergy_kin.cli.detection import add_detection_options, smoothing
 from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.settings_options import add_settings_options
+from synergy_kin.cli.signals import acknowledge, batch_worker, ctrl_c_ignored, raising
 from synergy_kin.cli.values import positive_float, positive_int
-from synergy_kin.errors import UsageError
+from synergy_kin.errors import HandWarning, SynergyKinWarning, UsageError
 
 if TYPE_CHECKING:
+    from synergy_kin.datasets.run import BatchInterrupted
     from synergy_kin.datasets.summary import BatchSummary, PairResult
 
 __all__ = ["register", "FAILED", "TERMINATED"]
@@ -40,7 +48,7 @@ TERMINATED = 143
 class _Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the run is, to stop it as Ctrl-C does."""
 
-    signum = int(signal.SIGTERM)  # the signal it stands for (synergy_kin._signals)
+    signum = int(signal.SIGTERM)  # the signal it stands for (synergy_kin.cli.signals)
 
 
 @contextlib.contextmanager
@@ -56,12 +64,45 @@ def _sigterm_stops() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+class _Warnings:
+    """The library's warnings of a run, one line each, each distinct one once; quiet: none of
+    a robot hand's (they say what was done for a hand that still works, as the notes do)."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.said: set[str] = set()
+        self.write = lambda line: print(line, file=sys.stderr, flush=True)
+
+    def say(self, messages: Iterable[str], hand: bool) -> None:
+        if self.quiet and hand:
+            return
+        for message in messages:
+            if message not in self.said:
+                self.said.add(message)
+                self.write(f"{PREFIX} warning: {message}")
+
+    @contextlib.contextmanager
+    def caught(self) -> Iterator[None]:
+        """Say the library's warnings of the block once it ends (others go on as warnings)."""
+        caught: list[warnings.WarningMessage] = []
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", SynergyKinWarning)
+                yield
+        finally:
+            for w in caught:
+                if issubclass(w.category, SynergyKinWarning):
+                    self.say([str(w.message)], issubclass(w.category, HandWarning))
+                else:
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 class _Report:
     """Progress over pairs: a bar on an interactive terminal, else a line every few pairs; each
-    failure one line as it happens (unless quiet)."""
+    failure one line as it happens (unless quiet), and each distinct warning once."""
 
-    def __init__(self, total: int, quiet: bool) -> None:
-        self.total, self.quiet = total, quiet
+    def __init__(self, total: int, quiet: bool, said: _Warnings) -> None:
+        self.total, self.quiet, self.warnings = total, quiet, said
         self.every = max(1, min(50, total // 10))
         self.bar: Any = None
         if not quiet and sys.stderr.isatty():
@@ -70,10 +111,13 @@ class _Report:
             self.bar = tqdm(total=total, desc="pairs", unit="pair", file=sys.stderr, leave=False)
         self.counts = {"ok": 0, "failed": 0, "skipped": 0}
         self.frames = 0
+        said.write = self._say_line  # above the bar, when there is one
 
     def __call__(self, row: PairResult, done: int, total: int) -> None:
         self.counts[row.status] += 1
         self.frames += (row.frames or 0) if row.status == "ok" else 0
+        self.warnings.say(row.notes, hand=False)
+        self.warnings.say(row.robot_notes, hand=True)
         if self.quiet:
             return
         if row.status == "failed":
@@ -89,10 +133,13 @@ class _Report:
             )
 
     def _say(self, line: str) -> None:
+        self._say_line(f"{PREFIX} {line}")
+
+    def _say_line(self, line: str) -> None:
         if self.bar is not None:
-            self.bar.write(f"{PREFIX} {line}", file=sys.stderr)
+            self.bar.write(line, file=sys.stderr)
         else:
-            note(line)
+            print(line, file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -114,12 +161,40 @@ def _ray_address(args: argparse.Namespace) -> str | None:
 
 def _end(summary: BatchSummary, out: Path) -> None:
     """The totals, on stdout (each failure was said as it happened; summary.csv lists them)."""
-    where = summary.path if summary.path is not None else "(summary.csv could not be written)"
+    where = summary.path if summary.path is not None else "(summary.csv not written)"
     print(f"{summary.totals()}; outputs in {out}/, summary: {where}")
+
+
+def _pairs(n: int) -> str:
+    return f"{n} pair" if n == 1 else f"{n} pairs"
+
+
+def _say_interrupted(stop: BatchInterrupted, how: str) -> None:
+    """What an interrupted run leaves: the pairs complete (exactly those a rerun skips), the
+    others, and whether summary.csv was written."""
+    summary, kept = stop.summary, stop.kept
+    failed = summary.count("failed")
+    left = summary.pairs - kept - failed
+    if kept == summary.pairs:
+        what = f"all {_pairs(kept)} are complete"
+    else:
+        what = f"{kept} of {_pairs(summary.pairs)} are complete and kept (a rerun skips them)"
+        what += f", {failed} failed" if failed else ""
+        what += f", {left} not done" if left else ""
+    if stop.unchecked:
+        what += f" ({stop.unchecked} not reached were not checked: a rerun may skip some too)"
+    written = summary.path is not None
+    what += "; summary.csv written" if written else "; summary.csv was not written"
+    if kept < summary.pairs:
+        what += ": run the same command again to do the rest"
+    elif not written:
+        what += ": run the same command again to write it (every pair is skipped)"
+    print(f"{PREFIX} interrupted ({how}): {what}", file=sys.stderr)
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
     from synergy_kin.cli.retarget import settings_of
+    from synergy_kin.datasets.hooks import RunHooks
     from synergy_kin.datasets.plan import plan_batch
     from synergy_kin.datasets.run import BatchInterrupted, run_plan
     from synergy_kin.datasets.setup import Detection
@@ -133,26 +208,29 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         smoothing=None if smooth is None else (smooth.min_cutoff, smooth.beta),
         max_hands=args.max_hands,
     )  # fmt: skip
-    plan = plan_batch(
-        args.recordings or None,
-        [*(args.robot or []), *(args.config or [])],
-        args.out,
-        manifest=args.manifest,
-        config=settings_of(args),
-        fps=args.fps,
-        hand=args.hand,
-        plots=args.plots,
-        workers=args.workers,
-        ray=address,
-        detection=detection,
-        imports=args.imports or (),
-        package_dirs=args.package_dir,
-    )
+    said = _Warnings(args.quiet)
+    with said.caught():  # a robot hand's warnings on loading, once each
+        plan = plan_batch(
+            args.recordings or None,
+            [*(args.robot or []), *(args.config or [])],
+            args.out,
+            manifest=args.manifest,
+            config=settings_of(args),
+            fps=args.fps,
+            hand=args.hand,
+            plots=args.plots,
+            workers=args.workers,
+            ray=address,
+            detection=detection,
+            imports=args.imports or (),
+            package_dirs=args.package_dir,
+        )
     where = f"Ray ({address})" if address is not None else f"{plan.workers} worker processes"
     robots = len({i.robot for i in plan.items})
     if not args.quiet:
         note(f"{len(plan.items)} pairs ({robots} robot hands) on {where}; outputs in {plan.out}/")
-    report = _Report(len(plan.items), args.quiet)
+    report = _Report(len(plan.items), args.quiet, said)
+    hooks = RunHooks(interrupted=acknowledge, starting=ctrl_c_ignored, initializer=batch_worker)
 
     def compiling() -> None:
         if not args.quiet:
@@ -163,16 +241,11 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     try:
         with _sigterm_stops():
-            summary = run_plan(plan, report, compiling)
+            summary = run_plan(plan, report, compiling, hooks)
     except BatchInterrupted as stop:
         report.close()
         _end(stop.summary, plan.out)
-        how = "SIGTERM" if isinstance(stop.cause, _Terminated) else "Ctrl-C"
-        print(
-            f"{PREFIX} interrupted ({how}): the {len(stop.summary.rows)} pairs that finished are "
-            "kept; run the same command again to do the rest",
-            file=sys.stderr,
-        )
+        _say_interrupted(stop, "SIGTERM" if isinstance(stop.cause, _Terminated) else "Ctrl-C")
         from synergy_kin.cli import INTERRUPTED
 
         return TERMINATED if isinstance(stop.cause, _Terminated) else INTERRUPTED

@@ -23,7 +23,7 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from synergy_kin._signals import acknowledge
+from synergy_kin.datasets.hooks import RunHooks
 from synergy_kin.datasets.items import Item
 from synergy_kin.datasets.setup import WorkerSetup
 from synergy_kin.datasets.summary import PairResult
@@ -108,9 +108,11 @@ def run_ray(
     workers: int | None,
     on_result: Callable[[int, PairResult], None],
     address: str = "local",
+    hooks: RunHooks | None = None,
 ) -> None:
     """Run ``items`` as Ray actor tasks on ``workers`` actors (None: one per CPU of the
-    cluster); ``on_result(index, row)`` as each ends.
+    cluster); ``on_result(index, row)`` as each ends. Of ``hooks``, only
+    :attr:`~synergy_kin.datasets.hooks.RunHooks.interrupted` applies (Ray starts its workers).
 
     Raises
     ------
@@ -155,7 +157,8 @@ def run_ray(
             on_result(index, result)
             submit(k)
     except KeyboardInterrupt:
-        acknowledge()  # reached the run that stops: no second one while Ray shuts down
+        if hooks is not None:
+            hooks.heard()  # reached the run that stops: no second one while Ray shuts down
         raise
     finally:
         for actor in actors:

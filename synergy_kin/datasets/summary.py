@@ -8,10 +8,16 @@ now; ``skipped``: its complete output from an earlier run is kept; ``failed``: s
 (``keypoints``, ``angles``, ``video``), ``route``, ``seconds`` (the pair's time in its worker,
 reading and writing included [s]), ``solve_seconds`` (its frames' time [s]), ``worker`` (host and
 process id), ``worker_peak_mb`` (that worker's peak resident memory so far [MB]), ``output`` (the
-pair's directory, relative to OUT), ``source`` (the recording file) and ``notes`` (warnings, ``;``
-apart). An empty cell is a value that does not apply (a failed pair's frames) or is undefined (an
-r of a motion without variance). Rows are in the order of the pairs (recordings, then robots), not
-in the order they finished.
+pair's directory, relative to OUT), ``source`` (the recording file) and ``notes`` (warnings,
+``;`` apart). An empty cell is a value that does not apply (a failed pair's frames) or is undefined
+(an r of a motion without variance). Rows are in the order of the pairs (recordings, then robots),
+not in the order they finished.
+
+What is said of a robot hand (its warnings on loading, such as meshes not found, and what the
+retargeting leaves out for it) is in the ``notes`` of the first row of that robot only, after the
+pair's own: it is the same for every pair of the robot, and a column that repeats one long
+sentence in every row buries the pairs' own notes. :attr:`PairResult.robot_notes` has it for
+every row.
 """
 
 from __future__ import annotations
@@ -62,7 +68,10 @@ class PairResult:
     worker_peak_mb: float | None = None
     output: str = ""
     source: str = ""
-    notes: str = ""
+    #: the pair's own warnings
+    notes: tuple[str, ...] = ()
+    #: what is said of the robot hand (the same for each pair of it; not a column of its own)
+    robot_notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
@@ -70,7 +79,7 @@ class PairResult:
 
 
 #: The columns of ``summary.csv``.
-COLUMNS: tuple[str, ...] = tuple(f.name for f in fields(PairResult))
+COLUMNS: tuple[str, ...] = tuple(f.name for f in fields(PairResult) if f.name != "robot_notes")
 _HEADER = ",".join(COLUMNS)
 #: The summary file: recognised by its header row.
 SUMMARY_FILE = FileKind(
@@ -94,12 +103,17 @@ def _cell(name: str, value: Any) -> str:
 
 
 def summary_csv(rows: Sequence[PairResult]) -> str:
-    """The text of ``summary.csv`` for ``rows``."""
+    """The text of ``summary.csv`` for ``rows`` (a robot's notes in its first row only)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(COLUMNS)
+    said: dict[str, set[str]] = {}
     for row in rows:
         values = asdict(row)
+        of_robot = said.setdefault(row.robot, set())
+        robot_notes = [n for n in row.robot_notes if n not in of_robot]
+        of_robot.update(robot_notes)
+        values["notes"] = "; ".join(dict.fromkeys([*row.notes, *robot_notes]))
         writer.writerow([_cell(c, values[c]) for c in COLUMNS])
     return buffer.getvalue()
 

@@ -7,6 +7,12 @@ and reset by every run (its compiled kernels loaded from numba's cache at the fi
 video detector made once. A recording is read when its pair runs and let go when it ends, so a
 worker's memory does not grow with the dataset. A pair that fails (a corrupt file, a wrong shape,
 millimetres, no hand) is a ``failed`` row with its one-line reason; the worker goes on.
+
+A pair's warnings are its row's ``notes``; what is said of a robot hand (its warnings on loading,
+what the retargeting leaves out for it: a :class:`~synergy_kin.errors.HandWarning`, a
+Retargeter's notes) is its ``robot_notes``, in every row of that robot (the summary writes them
+once, :mod:`synergy_kin.datasets.summary`). A worker told to stop (``stopped``) ends the pair it
+runs at its next frames, unwritten (:class:`Stopped`).
 """
 
 from __future__ import annotations
@@ -19,16 +25,17 @@ import sys
 import time
 import warnings
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from synergy_kin.datasets.complete import REQUIRED_FILES, completed_record
 from synergy_kin.datasets.items import Item
 from synergy_kin.datasets.reading import file_digest, recording_kind
 from synergy_kin.datasets.setup import WorkerSetup
 from synergy_kin.datasets.summary import PairResult
-from synergy_kin.errors import SynergyKinError, SynergyKinWarning
+from synergy_kin.errors import HandWarning, SynergyKinError, SynergyKinWarning
 from synergy_kin.hands.builtin import BUILTIN_HANDS
 from synergy_kin.human.config import RetargetConfig
 
@@ -37,10 +44,38 @@ if TYPE_CHECKING:
     from synergy_kin.human import Recording, Retargeter
     from synergy_kin.human.detection import HandDetector
 
-__all__ = ["Worker", "peak_memory_mb", "effective_config"]
+__all__ = ["Worker", "Stopped", "peak_memory_mb", "effective_config", "interruption"]
 
 #: How many (robot, settings) retargeters a worker keeps (the least recently used goes).
 RETARGETERS_KEPT = 8
+
+_T = TypeVar("_T")
+
+
+class Stopped(Exception):
+    """A pair ended unwritten because its worker was told to stop (see the module docstring)."""
+
+
+def interruption(exc: BaseException) -> bool:
+    """Whether ``exc`` is, or was raised while handling, a ``KeyboardInterrupt`` (numba's
+    compiled code turns one raised inside it into a ``SystemError``)."""
+    seen: set[int] = set()
+    at: BaseException | None = exc
+    while at is not None and id(at) not in seen:
+        if isinstance(at, KeyboardInterrupt):
+            return True
+        seen.add(id(at))
+        at = at.__cause__ or at.__context__
+    return False
+
+
+def _noted(call: Callable[[], _T]) -> tuple[_T, tuple[str, ...]]:
+    """``call()`` and the library's warnings it gave, each once."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SynergyKinWarning)
+        value = call()
+    said = [str(w.message) for w in caught if issubclass(w.category, SynergyKinWarning)]
+    return value, tuple(dict.fromkeys(said))
 
 
 def peak_memory_mb() -> float:
@@ -66,9 +101,12 @@ class Worker:
     setup
         What the run gives every worker: its modules are imported and its solvers registered
         here, before the first pair.
+    stopped
+        Whether the worker is told to stop, asked along a pair's run (every 64 frames); then
+        the pair raises :class:`Stopped`, nothing of it written.
     """
 
-    def __init__(self, setup: WorkerSetup) -> None:
+    def __init__(self, setup: WorkerSetup, stopped: Callable[[], bool] | None = None) -> None:
         from synergy_kin.solvers.solver import register_solver, solver_class
 
         self.setup = setup
@@ -78,36 +116,50 @@ class Worker:
             if solver_class(cls.name) is not cls:
                 register_solver(cls)
         self.name = f"{socket.gethostname()}:{os.getpid()}"
-        self._robots: dict[str, Hand] = {}
+        self._stopped = stopped
+        self._robots: dict[str, tuple[Hand, tuple[str, ...]]] = {}
         self._robot_digests: dict[str, str] = {}
-        self._retargeters: OrderedDict[tuple[str, RetargetConfig], Retargeter] = OrderedDict()
+        self._retargeters: OrderedDict[
+            tuple[str, RetargetConfig], tuple[Retargeter, tuple[str, ...]]
+        ] = OrderedDict()
         self._detectors: dict[str, HandDetector] = {}
         self._joint_names: tuple[str, ...] | None = None
 
     # ------------------------------------------------------------------------------ shared
     def robot(self, source: str) -> Hand:
         """The robot hand ``source``, loaded once."""
+        return self._robot(source)[0]
+
+    def _robot(self, source: str) -> tuple[Hand, tuple[str, ...]]:
+        """The robot hand ``source`` and its warnings on loading, loaded once."""
         if source not in self._robots:
             from synergy_kin.hands import load_hand
 
-            self._robots[source] = load_hand(
-                source, package_dirs=list(self.setup.package_dirs) or None
-            )
+            dirs = list(self.setup.package_dirs) or None
+            self._robots[source] = _noted(lambda: load_hand(source, package_dirs=dirs))
         return self._robots[source]
 
     def retargeter(self, source: str, config: RetargetConfig) -> Retargeter:
         """The retargeter of ``source`` with ``config``, built once (its run resets it)."""
+        return self._retargeter(source, config)[0]
+
+    def _retargeter(
+        self, source: str, config: RetargetConfig
+    ) -> tuple[Retargeter, tuple[str, ...]]:
+        """The retargeter of ``source`` with ``config`` and what is said of the robot hand with
+        it (its warnings on loading and on building, the retargeter's notes), built once."""
         key = (source, config)
         if key in self._retargeters:
             self._retargeters.move_to_end(key)
             return self._retargeters[key]
         from synergy_kin.human import Retargeter
 
-        made = Retargeter(self.robot(source), config=config)
-        self._retargeters[key] = made
+        robot, loading = self._robot(source)
+        made, building = _noted(lambda: Retargeter(robot, config=config))
+        self._retargeters[key] = (made, tuple(dict.fromkeys([*loading, *building, *made.notes])))
         while len(self._retargeters) > RETARGETERS_KEPT:
             self._retargeters.popitem(last=False)
-        return made
+        return self._retargeters[key]
 
     def detector(self, hand: str) -> HandDetector:
         """The video detector following ``hand``, made once (it resets for each video)."""
@@ -165,37 +217,54 @@ class Worker:
         from synergy_kin.human.sources.record import record
         from synergy_kin.human.sources.video import VideoFile
 
-        tracked, _ = record(VideoFile(item.recording), self.detector(item.hand))
+        detector = self.detector(item.hand)
+        tracked, _ = record(VideoFile(item.recording), detector, progress=self._progress())
         return tracked.as_recording(), {"keypoints.npz": tracked.npz_bytes()}
+
+    def _progress(self) -> Callable[[int, int], None] | None:
+        """The progress callback of a pair's run: raises :class:`Stopped` once told to stop."""
+        stopped = self._stopped
+        if stopped is None:
+            return None
+
+        def check(done: int, total: int) -> None:
+            if stopped():
+                raise Stopped(f"stopped after {done} of {total} frames")
+
+        return check
 
     def process(self, item: Item) -> PairResult:
         """Run one pair: skip it when its output is complete, else read, retarget and write it
-        (atomically); a failure is a ``failed`` row, never an exception (but an interruption)."""
+        (atomically); a failure is a ``failed`` row, never an exception (but an interruption,
+        or :class:`Stopped`)."""
         start = time.perf_counter()
         base = PairResult(item.name, item.robot_name, "failed", output=item.output,
                           source=str(item.recording))  # fmt: skip
         kind = item.kind or ""
-        notes: list[str] = []
+        robot_notes: list[str] = []
+        caught: list[warnings.WarningMessage] = []
         try:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", SynergyKinWarning)
-                try:
-                    kind = item.kind or recording_kind(item.recording)
-                    result = self._process(item, kind, base, start, notes)
-                finally:
-                    notes += [str(w.message) for w in caught
-                              if issubclass(w.category, SynergyKinWarning)]  # fmt: skip
+                kind = item.kind or recording_kind(item.recording)
+                result = self._process(item, kind, base, start, robot_notes)
+        except Stopped:
+            raise
         except SynergyKinError as exc:
             result = self._failed(base, kind, str(exc), start)
         except Exception as exc:  # noqa: BLE001 - a pair's failure never stops the batch
+            if interruption(exc):
+                raise KeyboardInterrupt from exc
             message = f"{type(exc).__name__}: {exc} (unexpected: please report it)"
             result = self._failed(base, kind, message, start)
-        if notes:
-            result = replace(result, notes="; ".join(dict.fromkeys(notes)))
-        return result
+        mine = [w for w in caught if issubclass(w.category, SynergyKinWarning)]
+        robot_notes += [str(w.message) for w in mine if issubclass(w.category, HandWarning)]
+        notes = [str(w.message) for w in mine if not issubclass(w.category, HandWarning)]
+        return replace(result, notes=tuple(dict.fromkeys(notes)),
+                       robot_notes=tuple(dict.fromkeys(robot_notes)))  # fmt: skip
 
     def _process(
-        self, item: Item, kind: str, base: PairResult, start: float, notes: list[str]
+        self, item: Item, kind: str, base: PairResult, start: float, robot_notes: list[str]
     ) -> PairResult:
         from synergy_kin.io.retarget_output import retarget_to_directory
 
@@ -205,14 +274,15 @@ class Worker:
         done = self._completed(item, kind, config, fingerprint)
         if done is not None:
             return self._row(base, "skipped", done, kind, start, None)
+        retargeter, said = self._retargeter(item.robot, config)
+        robot_notes += said  # first: a recording that cannot be read still has them in its row
         recording, extra = self._read(item, kind)
-        retargeter = self.retargeter(item.robot, config)
-        notes += retargeter.notes
         inputs = {"batch": fingerprint, "recording": str(item.recording), "robot": item.robot,
                   "name": item.name}  # fmt: skip
         _, traj, record = retarget_to_directory(
-            retargeter, recording, out, inputs, extra=extra, plot=self.setup.plots
-        )
+            retargeter, recording, out, inputs, self._progress(), extra=extra,
+            plot=self.setup.plots,
+        )  # fmt: skip
         return self._row(base, "ok", record, kind, start, float(traj.ns.sum()) / 1e9)
 
     def _completed(
@@ -225,10 +295,11 @@ class Worker:
         out = item.out_dir(self.setup.out)
         return completed_record(out, config.as_dict(), fingerprint, files)
 
-    def written(self, item: Item) -> PairResult | None:
-        """The ``ok`` row of a pair whose output is complete, for a worker stopped while it
-        held the pair: a stop that came after the output was written (it is kept) must not
-        lose the pair's row. None when the output is not complete, or cannot be checked."""
+    def written(self, item: Item, status: str = "ok") -> PairResult | None:
+        """The row of a pair whose output is complete (``status``: ``ok`` for one written by
+        this run, ``skipped`` for an earlier run's), for a pair whose worker stopped or died
+        while it held it, or that a stopped run did not reach: a complete output is kept, and
+        must not lose its row. None when the output is not complete, or cannot be checked."""
         start = time.perf_counter()
         base = PairResult(item.name, item.robot_name, "failed", output=item.output,
                           source=str(item.recording))  # fmt: skip
@@ -238,7 +309,7 @@ class Worker:
             done = self._completed(item, kind, config, self.fingerprint(item, kind))
         except Exception:  # noqa: BLE001 - unreadable now: the rerun decides
             return None
-        return None if done is None else self._row(base, "ok", done, kind, start, None)
+        return None if done is None else self._row(base, status, done, kind, start, None)
 
     def _row(
         self,

@@ -25,6 +25,11 @@ path that cannot be written (read-only, under a file, ``/proc/...``) is an
 :class:`~synergy_kin.errors.OutputError` raised before any work: :func:`prepare_output_dir` and
 :func:`prepare_output_file` check a path and create nothing, and the writers check again just
 before they swap.
+
+Just before it commits (the swap, the rename), each writer calls the checks that its caller
+gave :func:`checked_commits`: the command line stops there an interrupted command that a C
+callback or a guarded import kept running (:mod:`synergy_kin.cli.signals`), so that it never
+writes.
 """
 
 from __future__ import annotations
@@ -36,11 +41,11 @@ import shutil
 import tempfile
 import time
 from collections.abc import Callable, Iterator
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from synergy_kin._signals import raise_pending
 from synergy_kin.errors import OutputError
 
 __all__ = [
@@ -53,11 +58,40 @@ __all__ = [
     "prepare_output_file",
     "atomic_directory",
     "write_atomic",
+    "checked_commits",
 ]
 
 #: The marker file of an output directory, written last (see the module docstring).
 MARKER = ".synergy_kin_output"
 _FORCE = "give --force (force=True) to replace it"
+#: What is called just before an output is committed (:func:`checked_commits`).
+_COMMIT_CHECKS: ContextVar[tuple[Callable[[], None], ...]] = ContextVar(
+    "synergy_kin_commit_checks", default=()
+)
+
+
+@contextlib.contextmanager
+def checked_commits(check: Callable[[], None]) -> Iterator[None]:
+    """Call ``check()`` just before each output written in the block (in this thread or task)
+    is committed: a directory swapped in, a file renamed onto its path. An exception it raises
+    stops that commit: the temporary is removed and the earlier output is left as it was.
+
+    Parameters
+    ----------
+    check
+        Raises to stop the commit (the command line: an interruption that was swallowed on its
+        way, :func:`synergy_kin.cli.signals.raise_pending`).
+    """
+    token = _COMMIT_CHECKS.set((*_COMMIT_CHECKS.get(), check))
+    try:
+        yield
+    finally:
+        _COMMIT_CHECKS.reset(token)
+
+
+def _before_commit() -> None:
+    for check in _COMMIT_CHECKS.get():
+        check()
 
 
 @dataclass(frozen=True)
@@ -362,7 +396,7 @@ def atomic_directory(out: str | Path, command: str, *, force: bool = False) -> I
     try:
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for a temporary, not an output
         yield tmp
-        raise_pending()  # an interruption a C callback swallowed stops the run before its swap
+        _before_commit()  # e.g. an interruption a C callback swallowed: stopped before the swap
         files = sorted(os.listdir(tmp))
         (tmp / MARKER).write_text(_marker_text(command, files))
         _swap(tmp, target, shown, command, force)
@@ -413,7 +447,7 @@ def write_atomic(
             fh.write(data.encode() if isinstance(data, str) else data)
         os.chmod(tmp, 0o666 & ~_umask())
         prepare_output_file(path, kind, force=force)  # it may have changed while we wrote
-        raise_pending()
+        _before_commit()
         os.replace(tmp, target)
     except OSError as exc:
         if tmp is not None:

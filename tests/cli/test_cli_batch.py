@@ -206,3 +206,153 @@ def test_a_user_solver_reaches_every_worker(data, tmp_path, capsys, monkeypatch)
     with np.load(tmp_path / "b" / "synergies" / "modular" / "trajectory.npz") as npz:
         np.testing.assert_array_equal(npz["q_r"], qp)
     sys.modules.pop("user_solver_api", None)
+
+
+# ------------------------------------------------------------- what an interruption leaves
+def _interrupt_after(monkeypatch, k: int) -> None:
+    """Ctrl-C in the run's process as its k-th pair's row arrives (one worker: it is idle then,
+    so exactly k pairs ended)."""
+    from synergy_kin.cli import batch
+
+    real = batch._Report.__call__
+
+    def call(self, row, done, total):
+        real(self, row, done, total)
+        if done == k:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(batch._Report, "__call__", call)
+
+
+def _complete(out) -> list[str]:
+    return sorted(str(p.parent.relative_to(out)) for p in out.glob("**/.synergy_kin_output"))
+
+
+def _interrupted_line(err: str) -> str:
+    (line,) = [ln for ln in err.splitlines() if ln.startswith("synergy-kin: interrupted")]
+    return line
+
+
+def test_an_interrupted_batch_counts_the_pairs_a_rerun_skips_not_the_failed_ones(
+    data, tmp_path, capsys, monkeypatch
+):
+    """The pairs that ended are not all kept: a failed one is redone. The count said is the
+    pairs complete on disk, which is what the rerun skips."""
+    out = tmp_path / "out"
+    argv = ["batch", data, "--robot", "modular", "--fps", FPS, "--out", out, "--workers", "1"]
+    with monkeypatch.context() as m:
+        _interrupt_after(m, 3)  # pinch_angles ok, subject1/mm failed, subject1/pinch ok
+        code, stdout, err = run(capsys, *argv)
+    assert code == 130, err
+    assert _interrupted_line(err) == (
+        "synergy-kin: interrupted (Ctrl-C): 2 of 5 pairs are complete and kept (a rerun skips "
+        "them), 1 failed, 2 not done; summary.csv written: run the same command again to do "
+        "the rest"
+    )
+    assert "5 pairs: 2 done, 1 failed, 0 skipped, 2 not run (interrupted)" in stdout
+    rows = read_summary(out / "summary.csv")
+    assert [(r["recording"], r["status"]) for r in rows] == [
+        ("pinch_angles", "ok"), ("subject1/mm", "failed"), ("subject1/pinch", "ok")]  # fmt: skip
+    assert _complete(out) == ["pinch_angles/modular", "subject1/pinch/modular"]
+    code, stdout, _ = run(capsys, *argv, "--quiet")
+    assert code == 1 and "5 pairs: 2 done, 1 failed, 2 skipped" in stdout
+
+
+def test_an_interrupted_batch_counts_the_complete_pairs_it_did_not_reach(
+    data, tmp_path, capsys, monkeypatch
+):
+    """Pairs an earlier run completed that this one did not reach are kept too: listed as
+    skipped, and counted."""
+    out = tmp_path / "out"
+    argv = ["batch", data, "--robot", "modular", "--fps", FPS, "--out", out, "--workers", "1"]
+    assert run(capsys, *argv, "--quiet")[0] == 1  # subject1/mm fails
+    import shutil
+
+    shutil.rmtree(out / "pinch_angles" / "modular")  # the first pair: redone
+    with monkeypatch.context() as m:
+        _interrupt_after(m, 1)
+        code, _, err = run(capsys, *argv)
+    assert code == 130, err
+    assert _interrupted_line(err).startswith(
+        "synergy-kin: interrupted (Ctrl-C): 4 of 5 pairs are complete and kept (a rerun skips "
+        "them), 1 not done; summary.csv written"
+    )
+    rows = read_summary(out / "summary.csv")
+    assert [(r["recording"], r["status"]) for r in rows] == [
+        ("pinch_angles", "ok"), ("subject1/pinch", "skipped"), ("subject1/synergies", "skipped"),
+        ("synergies_angles", "skipped")]  # fmt: skip
+    code, stdout, _ = run(capsys, *argv, "--quiet")
+    assert code == 1 and "5 pairs: 0 done, 1 failed, 4 skipped" in stdout
+
+
+@pytest.mark.parametrize("cuts", [1, 2])
+def test_a_batch_interrupted_as_it_writes_its_summary_says_every_pair_is_complete(
+    data, tmp_path, capsys, monkeypatch, cuts
+):
+    """Ctrl-C as the last pair ended, while summary.csv is written: every pair is kept, and the
+    message says so (not "nothing was written"); the summary is written once more, unless a
+    second Ctrl-C comes then too."""
+    from synergy_kin.datasets import run as dataset_run
+
+    out = tmp_path / "out"
+    recordings = [data / "subject1" / "pinch.npy", data / "subject1" / "synergies.npy"]
+    argv = ["batch", *recordings, "--robot", "modular", "--fps", FPS, "--out", out,
+            "--workers", "1"]  # fmt: skip
+    real = dataset_run.write_summary
+    calls = []
+
+    def write_summary(path, rows):
+        calls.append(len(rows))
+        if len(calls) <= cuts:
+            raise KeyboardInterrupt
+        return real(path, rows)
+
+    with monkeypatch.context() as m:
+        m.setattr(dataset_run, "write_summary", write_summary)
+        code, _, err = run(capsys, *argv)
+    assert code == 130 and calls == [2, 2], err
+    line = _interrupted_line(err)
+    assert "nothing was written" not in line
+    if cuts == 1:
+        assert line.endswith("interrupted (Ctrl-C): all 2 pairs are complete; summary.csv written")
+        assert [r["status"] for r in read_summary(out / "summary.csv")] == ["ok", "ok"]
+    else:
+        assert line == (
+            "synergy-kin: interrupted (Ctrl-C): all 2 pairs are complete; summary.csv was not "
+            "written: run the same command again to write it (every pair is skipped)"
+        )
+        assert not (out / "summary.csv").exists()
+    assert _complete(out) == ["pinch/modular", "synergies/modular"]
+    code, stdout, _ = run(capsys, *argv, "--quiet")
+    assert code == 0 and "2 pairs: 0 done, 0 failed, 2 skipped" in stdout
+    assert (out / "summary.csv").is_file()
+
+
+# ------------------------------------------------------------------------------- warnings
+def test_a_robot_hand_s_warning_is_one_line_once_and_in_one_row_of_the_summary(
+    data, tmp_path, capsys
+):
+    """Meshes not found: a warning when the hand loads (in the run's process and in each
+    worker), said once as one line (no Python warning with its file and line), and in the notes
+    of the first row of that robot only."""
+    from conftest import ROOT
+
+    urdf = tmp_path / "meshy.urdf"
+    urdf.write_text((ROOT / "urdf" / "modular.urdf").read_text().replace(
+        '<sphere radius="0.008"/>', '<mesh filename="meshes/f.stl"/>', 1))  # fmt: skip
+    with pytest.warns(sk.HandWarning) as caught:
+        sk.load_hand(urdf)
+    (warning,) = [str(w.message) for w in caught]
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "batch", data / "subject1", "--robot", urdf, "--robot", "modular",
+                       "--fps", FPS, "--out", out, "--workers", "2")  # fmt: skip
+    assert code == 1, err  # subject1/mm fails
+    assert err.count(warning) == 1 and f"synergy-kin: warning: {warning}" in err.splitlines()
+    assert "HandWarning" not in err and ".py:" not in err
+    rows = read_summary(out / "summary.csv")
+    with_it = [(r["recording"], r["robot"]) for r in rows if warning in r["notes"]]
+    assert with_it == [("mm", "meshy")]  # the first row of meshy (a failed pair's, here)
+    assert all(r["notes"] == "" for r in rows if r["robot"] == "modular")
+    code, _, err = run(capsys, "batch", data / "subject1", "--robot", urdf, "--fps", FPS,
+                       "--out", out, "--workers", "1", "--quiet")  # fmt: skip
+    assert code == 1 and warning not in err  # quiet: no hand warning

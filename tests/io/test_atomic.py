@@ -19,6 +19,7 @@ from synergy_kin.io import (
     read_marker,
     write_atomic,
 )
+from synergy_kin.io.atomic import checked_commits
 
 OURS = FileKind("test file", "a test file is recognised by its first line OURS", lambda p: (
     p.read_bytes().startswith(b"OURS")
@@ -133,3 +134,32 @@ def test_a_refused_path_creates_nothing(tmp_path):
     prepare_output_dir(tmp_path / "new" / "deeper", "map")
     prepare_output_file(tmp_path / "pages" / "v.html", OURS)
     assert os.listdir(tmp_path) == ["mine"]
+
+
+def test_a_commit_check_that_raises_stops_the_commit_and_keeps_the_earlier_output(tmp_path):
+    """What the command line hands :func:`checked_commits` (an interruption swallowed on its
+    way, raised there) stops a directory's swap and a file's rename; outside the block, and
+    once a check passes, outputs are committed as before."""
+    out, path = tmp_path / "run", tmp_path / "f.txt"
+    _write(out, a="1")
+    write_atomic(path, "OURS 1", OURS)
+    calls: list[str] = []
+
+    def interrupted() -> None:
+        calls.append("stop")
+        raise KeyboardInterrupt
+
+    with checked_commits(interrupted):
+        with pytest.raises(KeyboardInterrupt):
+            _write(out, b="2")
+        with pytest.raises(KeyboardInterrupt):
+            write_atomic(path, "OURS 2", OURS)
+        with checked_commits(lambda: calls.append("inner")), pytest.raises(KeyboardInterrupt):
+            _write(out, c="3")  # the outer check holds in an inner block (it runs first)
+    assert calls == ["stop", "stop", "stop"]
+    assert sorted(os.listdir(out)) == [MARKER, "a"] and path.read_text() == "OURS 1"
+    assert sorted(os.listdir(tmp_path)) == ["f.txt", "run"]  # no temporary left
+    with checked_commits(lambda: calls.append("passes")):
+        _write(out, d="4")
+    _write(out, e="5")  # no check outside the block
+    assert calls[3:] == ["passes"] and sorted(os.listdir(out)) == [MARKER, "e"]

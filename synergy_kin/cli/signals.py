@@ -1,4 +1,8 @@
-"""Interruptions that nothing on the way can swallow.
+"""The command line's signal handling: interruptions that nothing on the way can swallow.
+
+The library handles no signal: it is told what to do by the hooks this module gives it (an
+output's commit checked, :func:`synergy_kin.io.atomic.checked_commits`; a dataset run's
+interruption heard and its worker processes set up, :class:`synergy_kin.datasets.hooks.RunHooks`).
 
 A signal's Python handler raises its exception (``KeyboardInterrupt``, ``SystemExit``) at
 whatever bytecode the main thread is running, and two kinds of code that a command runs drop
@@ -11,18 +15,24 @@ never interrupted, and wrote its outputs.
 So a handler made by :func:`raising` records its signal as pending until the code that stops
 the command says it has it (:func:`acknowledge`); a signal still pending a moment later was
 swallowed and is sent to the main thread again, and :func:`raise_pending` raises it at once
-where an output is about to be committed (:func:`synergy_kin.io.atomic.atomic_directory`), so
-an interrupted command never writes. :func:`quiet_swallowed` keeps ctypes from printing the
-dropped exception's traceback.
+where an output is about to be committed (the command line hands it to
+:func:`synergy_kin.io.atomic.checked_commits`), so an interrupted command never writes.
+:func:`quiet_swallowed` keeps ctypes from printing the dropped exception's traceback.
+
+A batch's worker processes are the run's to stop (:mod:`synergy_kin.datasets.pool`): they are
+started with SIGINT ignored (:func:`ctrl_c_ignored`: a terminal sends Ctrl-C to every process of
+the command, and the run decides), and a SIGTERM sent to one from outside raises ``SystemExit``
+where it is (:func:`batch_worker`), so that the pair it was writing leaves nothing behind.
 """
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from types import FrameType
 from typing import Any
 
@@ -33,6 +43,8 @@ __all__ = [
     "raise_pending",
     "quiet_swallowed",
     "signal_of",
+    "ctrl_c_ignored",
+    "batch_worker",
 ]
 
 #: Seconds an interruption may take from its handler to the code that stops the command
@@ -117,3 +129,33 @@ def quiet_swallowed() -> None:
     other unraisable exception goes to the hook before (idempotent)."""
     if not getattr(sys.unraisablehook, "quiet_signals", False):
         sys.unraisablehook = _hook(sys.unraisablehook)
+
+
+@contextlib.contextmanager
+def ctrl_c_ignored() -> Iterator[None]:
+    """SIGINT ignored while the block runs (in the main thread; elsewhere nothing changes): a
+    process started in it inherits that from its first instruction, before it could set a
+    handler of its own."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        if previous is not None:  # None: set outside Python, nothing to put back
+            signal.signal(signal.SIGINT, previous)
+
+
+def _exit_now(signum: int, frame: FrameType | None) -> None:
+    raise SignalExit(signum)
+
+
+def batch_worker() -> None:
+    """Set up a worker process of a batch (called first in it): a SIGTERM sent to it from
+    outside (a service manager stopping the whole group) raises :class:`SignalExit` where it is,
+    so that a pair's temporary directory is removed on the way; it is raised once (the run,
+    which stops its workers itself, kills one that lingers), and dropped by a C callback without
+    a traceback."""
+    quiet_swallowed()
+    signal.signal(signal.SIGTERM, _exit_now)
