@@ -6,6 +6,8 @@ Usage::
 
     python scripts/bench_batch.py [--recordings 200] [--frames 300] [--robot allegro_right]
         [--bad 4] [--no-ray] [--memory 50,500] [--peer-python /path/to/venv/bin/python]
+    python scripts/bench_batch.py --ab /path/to/other/checkout/.venv/bin/python [--rounds 3]
+        [--workers 2] [--recordings 40] [--frames 300]
 
 The dataset: ``--recordings`` keypoint files of ``--frames`` frames at 30 fps, the paradigmatic
 hand's motions (:func:`synergy_kin.human.synthetic_recording`: every motion in turn, hand sizes
@@ -24,11 +26,19 @@ With ``--peer-python`` (a venv with ``dex-retargeting``), dex-retargeting's posi
 (its shipped config for the robot) is timed on one of the recordings for the projection
 (``scripts/bench_retarget.py``'s peer run); without it, the projection for dex-retargeting is left
 out.
+
+With ``--ab PYTHON`` (the venv of another checkout, e.g. today's main), the same dataset is run on
+the local pool (``--workers``) by this checkout and by that one, in alternating rounds in one run
+(each side a fresh process running this script with ``--data DIR --json``), and the ratio of
+their frame rates is printed: a change is measured against its baseline on the same machine at
+the same time.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -109,6 +119,32 @@ def dex_us_per_frame(python: str, robot: str, data: Path) -> float | None:
     return None if result is None else float(result["median_us"])
 
 
+def ab(args: argparse.Namespace) -> None:
+    """This checkout against ``args.ab`` on one dataset, in alternating rounds."""
+    sides = {"this": sys.executable, "other": args.ab}
+    found: dict[str, list[dict[str, float]]] = {name: [] for name in sides}
+    with tempfile.TemporaryDirectory(prefix="bench_batch_ab_") as tmp:
+        good = make_dataset(Path(tmp), args.recordings, args.frames, args.bad)
+        print(f"dataset: {args.recordings} recordings of {args.frames} frames ({good} frames) and "
+              f"{args.bad} bad files, onto {args.robot}; pool of {args.workers} workers; "
+              f"{args.rounds} rounds, alternating\n")  # fmt: skip
+        print("| round | side | wall [s] | frames/s | overhead/pair median [ms] |")
+        print("|---|---|---|---|---|")
+        for k in range(args.rounds):
+            order = list(sides) if k % 2 == 0 else list(sides)[::-1]
+            for name in order:
+                command = [sides[name], __file__, "--data", tmp, "--json", "--robot", args.robot,
+                           "--workers", str(args.workers)]  # fmt: skip
+                done = subprocess.run(command, capture_output=True, text=True, check=True)
+                r = json.loads(done.stdout.strip().splitlines()[-1])
+                found[name].append(r)
+                print(f"| {k + 1} | {name} | {r['wall']:.2f} | {r['fps']:.0f} "
+                      f"| {r['overhead_ms']:.1f} |", flush=True)  # fmt: skip
+    med = {name: float(np.median([r["fps"] for r in rs])) for name, rs in found.items()}
+    print(f"\nframes/s, median of {args.rounds}: this {med['this']:.0f}, other "
+          f"{med['other']:.0f}; this / other = {med['this'] / med['other']:.3f}")  # fmt: skip
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--recordings", type=int, default=200)
@@ -118,7 +154,20 @@ def main() -> None:
     p.add_argument("--no-ray", action="store_true", help="leave the Ray run out")
     p.add_argument("--memory", default="50,500", help="dataset sizes of the memory check")
     p.add_argument("--peer-python", help="python of a venv with dex-retargeting")
+    p.add_argument("--ab", metavar="PYTHON", help="python of another checkout to A/B against")
+    p.add_argument("--rounds", type=int, default=3, help="rounds of the A/B (each side once)")
+    p.add_argument("--workers", type=int, default=2, help="pool workers of the A/B")
+    p.add_argument("--data", help="time the pool on this dataset only (a side of the A/B)")
+    p.add_argument("--json", action="store_true", help="with --data: the rates as JSON")
     args = p.parse_args()
+    if args.ab:
+        ab(args)
+        return
+    if args.data:
+        precompile(groups=RETARGETING)
+        r = rates(run(Path(args.data), args.robot, args.workers))
+        print(json.dumps(r) if args.json else r)
+        return
 
     with tempfile.TemporaryDirectory(prefix="bench_batch_data_") as tmp:
         data = Path(tmp)

@@ -8,6 +8,7 @@ resumable, nothing lost.
 - :mod:`~synergy_kin.datasets.worker`: one worker running pairs (robots and kernels loaded once);
   :mod:`~synergy_kin.datasets.setup`: what every worker is given (registered solvers included);
 - :mod:`~synergy_kin.datasets.pool` and :mod:`~synergy_kin.datasets.ray_backend`: the backends;
+  :mod:`~synergy_kin.datasets.hooks`: a caller's part in an interruption (the CLI's signals);
 - :mod:`~synergy_kin.datasets.complete`: an earlier output kept on a rerun;
   :mod:`~synergy_kin.datasets.root`: the output folder; :mod:`~synergy_kin.datasets.summary`:
   ``summary.csv``;
@@ -19,6 +20,9 @@ from typing import TYPE_CHECKING
 from synergy_kin._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from synergy_kin.datasets.hooks import (
+        RunHooks,
+    )
     from synergy_kin.datasets.items import (
         Item,
     )
@@ -44,6 +48,7 @@ if TYPE_CHECKING:
 __getattr__, __dir__ = lazy_attributes(
     __name__,
     {
+        "RunHooks": "synergy_kin.datasets.hooks",
         "Item": "synergy_kin.datasets.items",
         "BatchPlan": "synergy_kin.datasets.plan",
         "plan_batch": "synergy_kin.datasets.plan",
@@ -65,6 +70,7 @@ __all__ = [
     "Detection",
     "Item",
     "PairResult",
+    "RunHooks",
     "WorkerSetup",
     "plan_batch",
     "read_summary",
