@@ -16,7 +16,8 @@ import pytest
 from synergy_kin.datasets.complete import REQUIRED_FILES, completed_record
 from synergy_kin.datasets.items import Item
 from synergy_kin.datasets.setup import WorkerSetup
-from synergy_kin.datasets.worker import Worker, effective_config
+from synergy_kin.datasets.summary import summary_csv
+from synergy_kin.datasets.worker import Stopped, Worker, effective_config
 from synergy_kin.human import Retargeter, read_joint_angles, read_keypoints, synthetic_recording
 from synergy_kin.human.config import RetargetConfig
 from synergy_kin.human.hand_fit import HandFit
@@ -181,6 +182,41 @@ def test_an_earlier_output_that_is_not_a_retarget_s_is_never_replaced(data, tmp_
     row = Worker(WorkerSetup(out=tmp_path)).process(item)
     assert row.status == "failed" and "never replaced" in row.error
     assert (out / "mine.txt").read_text() == "mine"
+
+
+def test_a_worker_told_to_stop_ends_its_pair_unwritten_and_can_go_on(data, tmp_path):
+    """What the pool does to stop a busy worker: asked along the pair's frames, it ends it with
+    Stopped before anything is written; asked no more, the same worker runs the pair whole."""
+    told = [True]
+    worker = Worker(WorkerSetup(out=tmp_path), stopped=lambda: told[0])
+    item = _item(data, "pinch.npy")
+    with pytest.raises(Stopped):
+        worker.process(item)
+    assert list(tmp_path.iterdir()) == []  # no output, no temporary
+    told[0] = False
+    assert worker.process(item).status == "ok"
+    assert (item.out_dir(tmp_path) / MARKER).is_file()
+
+
+def test_a_robot_s_warnings_are_its_rows_robot_notes_and_once_in_the_summary(data, tmp_path):
+    """Meshes not found: said when the worker loads the hand, in every row of that robot as its
+    robot_notes (not the pair's notes), and in the summary's first row of the robot only."""
+    from conftest import ROOT
+
+    urdf = tmp_path / "meshy.urdf"
+    urdf.write_text((ROOT / "urdf" / "modular.urdf").read_text().replace(
+        '<sphere radius="0.008"/>', '<mesh filename="meshes/f.stl"/>', 1))  # fmt: skip
+    worker = Worker(WorkerSetup(out=tmp_path / "out"))
+    items = [replace(_item(data, n), robot=str(urdf), robot_name="meshy")
+             for n in ("mm.npy", "pinch.npy", "synergies.npy")]  # fmt: skip
+    items.append(_item(data, "pinch.npy"))
+    rows = [worker.process(i) for i in items]
+    assert [r.status for r in rows] == ["failed", "ok", "ok", "ok"]
+    (warning,) = rows[0].robot_notes
+    assert "meshy" in warning
+    assert [r.robot_notes for r in rows] == [(warning,)] * 3 + [()]
+    assert all(warning not in r.notes for r in rows)
+    assert summary_csv(rows).count(warning) == 1
 
 
 USER_SOLVER = '''
