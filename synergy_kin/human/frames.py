@@ -23,9 +23,12 @@ from synergy_kin.human.landmarks import N_LANDMARKS
 
 __all__ = [
     "HAND_SIZE_RANGE",
+    "TYPICAL_HAND_SIZE",
+    "OTHER_UNITS",
     "HANDEDNESS",
     "Frame",
     "hand_size",
+    "units_of",
     "check_hand_size",
     "check_frame_sizes",
     "keypoint_frames",
@@ -34,6 +37,11 @@ __all__ = [
 
 #: Plausible wrist-to-middle-MCP distances [m]: a hand outside is in other units.
 HAND_SIZE_RANGE = (0.02, 0.4)
+#: An adult's wrist-to-middle-MCP distance [m] (its hand about 0.19 m from wrist to middle tip):
+#: the size that tells which units a hand outside :data:`HAND_SIZE_RANGE` is in.
+TYPICAL_HAND_SIZE = 0.09
+#: The units keypoints are given in instead of metres, and how many of each make a metre.
+OTHER_UNITS: tuple[tuple[str, float], ...] = (("centimetres", 100.0), ("millimetres", 1000.0))
 #: The values of :attr:`Frame.handedness`: a right hand, a left hand, unknown (no hand).
 HANDEDNESS: tuple[str, ...] = ("right", "left", "")
 
@@ -113,12 +121,43 @@ def hand_size(keypoints: np.ndarray) -> np.ndarray:
     return np.linalg.norm(arr[..., 9, :] - arr[..., 0, :], axis=-1)
 
 
+def units_of(size: float) -> tuple[str, float] | None:
+    """The units a hand of ``size`` (wrist to middle MCP, in the keypoints' own units) is given
+    in, when it is not metres: of the units in :data:`OTHER_UNITS` that bring it inside
+    :data:`HAND_SIZE_RANGE`, the one that brings it nearest (by ratio) to
+    :data:`TYPICAL_HAND_SIZE`; None when none does (or it is in metres already).
+
+    Parameters
+    ----------
+    size
+        The wrist-to-middle-MCP distance, in the keypoints' units.
+
+    Returns
+    -------
+    tuple of (str, float) or None
+        The units' name and how many of them make a metre.
+    """
+    lo, hi = HAND_SIZE_RANGE
+    if lo <= size <= hi or not size > 0:
+        return None
+    fits = [(name, per_m) for name, per_m in OTHER_UNITS if lo <= size / per_m <= hi]
+    if not fits:
+        return None
+    return min(fits, key=lambda unit: abs(math.log(size / unit[1] / TYPICAL_HAND_SIZE)))
+
+
 def check_hand_size(size: float, source: str) -> None:
     """Raise the units error when a hand of ``size`` [m] (wrist to middle MCP) is outside
-    :data:`HAND_SIZE_RANGE`."""
+    :data:`HAND_SIZE_RANGE`, naming the units it looks like (:func:`units_of`) and the factor
+    that makes metres of them."""
     lo, hi = HAND_SIZE_RANGE
     if not lo <= size <= hi:
-        hint = "millimetres: divide by 1000" if size > hi else "other units: give metres"
+        units = units_of(size)
+        if units is None:
+            hint = "other units: give metres"
+        else:
+            name, per_m = units
+            hint = f"{name} ({size / per_m:.3g} m once divided by {per_m:g}): divide by {per_m:g}"
         raise ConfigurationError(
             f"{source}: the hand is {size:.3g} m from wrist to middle knuckle, expected "
             f"{lo}-{hi} m; the keypoints look like {hint}"

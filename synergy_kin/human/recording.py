@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from synergy_kin._files import is_number, read_npy
+from synergy_kin._files import is_number, numpy_read_error, open_npz, read_npy
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.human.frames import (
     HAND_SIZE_RANGE,
@@ -187,24 +187,28 @@ def _open(path: Path, what: str) -> str:
     return _suffix(path, what)
 
 
+def _give(what: str) -> str:
+    return f"{what} as a .npy or .npz written by numpy, or a .csv"
+
+
 def _npz(path: Path, keys: Sequence[str], what: str) -> tuple[np.ndarray, np.ndarray | None]:
-    try:
-        with np.load(path, allow_pickle=False) as npz:
-            found = next((k for k in keys if k in npz.files), None)
-            if found is None:
-                raise ConfigurationError(
-                    f"{path.name} has no array {' or '.join(keys)} (found: "
-                    f"{', '.join(npz.files) or 'none'}); store the {what} under {keys[0]!r}"
-                )
+    with open_npz(path, ConfigurationError, _give(what)) as npz:
+        found = next((k for k in keys if k in npz.files), None)
+        if found is None:
+            raise ConfigurationError(
+                f"{path.name} has no array {' or '.join(keys)} (found: "
+                f"{', '.join(npz.files) or 'none'}); store the {what} under {keys[0]!r}"
+            )
+        try:
             return npz[found], (npz["t"] if "t" in npz.files else None)
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise ConfigurationError(
-            f"cannot read {path.name} as .npz ({exc}); check the file"
-        ) from None
+        except (OSError, ValueError, zipfile.BadZipFile) as exc:
+            raise ConfigurationError(
+                numpy_read_error(path, ".npz", exc, f"numeric arrays of {what}")
+            ) from None
 
 
 def _npy(path: Path, what: str) -> np.ndarray:
-    return read_npy(path, ConfigurationError, f"a numeric array of {what}")
+    return read_npy(path, ConfigurationError, _give(what))
 
 
 def _csv(path: Path, what: str) -> tuple[list[str] | None, np.ndarray]:

@@ -54,6 +54,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._files import numpy_read_error, open_npz
 from synergy_kin.errors import SynergyError
 from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
@@ -220,13 +221,12 @@ def _read_npy(path: Path) -> dict[str, Any]:
 
 
 def _read_npz(path: Path) -> dict[str, Any]:
-    try:
-        with np.load(path, allow_pickle=False) as npz:
+    give = "a numpy archive of numeric arrays"
+    with open_npz(path, SynergyError, give) as npz:
+        try:
             arrays = {k: npz[k] for k in npz.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise SynergyError(
-            f"cannot read {path.name} as .npz ({exc}); give a numpy archive"
-        ) from None
+        except (OSError, ValueError, zipfile.BadZipFile) as exc:
+            raise SynergyError(numpy_read_error(path, ".npz", exc, give)) from None
     if "S" not in arrays:
         raise SynergyError(
             f"{path.name} has no array 'S' (found: {', '.join(sorted(arrays)) or 'none'}); store "

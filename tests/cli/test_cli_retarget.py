@@ -94,6 +94,9 @@ def data(tmp_path_factory) -> Data:
     np.save(d / "object.npy", np.array([{"frames": 1}], dtype=object), allow_pickle=True)
     np.save(d / "twenty.npy", kp_rec.frames[:, :20])  # (T, 20, 3)
     np.save(d / "mm.npy", kp_rec.frames * 1000.0)
+    np.save(d / "cm.npy", kp_rec.frames * 100.0)
+    (d / "text.npy").write_text("0.1,0.2,0.3\n")  # a CSV given a NumPy name
+    (d / "text.npz").write_text("0.1,0.2,0.3\n")
     (d / "kp.json").write_text(json.dumps(kp_rec.frames.tolist()))
     (d / "kp.pkl").write_bytes(b"\x80\x04N.")  # pickle of None
     return Data(d, kp, ang, t, names, R)
@@ -514,9 +517,15 @@ BAD = {  # name: (argv after `retarget --robot modular`, fragments of the one-li
     "missing file": (["--keypoints", "{missing.npy}", "--fps", "30"], ["missing.npy", "not found"]),
     "wrong suffix": (["--keypoints", "{kp.json}", "--fps", "30"], ["kp.json", ".json"]),
     "pickle suffix": (["--keypoints", "{kp.pkl}", "--fps", "30"], ["kp.pkl", "pickled"]),
-    "pickled npy": (["--keypoints", "{object.npy}", "--fps", "30"], ["object.npy", "cannot read"]),
+    "pickled npy": (["--keypoints", "{object.npy}", "--fps", "30"],
+                    ["object.npy", "cannot read", "Python objects", "never unpickled"]),
+    "text as npy": (["--keypoints", "{text.npy}", "--fps", "30"],
+                    ["text.npy", "not a NumPy .npy", "looks like text: '0.1,0.2,0.3'", ".csv"]),
+    "text as npz": (["--keypoints", "{text.npz}", "--fps", "30"],
+                    ["text.npz", "not a NumPy .npz", "looks like text", ".csv"]),
+    "centimetres": (["--keypoints", "{cm.npy}", "--fps", "30"], ["centimetres", "divide by 100"]),
     "shape T,20,3": (["--keypoints", "{twenty.npy}", "--fps", "30"], [f"({T}, 20, 3)", "21"]),
-    "millimetres": (["--keypoints", "{mm.npy}", "--fps", "30"], ["millimetres"]),
+    "millimetres": (["--keypoints", "{mm.npy}", "--fps", "30"], ["millimetres", "by 1000"]),
     "angles as keypoints": (["--keypoints", "{ang.npy}", "--fps", "30"], [f"({T}, 20)"]),
     "keypoints as angles": (["--joint-angles", "{kp.npy}", "--fps", "30"], [f"({T}, 21, 3)"]),
     "both inputs": ([*KP, "--joint-angles", "{ang.npy}"], ["--keypoints", "--joint-angles"]),
@@ -567,6 +576,7 @@ def test_bad_input_gives_one_line_exit_2_and_leaves_nothing(capsys, tmp_path, da
     assert len(lines) == 1 and lines == error_lines(err), err
     for fragment in fragments:
         assert fragment in lines[0], (fragment, lines[0])
+    assert "allow_pickle" not in lines[0]  # numpy's advice: this project never unpickles
     assert list(work.iterdir()) == []  # no output directory, HTML file or temporary
 
 

@@ -11,6 +11,7 @@ import pytest
 
 import synergy_kin as sk
 from synergy_kin.human import read_joint_angles, read_keypoints
+from synergy_kin.human.frames import hand_size
 from synergy_kin.human.hand_fit import HandFit
 from synergy_kin.human.recording import check_angles, check_keypoints
 
@@ -131,13 +132,31 @@ def test_keypoints_of_the_wrong_shape(tmp_path, keypoints):
     _raises("60 values per row", read_keypoints, tmp_path / "kp.csv", fps=30.0)
 
 
-@pytest.mark.parametrize(("factor", "hint"), [(1000.0, "millimetres"), (1.0 / 0.09, "millimetres"),
+@pytest.mark.parametrize(("factor", "hint"), [(1000.0, "millimetres"), (1.0 / 0.09, "other units"),
                                               (0.01, "other units")])  # fmt: skip
 def test_keypoints_in_other_units(tmp_path, keypoints, factor, hint):
-    """A hand 1000 times too large (mm), 1 m from wrist to knuckle, or 1 mm."""
+    """A hand 1000 times too large (mm), 1 m from wrist to knuckle (no unit of
+    OTHER_UNITS makes a hand of it), or 1 mm."""
     np.save(tmp_path / "kp.npy", keypoints * factor)
     message = _raises(hint, read_keypoints, tmp_path / "kp.npy", fps=30.0)
     assert "wrist to middle knuckle" in message
+
+
+# a child's, an adult's and a large hand, wrist to middle MCP [m] (hands ~0.12-0.25 m long)
+@pytest.mark.parametrize("size", [0.055, 0.09, 0.13])
+@pytest.mark.parametrize(("per_m", "units"), [(100.0, "centimetres"), (1000.0, "millimetres")])
+def test_centimetres_are_told_from_millimetres(tmp_path, keypoints, size, per_m, units):
+    """The units are read from the hand's size: a hand in cm is called cm and divided by 100,
+    in mm by 1000, each file written as a user would."""
+    kp = keypoints * (size / float(np.median(hand_size(keypoints))))
+    np.save(tmp_path / "kp.npy", kp * per_m)
+    message = _raises(units, read_keypoints, tmp_path / "kp.npy", fps=30.0)
+    assert f"divide by {per_m:g}" in message
+    other = "millimetres" if units == "centimetres" else "centimetres"
+    assert other not in message
+    # dividing as told gives back a hand in metres, which reads
+    np.save(tmp_path / "fixed.npy", np.load(tmp_path / "kp.npy") / per_m)
+    assert read_keypoints(tmp_path / "fixed.npy", fps=30.0).frames.shape == kp.shape
 
 
 def test_one_frame_in_other_units_is_named_when_read(tmp_path, keypoints):
@@ -194,7 +213,8 @@ def test_the_payload_runs_code_when_unpickled(tmp_path):
 def test_a_pickled_npy_is_refused_not_loaded(tmp_path):
     marker = tmp_path / "was_unpickled"
     np.save(tmp_path / "kp.npy", _payload(marker), allow_pickle=True)
-    _raises("cannot read kp.npy", read_keypoints, tmp_path / "kp.npy", fps=30.0)
+    message = _raises("cannot read kp.npy", read_keypoints, tmp_path / "kp.npy", fps=30.0)
+    assert "Python objects" in message and "allow_pickle" not in message
     np.save(tmp_path / "q.npy", _payload(marker), allow_pickle=True)
     _raises("cannot read q.npy", read_joint_angles, tmp_path / "q.npy", ["a", "b"], fps=30.0)
     assert not marker.exists()
@@ -203,10 +223,47 @@ def test_a_pickled_npy_is_refused_not_loaded(tmp_path):
 def test_a_pickled_npz_is_refused_not_loaded(tmp_path):
     marker = tmp_path / "was_unpickled"
     np.savez(tmp_path / "kp.npz", keypoints=_payload(marker))
-    _raises("as .npz", read_keypoints, tmp_path / "kp.npz", fps=30.0)
+    message = _raises("as .npz", read_keypoints, tmp_path / "kp.npz", fps=30.0)
+    assert "Python objects" in message and "allow_pickle" not in message
     np.savez(tmp_path / "q.npz", t=_payload(marker), angles=np.zeros((2, 2)))
     _raises("as .npz", read_joint_angles, tmp_path / "q.npz", ["a", "b"])
     assert not marker.exists()
+
+
+@pytest.mark.parametrize(
+    ("content", "what"),
+    [
+        (b"0.1,0.2,0.3\n0.4,0.5,0.6\n", "it looks like text: '0.1,0.2,0.3'"),
+        (b"", "it is empty"),
+        (pickle.dumps([1.0, 2.0]), "Python pickle, which is never read"),
+        (b"\x00\x01\xfe\xff" * 8, "binary data of another format"),
+    ],
+)
+@pytest.mark.parametrize("suffix", [".npy", ".npz"])
+def test_a_file_that_is_not_numpy_says_what_it_is(tmp_path, content, what, suffix):
+    """A file named .npy or .npz that numpy did not write: one line saying what it is not, what
+    it looks like and what to give, never numpy's advice to unpickle it."""
+    path = tmp_path / f"kp{suffix}"
+    path.write_bytes(content)
+    kind = "a NumPy .npy array file" if suffix == ".npy" else "a NumPy .npz archive"
+    for read in (
+        lambda: read_keypoints(path, fps=30.0),
+        lambda: read_joint_angles(path, ["a", "b"], fps=30.0),
+    ):
+        message = _raises(f"cannot read kp{suffix}: it is not {kind}", read)
+        assert what in message and "or a .csv" in message
+        assert "allow_pickle" not in message
+
+
+def test_npy_and_npz_swapped_are_named(tmp_path, keypoints):
+    with open(tmp_path / "kp.npy", "wb") as fh:  # a file handle keeps the name as it is given
+        np.savez(fh, keypoints=keypoints)
+    message = _raises("not a NumPy .npy array file", read_keypoints, tmp_path / "kp.npy", fps=30)
+    assert "it is a NumPy .npz archive: name it kp.npz" in message
+    with open(tmp_path / "kp.npz", "wb") as fh:
+        np.save(fh, keypoints)
+    message = _raises("not a NumPy .npz archive", read_keypoints, tmp_path / "kp.npz", fps=30)
+    assert "it is a NumPy .npy array file: name it kp.npy" in message
 
 
 @pytest.mark.parametrize("suffix", [".pkl", ".pickle", ".pt"])

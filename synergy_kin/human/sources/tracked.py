@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from synergy_kin._files import numpy_read_error, open_npz
 from synergy_kin.errors import ConfigurationError, OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import N_LANDMARKS
@@ -152,22 +153,21 @@ class TrackedRecording:
         path = Path(path)
         if not path.is_file():
             raise ConfigurationError(f"tracked recording {str(path)!r} not found; check the path")
-        try:
-            with np.load(path, allow_pickle=False) as npz:
-                missing = [k for k in RECORDING_KEYS if k not in npz.files]
-                if missing:
-                    raise ConfigurationError(
-                        f"{path.name} has no {', '.join(missing)}: it is not a tracked recording; "
-                        "make one with synergy-kin track"
-                    )
+        give = "a recording written by synergy-kin track"
+        with open_npz(path, ConfigurationError, give) as npz:
+            missing = [k for k in RECORDING_KEYS if k not in npz.files]
+            if missing:
+                raise ConfigurationError(
+                    f"{path.name} has no {', '.join(missing)}: it is not a tracked recording; "
+                    "make one with synergy-kin track"
+                )
+            try:
                 arrays = {k: npz[k] for k in RECORDING_KEYS}
                 source = str(npz["source"]) if "source" in npz.files else path.name
                 size = npz["image_size"] if "image_size" in npz.files else np.zeros(2, int)
                 dropped = int(npz["dropped"]) if "dropped" in npz.files else 0
-        except (OSError, ValueError, zipfile.BadZipFile) as exc:
-            raise ConfigurationError(
-                f"cannot read {path.name} as .npz ({exc}); check the file"
-            ) from None
+            except (OSError, ValueError, zipfile.BadZipFile) as exc:
+                raise ConfigurationError(numpy_read_error(path, ".npz", exc, give)) from None
         return cls(
             t=arrays["t"].astype(float),
             keypoints=arrays["keypoints"].astype(float),
