@@ -6,8 +6,11 @@ Used by ``synergy-kin inspect``; the text is for people, :func:`write_config` fo
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
+from synergy_kin.errors import HandError, SynergyKinError
 from synergy_kin.hands.config_writer import HAND_CONFIG, config_text, write_config
 from synergy_kin.hands.description import load_structure
 from synergy_kin.hands.fingers import HandFingers, name_fingers
@@ -17,6 +20,7 @@ from synergy_kin.objects import min_enclosing_sphere
 __all__ = [
     "HAND_CONFIG",
     "finger_chains",
+    "check_is_hand",
     "describe_hand",
     "arm_note",
     "config_text",
@@ -36,11 +40,41 @@ def finger_chains(hand: Hand) -> dict[str, list[str]]:
     return chains
 
 
+def check_is_hand(hand: Hand, fingers: HandFingers) -> None:
+    """Raise :class:`~synergy_kin.errors.HandError` when ``hand`` is no hand: a model whose
+    movable joints end in fewer than two fingers (one serial chain, as a robot arm's) has no
+    fingers to branch, so nothing in it grasps.
+
+    Parameters
+    ----------
+    hand
+        The model.
+    fingers
+        Its fingers (:func:`~synergy_kin.hands.fingers.name_fingers`).
+    """
+    if len(fingers.fingers) >= 2:
+        return
+    tip = f", to {fingers.fingers[0].tip}," if fingers.fingers else ""
+    where = f" below link {hand.root_link!r}" if hand.root_link else ""
+    fix = (
+        "give --root-link the link its fingers branch from, or the URDF of a hand"
+        if hand.root_link
+        else "give the URDF of a hand, or of a robot that carries one with --root-link the link "
+        "its fingers branch from"
+    )
+    raise HandError(
+        f"{hand.name}{where} is not a hand: its {hand.nq} movable joints form one chain{tip} "
+        f"with no branch into two or more fingers; {fix}"
+    )
+
+
 def describe_hand(hand: Hand, fingers: HandFingers | None = None) -> str:
     """A readable report: chains from the root with joint types, axes and limits, the named
     fingers (``fingers``, default :func:`~synergy_kin.hands.fingers.name_fingers`), tips, DoF,
-    sphere, and a note when an arm seems to carry the hand (:func:`arm_note`)."""
+    sphere, and a note when an arm seems to carry the hand (:func:`arm_note`). A model that is
+    no hand raises :class:`~synergy_kin.errors.HandError` (:func:`check_is_hand`)."""
     fingers = fingers if fingers is not None else name_fingers(hand)
+    check_is_hand(hand, fingers)
     mimic = hand.mimic_joints
     lines = [f"{hand.name}: {hand.nq} DoF" + (f" + {len(mimic)} mimic" if mimic else "")]
     if hand.source is not None:
@@ -94,23 +128,52 @@ def describe_hand(hand: Hand, fingers: HandFingers | None = None) -> str:
     lines.append(f"  Jacobian generic rank: {hand.generic_rank} of {3 * hand.n_points} point rows")
     for note in hand.notes:
         lines.append(f"  note: {note}")
-    hint = arm_note(fingers)
+    hint = arm_note(hand, fingers)
     if hint:
         lines.append(f"  note: {hint}")
     return "\n".join(lines)
 
 
-def arm_note(fingers: HandFingers) -> str:
+def arm_note(hand: Hand, fingers: HandFingers) -> str:
     """A hint, when several movable joints move every finger (the hand hangs from an arm, or a
-    wrist), to cut the hand out at the link where the fingers branch; empty otherwise."""
+    wrist), to cut the hand out at the link where the fingers branch; empty otherwise. The
+    link is named only once cutting ``hand`` there was tried and keeps every finger."""
     shared = fingers.shared_joints
     if len(shared) < 2:
         return ""
+    problem = _cut_problem(hand, fingers)
+    cut = (
+        f"cut the hand out at the link where the fingers branch with --root-link "
+        f"{fingers.branch_link} (root_link)"
+        if not problem
+        else f"cut the hand out with --root-link at the link it is mounted on (not at "
+        f"{fingers.branch_link}, where the fingers branch: {problem})"
+    )
     return (
         f"{len(shared)} movable joints before the fingers branch ({', '.join(shared)}) move "
-        f"every finger: if they are an arm's or a wrist's, cut the hand out at the link where "
-        f"the fingers branch with --root-link {fingers.branch_link} (root_link)"
+        f"every finger: if they are an arm's or a wrist's, {cut}"
     )
+
+
+def _cut_problem(hand: Hand, fingers: HandFingers) -> str:
+    """Why cutting ``hand`` at its fingers' branch link fails or loses fingers; empty when the
+    cut hand has them all."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the hand's own warnings were shown when it loaded
+            cut = Hand(
+                hand.urdf_xml,
+                name=hand.name,
+                mimic=hand.mimic,
+                package_dirs=hand.package_dirs,
+                source=hand.source,
+                root_link=fingers.branch_link,
+            )
+    except SynergyKinError as exc:
+        return str(exc)
+    if len(cut.tip_choices) < len(fingers.fingers):
+        return f"{len(cut.tip_choices)} of the {len(fingers.fingers)} fingers are below it"
+    return ""
 
 
 def _mm(offset: tuple[float, float, float]) -> str:

@@ -129,3 +129,62 @@ def test_inspect_suggests_the_root_link_for_a_hand_in_an_arm(tmp_path, capsys):
     assert note.rstrip().endswith("--root-link hand_palm_link (root_link)")
     assert main(["inspect", str(path), "--root-link", "hand_palm_link"]) == 0
     assert "--root-link" not in capsys.readouterr().out
+
+
+def _serial_arm(n: int = 6) -> str:
+    """A robot arm: ``n`` revolute joints in one chain (as a UR5's), no hand at its end."""
+    parts = ['<robot name="arm">', '<link name="base_link"/>']
+    limit = '<limit lower="-3.14" upper="3.14" effort="1" velocity="1"/>'
+    for k in range(1, n + 1):
+        axis = "0 0 1" if k % 3 == 1 else "0 1 0"
+        parts += [
+            f'<link name="link_{k}"/>',
+            f'<joint name="joint_{k}" type="revolute"><parent link="'
+            f'{"base_link" if k == 1 else f"link_{k - 1}"}"/><child link="link_{k}"/>'
+            f'<origin xyz="0 0 0.2"/><axis xyz="{axis}"/>{limit}</joint>',
+        ]
+    parts += [
+        '<link name="ee_link"/>',
+        f'<joint name="ee_fixed" type="fixed"><parent link="link_{n}"/><child link="ee_link"/>'
+        '<origin xyz="0 0 0.1"/></joint>',
+    ]
+    return "\n".join([*parts, "</robot>"])
+
+
+def test_inspect_says_once_that_a_robot_arm_is_not_a_hand(tmp_path, capsys):
+    """A 6-DoF serial arm has no fingers to branch: one line, exit 2, no description printed
+    and no --root-link suggested (there is no link to cut a hand out at)."""
+    from synergy_kin.cli import main
+
+    path = tmp_path / "arm.urdf"
+    path.write_text(_serial_arm(6))
+    config = tmp_path / "arm.toml"
+    assert main(["inspect", str(path), "--write-config", str(config)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and not config.exists()
+    (line,) = err.splitlines()
+    assert line.startswith("synergy-kin: error: arm is not a hand: its 6 movable joints form one")
+    assert "no branch into two or more fingers" in line and "give the URDF of a hand" in line
+    assert "DoF" not in line and "thumb" not in line
+    # cut below a link of the arm, it is still one chain: said so, with what to give instead
+    assert main(["inspect", str(path), "--root-link", "link_3"]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "below link 'link_3' is not a hand: its 3 movable joints" in line
+    assert "give --root-link the link its fingers branch from" in line
+
+
+def test_a_root_link_is_suggested_only_where_the_cut_keeps_the_hand(tmp_path):
+    """arm_note tries its cut before it names the link: a branch link the hand cannot be cut at
+    is not suggested (the note says why), one it can is."""
+    from synergy_kin.hands.fingers import HandFingers
+    from synergy_kin.hands.inspect import arm_note
+
+    hand = sk.load_hand(write_pattern("hand_in_arm", tmp_path))
+    named = name_fingers(hand)
+    assert arm_note(hand, named).endswith("--root-link hand_palm_link (root_link)")
+    assert sk.load_hand(write_pattern("hand_in_arm", tmp_path), root_link="hand_palm_link")
+    for bad in ("no_such_link", hand.tip_frames[0]):  # not a link / below one finger only
+        wrong = HandFingers(named.fingers, named.thumb_found, named.how, named.shared_joints, bad)
+        note = arm_note(hand, wrong)
+        assert f"--root-link {bad}" not in note
+        assert f"(not at {bad}, where the fingers branch" in note
