@@ -21,16 +21,20 @@ __all__ = [
     "load_structure",
     "resolve_mesh",
     "missing_meshes",
+    "missing_meshes_message",
     "subtree_joints",
     "without_meshes",
 ]
 
 
+# each way of giving a package directory DIR, for messages
+_WAYS = (
+    "with --package-dir DIR, package_dirs in the hand's config, or load_hand(package_dirs=[DIR])"
+)
 #: What a user gives to find a URDF's meshes: a directory DIR where ``package://NAME/...``
 #: resolves as ``DIR/NAME/...`` (each way of giving it, for messages).
 MESH_DIRS_HINT = (
-    "give the directory that holds the mesh package (package://NAME/... is DIR/NAME/...) with "
-    "--package-dir DIR, package_dirs in the hand's config, or load_hand(package_dirs=[DIR])"
+    f"give the directory that holds the mesh package (package://NAME/... is DIR/NAME/...) {_WAYS}"
 )
 
 
@@ -143,6 +147,77 @@ def missing_meshes(
             if mesh is not None and resolve_mesh(mesh.filename, package_dirs, source) is None:
                 missing.append(mesh.filename)
     return sorted(set(missing))
+
+
+def missing_meshes_message(
+    name: str, missing: Sequence[str], package_dirs: Sequence[str], source: Path | None
+) -> str:
+    """The warning for a hand whose meshes ``missing`` (URIs as the URDF gives them) were not
+    found, following the URDF: for ``package://NAME/...`` URIs it names the package and the
+    ways to give its directory (:data:`MESH_DIRS_HINT`) and where it looked; for plain paths it
+    says that a relative one was resolved against the URDF's directory, where it looked, and to
+    put the meshes there or fix the path.
+
+    Parameters
+    ----------
+    name
+        The hand's name.
+    missing
+        The mesh URIs not found (:func:`missing_meshes`), at least one.
+    package_dirs
+        The directories ``package://`` URIs were looked for in.
+    source
+        The URDF (or xacro) file relative paths were resolved against; None for a URDF given as
+        text.
+
+    Returns
+    -------
+    str
+        One line.
+    """
+    packages = sorted({u.removeprefix("package://").split("/")[0] for u in missing if _pkg(u)})
+    paths = [u for u in missing if not _pkg(u)]
+    fixes = []
+    if packages:
+        pattern = f"package://{packages[0]}/... is DIR/{packages[0]}/..."
+        dirs = list(dict.fromkeys(str(d) for d in package_dirs))
+        more = f" and {len(dirs) - _LISTED} more" if len(dirs) > _LISTED else ""
+        looked = (
+            f"looked for in {', '.join(dirs[:_LISTED])}{more}"
+            if dirs
+            else "no package directory was given"
+        )
+        fixes.append(
+            f"give the directory DIR that holds {' and '.join(packages)} ({pattern}; {looked}) "
+            f"{_WAYS}"
+        )
+    if paths:
+        first = Path(paths[0].removeprefix("file://"))
+        if first.is_absolute():
+            where = f"{paths[0]} is an absolute path, not a file"
+        elif source is None:
+            where = (
+                f"{paths[0]} is relative, and a URDF given as text has no directory to resolve "
+                "it against: load the URDF from its file"
+            )
+        else:
+            where = (
+                f"{paths[0]} was resolved against the URDF's directory, as {source.parent / first}"
+            )
+        fixes.append(f"{where}; put the meshes there, or fix the mesh paths in the URDF")
+    return (
+        f"{name}: meshes not found ({len(missing)}, first {missing[0]}); the kinematics work and "
+        f"a view draws the hand from its kinematics (links as sticks): to see the meshes, "
+        + "; ".join(fixes)
+    )
+
+
+#: How many of the package directories looked in a message lists.
+_LISTED = 3
+
+
+def _pkg(uri: str) -> bool:
+    return uri.startswith("package://")
 
 
 def subtree_joints(robot: yourdfpy.URDF, root_link: str) -> set[str]:

@@ -31,6 +31,7 @@ from synergy_kin.hands.description import (
     MESH_DIRS_HINT,
     load_structure,
     missing_meshes,
+    missing_meshes_message,
     subtree_joints,
     without_meshes,
 )
@@ -185,9 +186,7 @@ class Hand:
         self.missing_meshes = missing_meshes(structure, self.package_dirs, self.source)
         if self.missing_meshes:
             warnings.warn(
-                f"{name}: meshes not found ({len(self.missing_meshes)}, first "
-                f"{self.missing_meshes[0]}); the kinematics work and a view draws the hand from "
-                f"its kinematics (links as sticks): to see the meshes, {MESH_DIRS_HINT}",
+                missing_meshes_message(name, self.missing_meshes, self.package_dirs, self.source),
                 HandWarning,
                 stacklevel=2,
             )

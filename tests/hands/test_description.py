@@ -124,3 +124,35 @@ def test_package_dirs_of_load_hand_and_of_a_config(tmp_path):
     cfg.write_text('urdf = "../robot/hand.urdf"\npackage_dirs = "../ws"\n')
     with pytest.raises(sk.HandError, match="package_dirs must be a list"):
         sk.load_hand(cfg)
+
+
+def _one_mesh_warning(urdf, **kwargs) -> str:
+    with pytest.warns(sk.HandWarning, match="meshes not found") as caught:
+        sk.load_hand(urdf, **kwargs)
+    assert len(caught) == 1
+    message = str(caught[0].message)
+    assert "\n" not in message
+    return message
+
+
+def test_the_missing_meshes_warning_follows_the_urdfs_mesh_paths(tmp_path):
+    """A plain relative mesh path is said to be resolved against the URDF's directory, where it
+    was looked for and what to do, with no word of packages; an absolute one is named as such;
+    a package:// one names its package, the directories looked in and --package-dir."""
+    urdf = tmp_path / "robot" / "hand.urdf"
+    urdf.parent.mkdir()
+    urdf.write_text(MESHY.replace("package://my_pkg/meshes/f.stl", "meshes/f.stl"))
+    message = _one_mesh_warning(urdf)
+    looked = urdf.parent / "meshes" / "f.stl"
+    assert f"meshes/f.stl was resolved against the URDF's directory, as {looked}" in message
+    assert "put the meshes there, or fix the mesh paths in the URDF" in message
+    assert "package" not in message and "--package-dir" not in message
+    absolute = tmp_path / "gone" / "f.stl"
+    urdf.write_text(MESHY.replace("package://my_pkg/meshes/f.stl", str(absolute)))
+    message = _one_mesh_warning(urdf)
+    assert f"{absolute} is an absolute path, not a file" in message and "package" not in message
+    urdf.write_text(MESHY)
+    message = _one_mesh_warning(urdf, package_dirs=[tmp_path / "ws"])
+    assert "holds my_pkg (package://my_pkg/... is DIR/my_pkg/...; looked for in " in message
+    assert f"looked for in {tmp_path / 'ws'}, " in message and "--package-dir DIR" in message
+    assert "resolved against the URDF's directory" not in message
