@@ -51,7 +51,7 @@ def _run_commands(block: str, cwd, python: str | None = None, env: dict | None =
         if argv[1] == "view" and "--html" not in argv:
             continue  # a live server runs until stopped; tests/viz/ covers it
         if "--camera" in argv:
-            continue  # no camera here; tests/cli/test_cli_retarget.py replays one
+            continue  # no camera here; tests/cli/test_cli_camera.py replays one
         proc = subprocess.run(
             [python or sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
             cwd=cwd,

@@ -1,10 +1,16 @@
 """The hand-detection options of ``track`` and ``retarget`` (a video or a camera through
-MediaPipe), and the detector and source they make."""
+MediaPipe), the detector and source they make, and Ctrl-C as the stop of a live camera."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
+import threading
+from collections.abc import Iterator
+from dataclasses import dataclass
+from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from synergy_kin.cli.values import floats
@@ -16,7 +22,14 @@ if TYPE_CHECKING:
     from synergy_kin.human.detection import HandDetector
     from synergy_kin.human.smoothing import Smoothing
 
-__all__ = ["add_source_options", "add_detection_options", "detector", "source"]
+__all__ = [
+    "add_source_options",
+    "add_detection_options",
+    "detector",
+    "source",
+    "CtrlC",
+    "ctrl_c_stops",
+]
 
 
 def _score(text: str) -> float:
@@ -121,8 +134,56 @@ def detector(args: argparse.Namespace) -> HandDetector:
 
 
 def source(args: argparse.Namespace) -> Any:
-    """The video file or camera of ``--video`` / ``--camera``."""
+    """The video file or camera of ``--video`` / ``--camera``; a camera is opened and read
+    once here (:meth:`~synergy_kin.human.sources.camera.Camera.check`), so that a missing one
+    is said before anything slower starts."""
     from synergy_kin.human.sources.camera import Camera
     from synergy_kin.human.sources.video import VideoFile
 
-    return VideoFile(args.video) if args.video is not None else Camera(args.camera)
+    if args.video is not None:
+        return VideoFile(args.video)
+    camera = Camera(args.camera)
+    camera.check()
+    return camera
+
+
+@dataclass
+class CtrlC:
+    """Whether Ctrl-C stopped a live camera (:func:`ctrl_c_stops`)."""
+
+    interrupted: bool = False
+
+
+@contextlib.contextmanager
+def ctrl_c_stops(images: Any) -> Iterator[CtrlC]:
+    """Inside, Ctrl-C ends a camera's iteration after the current image (what was tracked so
+    far is then written, as a finished run); a second Ctrl-C goes to the handler before (the
+    command's: interrupted, nothing written). A video file, or a thread other than the main
+    one (where signals cannot be caught), is left as it is."""
+    from synergy_kin.human.sources.camera import Camera
+
+    state = CtrlC()
+    previous = signal.getsignal(signal.SIGINT)
+    if (
+        not isinstance(images, Camera)
+        or threading.current_thread() is not threading.main_thread()
+        or previous is None  # installed outside Python: nothing to put back
+    ):
+        yield state
+        return
+
+    def on_sigint(signum: int, frame: FrameType | None) -> None:
+        if state.interrupted:  # a second Ctrl-C: interrupt as before
+            if callable(previous):
+                previous(signum, frame)
+            elif previous != signal.SIG_IGN:
+                raise KeyboardInterrupt
+            return
+        state.interrupted = True
+        images.stop()
+
+    signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield state
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -10,7 +10,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
-from synergy_kin.cli.detection import add_detection_options, add_source_options, detector, source
+from synergy_kin.cli.detection import (
+    add_detection_options,
+    add_source_options,
+    ctrl_c_stops,
+    detector,
+    source,
+)
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.cli.settings_options import add_settings_options
@@ -138,6 +144,10 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         prepare_output_file(args.overlay, OVERLAY_VIDEO, force=args.force)
     config = settings_of(args)
     robot_source = robot_source_of(args)
+    images = None
+    if kind in ("video", "camera"):  # a camera is opened and read here, before the robot
+        with warnings_to_stderr(args.quiet):
+            images = source(args)
     from synergy_kin.human.hand_fit import HandFit
 
     recording = None
@@ -177,7 +187,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     poll = start_kernels(RETARGETING, args.quiet)  # the inputs hold: a first run compiles now
     extra: dict[str, bytes] = {}
     if recording is None:  # a video or a camera: detect first (a camera live, shown)
-        tracked = _track(args, retargeter, poll)
+        tracked = _track(args, images, retargeter, poll)
         recording = tracked.as_recording()
         extra["keypoints.npz"] = tracked.npz_bytes()
     from synergy_kin.io.retarget_output import retarget_to_directory
@@ -210,16 +220,15 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     return 0
 
 
-def _track(args: argparse.Namespace, retargeter: Any, poll: Any) -> Any:
-    """Detect the hand in ``--video`` or ``--camera`` into a tracked recording (a camera's
-    frames retargeted and shown live as they come)."""
+def _track(args: argparse.Namespace, images: Any, retargeter: Any, poll: Any) -> Any:
+    """Detect the hand in the images of ``--video`` or ``--camera`` into a tracked recording (a
+    camera's frames retargeted and shown live as they come)."""
     from synergy_kin.human.sources.camera import Camera
     from synergy_kin.human.sources.record import record
     from synergy_kin.human.sources.video import DEFAULT_FPS, VideoFile
     from synergy_kin.io.overlay import OverlayWriter
 
     with warnings_to_stderr(args.quiet):
-        images = source(args)
         fps = images.fps if isinstance(images, VideoFile) else DEFAULT_FPS
         live = _live_view(retargeter, args) if isinstance(images, Camera) else None
         on_frame = None
@@ -243,7 +252,7 @@ def _track(args: argparse.Namespace, retargeter: Any, poll: Any) -> Any:
             if isinstance(images, Camera) and not args.quiet:
                 note(f"retargeting {images.name} live: press Ctrl-C to stop and write the run")
             try:
-                with Progress("tracking", quiet=args.quiet) as progress:
+                with ctrl_c_stops(images), Progress("tracking", quiet=args.quiet) as progress:
                     tracked, _ = record(images, finder, overlay, progress, on_frame)
             finally:
                 if live is not None:

@@ -12,6 +12,7 @@ from synergy_kin.cli.console import Progress, note, warnings_to_stderr
 from synergy_kin.cli.detection import (
     add_detection_options,
     add_source_options,
+    ctrl_c_stops,
     detector,
     smoothing,
     source,
@@ -58,13 +59,15 @@ def _cmd_track(args: argparse.Namespace) -> int:
             )
             if isinstance(images, Camera) and not args.quiet:
                 note(f"tracking {images.name}: press Ctrl-C to stop")
-            with Progress("tracking", quiet=args.quiet) as progress:
+            with ctrl_c_stops(images) as ctrl_c, Progress(
+                "tracking", quiet=args.quiet
+            ) as progress:
                 recording, wall = record(images, finder, overlay, progress)
             written = [str(recording.save(args.out, force=args.force))]
             if overlay is not None:
                 written.append(str(overlay.path))
     stats = finder.stats
-    if isinstance(images, Camera) and images.interrupted and not args.quiet:
+    if ctrl_c.interrupted and not args.quiet:
         note(f"stopped by Ctrl-C after {len(recording)} frames")
     extra = f", {recording.dropped} dropped" if isinstance(images, Camera) else ""
     print(

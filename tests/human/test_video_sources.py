@@ -1,6 +1,6 @@
 """Video and camera sources (synergy_kin.human.sources): a file's images and times, the errors of
 files that are not videos or are cut short, and a camera fed a video file through the code a
-camera runs (images dropped rather than lagging, counted; Ctrl-C ends it cleanly)."""
+camera runs (images dropped rather than lagging, counted; stop() ends it cleanly)."""
 
 from __future__ import annotations
 
@@ -100,6 +100,7 @@ def test_a_truncated_video_is_an_error_when_its_frames_run_out(tmp_path, avi):
 
 def test_a_camera_index_with_no_camera_is_one_line():
     _one_line("no camera at index 97", lambda: list(Camera(97)))
+    _one_line("no camera at index 97", Camera(97).check)
     _one_line("camera index", lambda: Camera(-1))
 
 
@@ -138,16 +139,53 @@ def test_a_slow_consumer_gets_the_newest_image_and_the_rest_are_dropped_and_coun
     assert max(np.diff(got)) <= 10  # never a queue of old images: the newest each time
 
 
-def test_ctrl_c_ends_a_camera_cleanly(avi):
-    before = signal.getsignal(signal.SIGINT)
-    camera = Camera(capture=ReplayCapture(avi, fps=100.0))
+def test_stop_ends_a_camera_cleanly_and_is_never_lost(avi):
+    """stop() ends the iteration after the current image (the command line's Ctrl-C calls it);
+    one called before an iteration ends that one at its start, and the next runs again."""
+    camera = Camera(capture=lambda: ReplayCapture(avi, fps=100.0))
     got = []
-    for item in camera:  # no KeyboardInterrupt: the iteration ends after this image
+    for item in camera:
         got.append(item.index)
         if len(got) == 3:
-            signal.raise_signal(signal.SIGINT)
-    assert camera.interrupted and len(got) == 3
-    assert signal.getsignal(signal.SIGINT) is before  # the handler is restored
+            camera.stop()
+    assert len(got) == 3
+    camera.stop()
+    assert list(camera) == []
+    assert len(list(camera)) > 0
+
+
+def test_the_camera_source_touches_no_signal_handler(avi):
+    """Signals are the command line's (synergy_kin.cli): the library's camera neither imports
+    the signal module nor changes SIGINT's handler while it runs."""
+    import ast
+    import inspect
+
+    from synergy_kin.human.sources import camera as module
+
+    tree = ast.parse(inspect.getsource(module))
+    imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    imported |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    assert "signal" not in imported
+    before = signal.getsignal(signal.SIGINT)
+    for _ in Camera(capture=ReplayCapture(avi, fps=0.0, speed=0.0)):
+        assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_check_reads_an_image_and_the_iteration_goes_on_with_that_capture(avi):
+    opened = []
+
+    def capture():
+        opened.append(ReplayCapture(avi, fps=0.0, speed=0.0))
+        return opened[-1]
+
+    camera = Camera(capture=capture)
+    camera.check()
+    camera.check()  # once open, it stays open
+    assert len(opened) == 1 and opened[0].delivered == 1
+    got = list(camera)
+    assert len(opened) == 1 and len(got) + camera.dropped == 39  # the rest of the 40
+    camera.close()  # nothing left open: a no-op
+    assert not opened[0].isOpened()
 
 
 def test_the_camera_frames_through_the_detector_are_the_files(tmp_path):

@@ -4,9 +4,10 @@ A thread reads the camera as fast as it delivers (``cv2.VideoCapture(index)``) a
 newest image; the iteration takes the newest each time it asks, so a consumer slower than the
 camera (a detector at 20 frames per second behind a 30 fps camera) gets the current image, never a
 queue of old ones, and :attr:`Camera.dropped` counts the images it never saw. Times are the grab
-times since the first image [s]. Ctrl-C (SIGINT, when iterating in the main thread) ends the
-iteration after the current image, cleanly: what was tracked so far can still be written; a second
-Ctrl-C interrupts as usual.
+times since the first image [s]. :meth:`Camera.stop` (from any thread, or a signal handler: the
+command line's Ctrl-C) ends the iteration after the current image, cleanly: what was tracked so
+far can still be written. :meth:`Camera.check` opens the camera and reads an image before the
+iteration, so that a missing camera is said at once, before slower set-up.
 
 The capture is injectable (any object with OpenCV's ``isOpened()``, ``read()``, ``release()``),
 so that the code a camera runs can be fed a video file: :class:`ReplayCapture` delivers a file's
@@ -16,13 +17,11 @@ images at its frame rate, as a camera does.
 from __future__ import annotations
 
 import math
-import signal
 import threading
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from types import FrameType
-from typing import Any, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -134,8 +133,6 @@ class Camera:
     grabbed, dropped
         Images read from the camera, and those of them the iteration never took (both counted
         over the last iteration).
-    interrupted
-        Whether the last iteration was ended by Ctrl-C.
     """
 
     def __init__(
@@ -152,8 +149,8 @@ class Camera:
         self._capture = capture
         self._clock = clock
         self._stop = threading.Event()
+        self._checked: Capture | None = None  # opened by check(), for the next iteration
         self.grabbed = self.dropped = 0
-        self.interrupted = False
 
     def _open(self) -> Capture:
         if self._capture is None:
@@ -170,9 +167,45 @@ class Camera:
             )
         return cap
 
+    def check(self) -> None:
+        """Open the camera and read one image from it, within :data:`FIRST_IMAGE_TIMEOUT`
+        (the image is not kept); the camera stays open for the next iteration (or until
+        :meth:`close`).
+
+        Raises
+        ------
+        ConfigurationError
+            No camera at the index, or one that gives no image.
+        """
+        if self._checked is not None:
+            return
+        cap = self._open()
+        read: list[tuple[bool, np.ndarray | None]] = []
+        reader = threading.Thread(target=lambda: read.append(cap.read()), daemon=True)
+        reader.start()
+        reader.join(FIRST_IMAGE_TIMEOUT)
+        if not read or not read[0][0] or read[0][1] is None:
+            if not reader.is_alive():  # a read still waiting cannot be released under it
+                cap.release()
+            raise ConfigurationError(self._no_image())
+        self._checked = cap
+
+    def close(self) -> None:
+        """Release a camera :meth:`check` opened and no iteration has used."""
+        if self._checked is not None:
+            self._checked.release()
+            self._checked = None
+
     def stop(self) -> None:
-        """End the iteration after the current image (from any thread)."""
+        """End the iteration after the current image (from any thread, or a signal handler);
+        called before an iteration, it ends that one at its start."""
         self._stop.set()
+
+    def _no_image(self) -> str:
+        return (
+            f"{self.name} opened but gave no image in {FIRST_IMAGE_TIMEOUT:g} s; check that no "
+            "other program uses it"
+        )
 
     def _grab(self, cap: Capture, latest: _Latest) -> None:
         t0: float | None = None
@@ -203,10 +236,7 @@ class Camera:
             while latest.item is None and not latest.done and not self._stop.is_set():
                 latest.cond.wait(_POLL)
                 if first and time.monotonic() - start > FIRST_IMAGE_TIMEOUT:
-                    raise ConfigurationError(
-                        f"{self.name} opened but gave no image in {FIRST_IMAGE_TIMEOUT:g} s; "
-                        "check that no other program uses it"
-                    )
+                    raise ConfigurationError(self._no_image())
             if latest.error is not None:
                 raise latest.error
             if self._stop.is_set():
@@ -215,13 +245,10 @@ class Camera:
             return item
 
     def __iter__(self) -> Iterator[TimedImage]:
-        self._stop.clear()
         self.grabbed = self.dropped = 0
-        self.interrupted = False
-        cap = self._open()
+        cap, self._checked = (self._checked or self._open()), None
         latest = _Latest()
         thread = threading.Thread(target=self._grab, args=(cap, latest), daemon=True)
-        caught, previous = self._catch_sigint()
         try:
             thread.start()
             first = True
@@ -234,23 +261,4 @@ class Camera:
             cap.release()
             with latest.cond:  # grabbed but never taken
                 self.dropped += latest.item is not None
-            if caught:
-                signal.signal(signal.SIGINT, previous)
-
-    def _catch_sigint(self) -> tuple[bool, Any]:
-        """Make Ctrl-C end the iteration: whether it did (not outside the main thread, where
-        signals cannot be caught) and the handler to restore."""
-        if threading.current_thread() is not threading.main_thread():
-            return False, None
-        previous = signal.getsignal(signal.SIGINT)
-        if previous is None:  # installed outside Python: nothing to restore it with
-            return False, None
-
-        def on_sigint(signum: int, frame: FrameType | None) -> None:
-            if self.interrupted:  # a second Ctrl-C: interrupt as usual
-                raise KeyboardInterrupt
-            self.interrupted = True
-            self._stop.set()
-
-        signal.signal(signal.SIGINT, on_sigint)
-        return True, previous
+            self._stop.clear()  # here, not at the start: a stop() before it is not lost
