@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import note, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.outputs import add_force_option, check_run_outputs
@@ -49,7 +50,10 @@ def _synergy_matrix(
                     f"--synergies {spec}: unknown method; use mapped:{'|'.join(method_names())}"
                 )
             if k > basis.nz:
-                raise UsageError(f"--direction has {k} values; the basis has {basis.nz}")
+                raise UsageError(
+                    f"--direction has {counted(k, 'value')}; the basis has {basis.nz} synergies: "
+                    "give one value per synergy"
+                )
             human = load(args.human, args, None, None, True, xacro=False)
             mapper = Mapper(human, hand, method, "pinv", basis, synergy_indices=list(range(k)))
             S = np.asarray(mapper.synergy_matrix())
@@ -67,7 +71,10 @@ def _synergy_matrix(
             basis = SynergyBasis.load(spec)
         S = basis.for_hand(hand).S
     if k > S.shape[1]:
-        raise UsageError(f"--direction has {k} values; the synergy basis has {S.shape[1]}")
+        raise UsageError(
+            f"--direction has {counted(k, 'value')}; the synergy basis has {S.shape[1]} "
+            "synergies: give one value per synergy"
+        )
     return np.asarray(S[:, :k]), spec, np.asarray(S[:, :k])
 
 
@@ -114,8 +121,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         if not args.quiet:
             at = obj.center
             note(
-                f"searched {found.tried} object poses: the best at ({at[0]:.3f}, {at[1]:.3f}, "
-                f"{at[2]:.3f}) m, epsilon {found.epsilon:.4g} (at the default pose "
+                f"searched {counted(found.tried, 'object pose')}: the best at ({at[0]:.3f}, "
+                f"{at[1]:.3f}, {at[2]:.3f}) m, epsilon {found.epsilon:.4g} (at the default pose "
                 f"{found.default_epsilon:.4g})"
             )
     else:
@@ -148,8 +155,9 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     eps = 0.0 if quality is None else quality.epsilon
     cost = "-" if analysis is None else f"{analysis.cost:.4g}"
     print(
-        f"{hand.name} on {obj.kind}: {closure.contacts.n} contacts on "
-        f"{sum(closure.touched)} fingers, {'a grasp' if closure.formed else 'no grasp'}, "
+        f"{hand.name} on {obj.kind}: {counted(closure.contacts.n, 'contact')} on "
+        f"{counted(sum(closure.touched), 'finger')}, "
+        f"{'a grasp' if closure.formed else 'no grasp'}, "
         f"epsilon = {eps:.4g}, cost = {cost}; outputs in {out}/"
     )
     if args.html:

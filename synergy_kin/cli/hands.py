@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import note, warnings_to_stderr
 from synergy_kin.cli.outputs import add_force_option
 from synergy_kin.cli.values import names, xacro_args
@@ -87,8 +88,8 @@ def _cmd_hands(args: argparse.Namespace) -> int:
         pos = hand.positions(hand.start)
         mimic = f", {len(hand.mimic_joint_names)} mimic" if hand.mimic_joint_names else ""
         print(
-            f"{hand.name}: {hand.nq} DoF{mimic}, {hand.n_points} reference points at the start "
-            "configuration [m]:"
+            f"{hand.name}: {hand.nq} DoF{mimic}, {counted(hand.n_points, 'reference point')} at "
+            "the start configuration [m]:"
         )
         for label, p in zip(hand.point_names, pos, strict=True):
             print(f"  {label:<16s} {p[0]: .4f} {p[1]: .4f} {p[2]: .4f}")

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.outputs import add_force_option, check_run_outputs
@@ -62,8 +63,8 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
         indices, zdot = [k - 1], np.array([args.rate])
     if max(indices) >= basis.nz or min(indices) < 0:
         raise UsageError(
-            f"the synergy basis has {basis.nz} synergies; --synergy / --zdot ask "
-            f"for synergy {max(indices) + 1}"
+            f"the synergy basis has {counted(basis.nz, 'synergy', 'synergies')}; --synergy / "
+            f"--zdot ask for synergy {max(indices) + 1}"
         )
     method_options: dict[str, Any] = {}
     if args.pad is not None:
@@ -119,7 +120,7 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     where = "" if args.out is None else f"; outputs in {out}/"
     print(
         f"{mapper.human.name} -> {mapper.robot.name} ({args.method}, {args.solver}): "
-        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples{where}"
+        f"k_sc = {traj.k_sc[0]:.4f}, {counted(len(traj), 'sample')}{where}"
     )
     if args.html:
         from synergy_kin import viz

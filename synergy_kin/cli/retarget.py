@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
 from synergy_kin.cli.detection import (
     add_detection_options,
@@ -33,7 +34,7 @@ if TYPE_CHECKING:
     from synergy_kin.human import Recording
     from synergy_kin.human.config import RetargetConfig
 
-__all__ = ["register", "settings_of"]
+__all__ = ["register", "settings_of", "pinch_closed"]
 
 # option -> RetargetConfig field, for the options given by value
 _SETTINGS = {
@@ -200,12 +201,10 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         )
     fid = record["fidelity"]
     pinch = fid.get("pinch", {})
-    closed = "" if not pinch.get("frames") else (
-        f", pinch closed in {_shown(pinch['closed'], 2)} of {int(pinch['frames'])} frames"
-    )  # fmt: skip
+    closed = "" if not pinch.get("frames") else f", {pinch_closed(pinch)}"
     print(
         f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name}): "
-        f"{record['frames']} frames, {record['frames_held']} held, "
+        f"{counted(record['frames'], 'frame')}, {record['frames_held']} held, "
         f"{record['us_per_frame']['median']:.0f} us/frame median; aperture r "
         f"{_shown(fid['aperture_r'])}, spread r {_shown(fid['spread_r'])}{closed}; outputs in "
         f"{out}/"
@@ -258,7 +257,7 @@ def _track(args: argparse.Namespace, images: Any, retargeter: Any, poll: Any) ->
                 if live is not None:
                     live.close()
     if isinstance(images, Camera) and not args.quiet:
-        note(f"{len(tracked)} frames recorded, {images.dropped} dropped to keep up")
+        note(f"{counted(len(tracked), 'frame')} recorded, {images.dropped} dropped to keep up")
     return tracked
 
 
@@ -289,9 +288,21 @@ def _binding_note(record: dict[str, Any], quiet: bool) -> None:
     if velocity:
         worst = max(velocity, key=velocity.__getitem__)
         note(
-            f"the velocity limits bound {len(velocity)} joints in more than 20 % of steps "
-            f"({worst}: {velocity[worst]:.0%}); --velocity-scale raises or (0) drops them"
+            f"the velocity limits bound {counted(len(velocity), 'joint')} in more than 20 % of "
+            f"steps ({worst}: {velocity[worst]:.0%}); --velocity-scale raises or (0) drops them"
         )
+
+
+def pinch_closed(pinch: dict[str, float]) -> str:
+    """The pinch line of a run's summary, from ``retarget.json``'s ``fidelity.pinch`` (``frames``
+    with a human pinch, ``closed`` the share of them the robot closed): counts and a percentage,
+    ``"pinch closed in 25 of 27 frames (93 %)"``."""
+    frames = int(pinch["frames"])
+    closed = int(round(pinch["closed"] * frames))  # a mean of booleans: an exact count back
+    # rounded, but never to 0 % or 100 % unless it is
+    low, high = (1 if closed else 0), (99 if closed < frames else 100)
+    percent = min(max(round(100.0 * closed / frames), low), high)
+    return f"pinch closed in {closed} of {counted(frames, 'frame')} ({percent} %)"
 
 
 def _shown(value: float, digits: int = 3) -> str:

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import warnings_to_stderr
 from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.outputs import add_force_option
@@ -62,8 +63,9 @@ def _learn_from_keypoints(paths: list[str], left: bool, hand: Any, k: int | None
     fitted = postures_from_keypoints([read_keypoint_frames(p) for p in paths], left=left)
     mm = 1e3 * fitted.residual
     print(
-        f"fitted the paradigmatic hand to {len(fitted.postures)} frames of {len(paths)} "
-        f"recording(s) ({fitted.frames_lost} lost frames left out); landmark error median "
+        f"fitted the paradigmatic hand to {counted(len(fitted.postures), 'frame')} of "
+        f"{counted(len(paths), 'recording')} ({counted(fitted.frames_lost, 'lost frame')} left "
+        "out); landmark error median "
         f"{np.median(mm):.1f} mm, p90 {np.percentile(mm, 90):.1f} mm"
     )
     basis = learn_synergies(fitted.postures, hand, k, joint_names=fitted.joint_names)
@@ -85,7 +87,8 @@ def _cmd_synergies_show(args: argparse.Namespace) -> int:
         if args.hand is not None:
             basis = basis.for_hand(load_hand(args.hand, package_dirs=args.package_dir))
     mean = "with" if basis.mean is not None else "without"
-    print(f"{basis.source}: {basis.nq} joints x {basis.nz} synergies, {mean} a mean posture")
+    synergies = counted(basis.nz, "synergy", "synergies")
+    print(f"{basis.source}: {counted(basis.nq, 'joint')} x {synergies}, {mean} a mean posture")
     ratio = basis.explained_variance_ratio
     if ratio is None:
         print("  explained variance: not given")

@@ -8,6 +8,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import Progress, note, warnings_to_stderr
 from synergy_kin.cli.detection import (
     add_detection_options,
@@ -68,11 +69,11 @@ def _cmd_track(args: argparse.Namespace) -> int:
                 written.append(str(overlay.path))
     stats = finder.stats
     if ctrl_c.interrupted and not args.quiet:
-        note(f"stopped by Ctrl-C after {len(recording)} frames")
+        note(f"stopped by Ctrl-C after {counted(len(recording), 'frame')}")
     extra = f", {recording.dropped} dropped" if isinstance(images, Camera) else ""
     print(
-        f"{images.name}: {len(recording)} frames{extra}, {recording.n_detected} with the "
-        f"{args.hand} hand ({100.0 * recording.n_detected / len(recording):.1f} %), detection "
+        f"{images.name}: {counted(len(recording), 'frame')}{extra}, {recording.n_detected} with "
+        f"the {args.hand} hand ({100.0 * recording.n_detected / len(recording):.1f} %), detection "
         f"{stats.fps:.1f} frames/s ({len(recording) / wall:.1f} in all); wrote "
         f"{', '.join(written)}"
     )

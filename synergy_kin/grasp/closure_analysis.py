@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from synergy_kin._math import skew
+from synergy_kin._text import counted
 from synergy_kin.errors import GeometryError
 from synergy_kin.grasp.analysis import GraspAnalysis, analyse_grasp
 from synergy_kin.grasp.closing import Closure
@@ -98,7 +99,8 @@ def analyse_closure(
         )
     if closure.contacts.n < 3:
         raise GeometryError(
-            f"the closure has {closure.contacts.n} contact(s); the grasp analysis needs at least "
+            f"the closure has {counted(closure.contacts.n, 'contact')}; the grasp analysis needs "
+            "at least "
             "3 (close on a larger object, or along another direction)"
         )
     S = synergy_matrix(hand, synergies)

@@ -25,6 +25,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from synergy_kin._math import rotation
+from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, UsageError
 
 __all__ = ["OBJECT_SHAPES", "GraspObject", "parse_object", "pose_from_xyz_rpy"]
@@ -111,7 +112,8 @@ class GraspObject:
         size = tuple(float(s) for s in self.size)
         if len(size) != n or not all(math.isfinite(s) and s > 0 for s in size):
             raise ConfigurationError(
-                f"a {self.kind} needs {n} finite size value(s) > 0 [m], got {self.size!r}; "
+                f"a {self.kind} needs {counted(n, 'finite size value')} > 0 [m], got "
+                f"{self.size!r}; "
                 f"use {_SPELLING}"
             )
         object.__setattr__(self, "size", size)
@@ -244,6 +246,7 @@ def parse_object(text: str, pose: ArrayLike | None = None) -> GraspObject:
     n = OBJECT_SHAPES[kind]
     if len(size) != n or not all(math.isfinite(s) and s > 0 for s in size):
         raise UsageError(
-            f"--object {text!r}: a {kind} takes {n} finite size(s) > 0 in metres; use {_SPELLING}"
+            f"--object {text!r}: a {kind} takes {counted(n, 'finite size')} > 0 in metres; use "
+            f"{_SPELLING}"
         )
     return GraspObject(kind, size, pose)

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from synergy_kin._text import counted
 from synergy_kin.hands.tips import TipChoice
 
 if TYPE_CHECKING:
@@ -100,7 +101,9 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
         ([*g.chain, g.tip.frame], g.base, g.tip_position, g.flexion) for g in finger_geometry(hand)
     ]
     if len(fingers) < 2:
-        raise ValueError(f"{hand.name} has {len(fingers)} finger: a frame needs two or more")
+        raise ValueError(
+            f"{hand.name} has {counted(len(fingers), 'finger')}: a frame needs two or more"
+        )
     names = [f[0] for f in fingers]
     dirs = np.array([_unit(f[2] - f[1]) for f in fingers])
     thumbs = [i for i, n in enumerate(names) if is_thumb_name(n)]
@@ -121,8 +124,8 @@ def estimate_hand_frame(hand: Hand) -> tuple[np.ndarray, str]:
     R_world = np.vstack([x, y, z])  # rows in the model's world coordinates
     R = R_world @ hand._base_rot  # rows in the hand's base coordinates
     return R, (
-        f"estimated at the open posture: y along {len(rest)} fingers, z away from their flexion, "
-        f"{how}"
+        f"estimated at the open posture: y along {counted(len(rest), 'finger')}, z away from "
+        f"their flexion, {how}"
     )
 
 

@@ -22,6 +22,7 @@ import yourdfpy
 
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
 from synergy_kin._math import rotation
+from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, FrameError, HandError, HandWarning
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
 
@@ -165,8 +166,8 @@ class Hand:
             )
         if root_link is not None:
             self.notes.append(
-                f"root link {root_link}: {len(self.coupling.independent)} joints below it move, "
-                f"{len(self._locked)} others are fixed at 0"
+                f"root link {root_link}: {counted(len(self.coupling.independent), 'joint')} below "
+                f"it can move, {counted(len(self._locked), 'other')} fixed at 0"
             )
         self._index_joints(movable)
 

@@ -172,7 +172,8 @@ def _cut_problem(hand: Hand, fingers: HandFingers) -> str:
     except SynergyKinError as exc:
         return str(exc)
     if len(cut.tip_choices) < len(fingers.fingers):
-        return f"{len(cut.tip_choices)} of the {len(fingers.fingers)} fingers are below it"
+        n = len(cut.tip_choices)
+        return f"{n} of the {len(fingers.fingers)} fingers {'is' if n == 1 else 'are'} below it"
     return ""
 
 

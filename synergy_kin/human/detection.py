@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from synergy_kin import _optional
+from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, SynergyKinWarning
 from synergy_kin.human.alignment import SIDE_MARGIN, align, thumb_side
 from synergy_kin.human.frames import Frame
@@ -329,17 +330,20 @@ class HandDetector:
                     f"(--hand {other}), {mirror}"
                 )
             elif s.degenerate:
-                hint = f"{s.degenerate} hands showed no palm (edge on to the camera): turn it"
+                hint = (
+                    f"{counted(s.degenerate, 'hand')} showed no palm (edge on to the camera): "
+                    "turn it"
+                )
             else:
                 hint = "film the whole hand in view, or lower the minimum score (--min-score)"
             raise ConfigurationError(
-                f"{name}: no {self.hand} hand in its {s.frames} frames; {hint}"
+                f"{name}: no {self.hand} hand in its {counted(s.frames, 'frame')}; {hint}"
             )
         if s.detected and s.side_mismatch >= 0.1 * s.detected:
             warnings.warn(
-                f"{name}: in {s.side_mismatch} of {s.detected} frames the keypoints look like "
-                f"the other hand (the thumb behind the palm); MediaPipe's handedness is doubtful: "
-                "check --hand and --selfie",
+                f"{name}: in {s.side_mismatch} of {counted(s.detected, 'frame')} the keypoints "
+                "look like the other hand (the thumb behind the palm); MediaPipe's handedness is "
+                "doubtful: check --hand and --selfie",
                 SynergyKinWarning,
                 stacklevel=2,
             )

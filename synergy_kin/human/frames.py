@@ -176,6 +176,10 @@ def check_frame_sizes(frames: np.ndarray, source: str) -> None:
         check_hand_size(float(sizes[i]), source if len(frames) == 1 else f"{source} {i}")
 
 
+def _of_21(n: int) -> str:
+    return f"{n} of {N_LANDMARKS} landmarks {'is' if n == 1 else 'are'}"
+
+
 def keypoint_frames(values: object, source: str = "keypoints") -> np.ndarray:
     """Keypoints as a float array (T, 21, 3), from (T, 21, 3), (T, 63), (21, 3) or (63,); checked
     for shape and inf (NaN marks a lost hand and is kept)."""
@@ -211,7 +215,7 @@ def check_frame(keypoints: object, source: str = "keypoints") -> np.ndarray:
         return frame
     if lost.any():
         raise ConfigurationError(
-            f"{source}: {int(lost.any(axis=1).sum())} of 21 landmarks are NaN; give a whole "
+            f"{source}: {_of_21(int(lost.any(axis=1).sum()))} NaN; give a whole "
             "frame, or all NaN for a lost hand"
         )
     check_hand_size(float(hand_size(frame)), source)

@@ -128,7 +128,7 @@ def _target(path: Path, what: str) -> Path:
     if path.is_symlink() and not path.exists():
         raise OutputError(
             f"{what} {str(path)!r} is a symlink to {os.readlink(path)!r}, which does not exist; "
-            "give a real path"
+            "give a real path, or remove the broken symlink"
         )
     try:
         return path.resolve()
@@ -163,8 +163,8 @@ def _protected(target: Path, shown: str) -> None:
     else:
         return
     raise OutputError(
-        f"output directory {shown} is {why}, which is never replaced; give a new directory "
-        "(e.g. run1)"
+        f"output directory {shown} is {why}, which is never replaced (not even with --force); "
+        "give a new directory (e.g. run1)"
     )
 
 
@@ -196,7 +196,10 @@ def _check_existing_dir(target: Path, shown: str, command: str, force: bool) -> 
     """The entries of an existing directory that may be replaced by ``command``'s output (empty:
     an empty directory); raises when it may not."""
     if not target.is_dir():
-        raise OutputError(f"output path {shown} is a file; give a directory path")
+        raise OutputError(
+            f"output path {shown} is a file, which an output directory never replaces (not even "
+            "with --force); give a directory path, or remove the file"
+        )
     try:
         entries = sorted(os.listdir(target))
     except OSError as exc:
@@ -210,14 +213,16 @@ def _check_existing_dir(target: Path, shown: str, command: str, force: bool) -> 
         listed = ", ".join(entries[:3]) + (", ..." if len(entries) > 3 else "")
         raise OutputError(
             f"output directory {shown} is not empty ({listed}) and is not a synergy_kin output "
-            f"(no {MARKER} file); it is never replaced: give a new or empty directory"
+            f"(no {MARKER} file); it is never replaced (not even with --force): give a new or "
+            "empty directory, or remove this one"
         )
     foreign = [e for e in entries if e != MARKER and e not in record["files"]]
     if foreign:
         listed = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
         raise OutputError(
             f"output directory {shown} is a synergy_kin output but holds files it did not "
-            f"write ({listed}); move them out or give a new directory"
+            f"write ({listed}), which are never replaced (not even with --force); move them out "
+            "or give a new directory"
         )
     if record["command"] != command and not force:
         raise OutputError(
@@ -226,7 +231,8 @@ def _check_existing_dir(target: Path, shown: str, command: str, force: bool) -> 
         )
     if not os.access(target, os.W_OK | os.X_OK):
         raise OutputError(
-            f"cannot replace output directory {shown}: it is not writable; choose another path"
+            f"cannot replace output directory {shown}: it is not writable; choose another path, "
+            "or make it writable"
         )
     return entries
 
@@ -288,7 +294,10 @@ def prepare_output_file(path: str | Path, kind: FileKind, *, force: bool = False
     target = _target(path, kind.what)
     shown = _shown(path, target)
     if target.is_dir():
-        raise OutputError(f"{kind.what} {shown} is a directory; give a file path")
+        raise OutputError(
+            f"{kind.what} {shown} is a directory, which a file never replaces (not even with "
+            "--force); give a file path"
+        )
     if target.exists():
         if not force and not kind.recognise(target):
             raise OutputError(

@@ -12,12 +12,36 @@ import numpy as np  # noqa: E402
 
 from synergy_kin.mapping import Trajectory  # noqa: E402
 
-__all__ = ["plot_object_centres", "plot_joints", "plot_retarget", "centre_jumps"]
+__all__ = ["plot_object_centres", "plot_joints", "plot_retarget", "centre_jumps", "joint_styles"]
 
 #: A step of an object centre this many times the run's median step, and at least
 #: :data:`JUMP_MIN` [m], is a jump of the fit rather than of the motion.
 JUMP_FACTOR = 5.0
 JUMP_MIN = 5e-4
+
+
+#: The line styles that tell apart joints whose colours repeat, solid first.
+LINE_STYLES: tuple[str, ...] = ("-", "--", ":", "-.")
+
+
+def joint_styles(n: int) -> list[tuple[tuple[float, float, float, float], str]]:
+    """A colour and a line style for each of ``n`` joints' lines, no two the same: the tab10
+    colours, solid, then dashed, dotted and dash-dotted (40 joints); tab20's colours so for more
+    than 40 (80). A hand has fewer.
+
+    Parameters
+    ----------
+    n
+        How many lines.
+
+    Returns
+    -------
+    list of (RGBA, str)
+        Matplotlib's ``color`` and ``linestyle`` of each line.
+    """
+    palette = plt.get_cmap("tab10" if n <= 10 * len(LINE_STYLES) else "tab20")
+    k = palette.N
+    return [(palette(i % k), LINE_STYLES[(i // k) % len(LINE_STYLES)]) for i in range(n)]
 
 
 def centre_jumps(centers: np.ndarray) -> np.ndarray:
@@ -87,8 +111,9 @@ def plot_joints(traj: Trajectory, path: str | Path, title: str = "") -> Path:
         (axes[0], traj.q_h, traj.human_joints, "human"),
         (axes[1], traj.q_r, traj.robot_joints, "robot"),
     ):
-        for j in range(q.shape[1]):
-            ax.plot(traj.t, q[:, j], lw=1, label=names[j] if j < len(names) else str(j))
+        for j, (colour, style) in enumerate(joint_styles(q.shape[1])):
+            label_j = names[j] if j < len(names) else str(j)
+            ax.plot(traj.t, q[:, j], lw=1, color=colour, ls=style, label=label_j)
         ax.set_title(f"{label} joints")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("q [rad]")
@@ -119,8 +144,8 @@ def plot_retarget(
         ax.plot(t, 1e3 * human, color="tab:red", label="human")
         ax.plot(t, 1e3 * robot, color="tab:blue", ls="--", label="robot")
         ax.set_ylabel(f"{label} [mm]")
-    for j in range(traj.q_r.shape[1]):
-        axes[2].plot(t, traj.q_r[:, j], lw=1)
+    for j, (colour, style) in enumerate(joint_styles(traj.q_r.shape[1])):
+        axes[2].plot(t, traj.q_r[:, j], lw=1, color=colour, ls=style)
     axes[2].set_ylabel("robot joints [rad]")
     held = traj.arrays.get("held")
     for ax in axes:

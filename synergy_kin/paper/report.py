@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from synergy_kin._text import counted
 from synergy_kin.hands import Hand
 from synergy_kin.io import atomic_directory, prepare_output_dir
 from synergy_kin.paper._shared import ROBOT_TITLES
@@ -50,6 +51,8 @@ _PARAMETER_DOC = {
     "face_margin": "cube contacts kept this fraction of the half side inside the face edges",
     "move_object": "placement also solves for the object's pose (not its size)",
     "length_scale": "placement: object translation [m] weighing like 1 rad of joint motion",
+    "ellipsoid_pad": "the virtual ellipsoid's strain pad, a share of its largest semi-axis (0: "
+    "the paper's strains as they are)",
 }
 
 
@@ -101,7 +104,7 @@ def _setup_lines(setup: GraspSetup) -> list[str]:
 
 
 def _parameter_lines(params: QualityParameters, synergy_name: str, n_syn: int) -> list[str]:
-    lines = [f"- synergy basis: {synergy_name} ({n_syn} synergies)"]
+    lines = [f"- synergy basis: {synergy_name} ({counted(n_syn, 'synergy', 'synergies')})"]
     for key, value in params.as_dict().items():
         lines.append(f"- {key} = {value!r}: {_PARAMETER_DOC.get(key, '')}")
     lines.append("- external wrench: none (w = 0); contacts: hard finger")

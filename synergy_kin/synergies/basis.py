@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.errors import SynergyError
 from synergy_kin.synergies._shared import hand_of, warn
 from synergy_kin.synergies.formats import read_basis, read_mean, write_basis
@@ -116,7 +117,8 @@ class SynergyBasis:
             names = tuple(str(n).strip() for n in self.joint_names)
             if len(names) != nq:
                 raise SynergyError(
-                    f"{where} names {len(names)} joints but its matrix has {nq} rows; give one "
+                    f"{where} names {counted(len(names), 'joint')} but its matrix has "
+                    f"{counted(nq, 'row')}; give one "
                     "name per row"
                 )
             dup = sorted({n for n in names if names.count(n) > 1})

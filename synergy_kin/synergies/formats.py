@@ -55,6 +55,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from synergy_kin._files import numpy_read_error, open_npz
+from synergy_kin._text import counted
 from synergy_kin.errors import SynergyError
 from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
@@ -190,7 +191,8 @@ def _read_csv(path: Path) -> dict[str, Any]:
     for lineno, v in values:
         if len(v) != width:
             raise SynergyError(
-                f"{path.name} line {lineno} has {len(v)} values, the first row {width}; give every "
+                f"{path.name} line {lineno} has {counted(len(v), 'value')}, the first row {width}; "
+                "give every "
                 "row the same number of columns"
             )
     table = np.array([v for _, v in values], dtype=float).reshape(len(values), width)
@@ -200,8 +202,8 @@ def _read_csv(path: Path) -> dict[str, Any]:
         labels = [c.lower() for c in (header[1:] if named else header)]
         if len(labels) != width:
             raise SynergyError(
-                f"{path.name}: the header labels {len(labels)} columns but the rows have {width}; "
-                "label every value column"
+                f"{path.name}: the header labels {counted(len(labels), 'column')} but the rows "
+                f"have {width}; label every value column"
             )
     if labels is not None and "mean" in labels:
         j = labels.index("mean")

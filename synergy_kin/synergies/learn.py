@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from synergy_kin._text import counted
 from synergy_kin.errors import SynergyError
 from synergy_kin.synergies._shared import csv_rows, hand_of, is_number, numbers, read_npy, warn
 from synergy_kin.synergies.basis import SynergyBasis
@@ -59,7 +60,8 @@ def read_postures(path: str | os.PathLike) -> tuple[np.ndarray, tuple[str, ...] 
     for lineno, v in values:
         if len(v) != width:
             raise SynergyError(
-                f"{path.name} line {lineno} has {len(v)} values, expected {width} (one per joint); "
+                f"{path.name} line {lineno} has {counted(len(v), 'value')}, expected {width} (one "
+                "per joint); "
                 "give every posture the same joints"
             )
     return np.array([v for _, v in values], dtype=float).reshape(len(values), width), names
@@ -110,7 +112,8 @@ def learn_synergies(
     outside = np.any((q < hand.lower - 1e-9) | (q > hand.upper + 1e-9), axis=1)
     if outside.any():
         warn(
-            f"{int(outside.sum())} of {len(q)} postures lie outside the joint limits of "
+            f"{int(outside.sum())} of {len(q)} postures {'lies' if outside.sum() == 1 else 'lie'} "
+            "outside the joint limits of "
             f"{hand.name} (first: posture {int(np.argmax(outside)) + 1}); check the units (rad) "
             "and the joint order"
         )

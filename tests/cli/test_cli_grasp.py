@@ -89,6 +89,19 @@ def test_search_keeps_the_best_of_several_poses(capsys, tmp_path):
     assert record["contacts"]["n"] >= 1
 
 
+def test_the_summary_counts_in_the_singular_and_the_plural(capsys, tmp_path):
+    """A small sphere beside one finger of the modular hand: that finger alone touches it
+    ("2 contacts on 1 finger", not "1 fingers")."""
+    out = tmp_path / "grasp"
+    code, stdout, err = run(capsys, "grasp", "--robot", "modular", "--object", "sphere:0.008",
+                            "--object-pose", "0.04,0.005,-0.045,0,0,0", "--out", out)  # fmt: skip
+    assert code == 0, err
+    record = json.loads((out / "grasp.json").read_text())
+    fingers, n = sum(record["touched"].values()), record["contacts"]["n"]
+    assert fingers == 1 and n >= 1
+    assert f": {n} contact{'s' if n != 1 else ''} on 1 finger, no grasp" in stdout
+
+
 BAD = {
     "negative size": (["--object", "sphere:-0.03"], "sphere:R"),
     "unknown kind": (["--object", "cone:0.03"], "sphere:R"),

@@ -592,3 +592,40 @@ def test_refused_run_creates_no_parent_directories(capsys, tmp_path, data):
     )  # fmt: skip
     assert code == 2 and len(error_lines(err)) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_summary_says_the_pinch_in_frames_and_a_percentage(capsys, tmp_path):
+    """"pinch closed in 25 of 27 frames (93 %)": counts of retarget.json's pinch, not its share
+    written as if it were a count ("0.93 of 27 frames")."""
+    kp, _ = synthetic_recording("pinch", seconds=1.0, fps=FPS, dropped=0.0, seed=3)
+    frames = kp.frames.copy()
+    # the synthetic pinch stops 4-5 cm short: its second half brought to 1 cm, index tip (8)
+    # toward thumb tip (4), so that some frames are pinches
+    gap = frames[15:, 8] - frames[15:, 4]
+    frames[15:, 8] = frames[15:, 4] + 0.01 * gap / np.linalg.norm(gap, axis=1, keepdims=True)
+    np.save(tmp_path / "pinch.npy", frames)
+    out = tmp_path / "run"
+    code, stdout, err = run(capsys, "retarget", "--robot", "modular", "--keypoints",
+                            tmp_path / "pinch.npy", "--fps", "30", "--out", out)  # fmt: skip
+    assert code == 0, err
+    pinch = json.loads((out / "retarget.json").read_text())["fidelity"]["pinch"]
+    frames = int(pinch["frames"])
+    assert frames > 1
+    closed = round(pinch["closed"] * frames)
+    assert abs(closed - pinch["closed"] * frames) < 1e-9  # a share of whole frames
+    assert f"pinch closed in {closed} of {frames} frames (" in stdout, stdout
+    assert re.search(rf"pinch closed in {closed} of {frames} frames \(\d+ %\)", stdout)
+
+
+@pytest.mark.parametrize(
+    ("closed", "frames", "said"),
+    [(25, 27, "25 of 27 frames (93 %)"), (0, 5, "0 of 5 frames (0 %)"),
+     (1, 1, "1 of 1 frame (100 %)"), (249, 250, "249 of 250 frames (99 %)"),
+     (1, 250, "1 of 250 frames (1 %)")],
+)  # fmt: skip
+def test_the_pinch_share_is_never_rounded_to_all_or_none(closed, frames, said):
+    from synergy_kin.cli.retarget import pinch_closed
+
+    assert pinch_closed({"frames": float(frames), "closed": closed / frames}) == (
+        f"pinch closed in {said}"
+    )

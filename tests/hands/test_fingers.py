@@ -188,3 +188,8 @@ def test_a_root_link_is_suggested_only_where_the_cut_keeps_the_hand(tmp_path):
         note = arm_note(hand, wrong)
         assert f"--root-link {bad}" not in note
         assert f"(not at {bad}, where the fingers branch" in note
+
+
+def test_a_two_finger_hand_s_frame_is_said_in_the_singular():
+    hand = sk.Hand(_gripper(1, thumb=True), name="pinch_gripper")
+    assert "y along 1 finger," in hand.hand_frame_source, hand.hand_frame_source

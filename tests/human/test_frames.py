@@ -67,7 +67,7 @@ def test_one_frame_is_checked_like_a_recording(hand):
     _one_line("other units", check_frame, hand / 100.0)
     bad = hand.copy()
     bad[4] = np.nan
-    _one_line("1 of 21 landmarks are NaN", check_frame, bad)
+    _one_line("1 of 21 landmarks is NaN", check_frame, bad)
     bad[4] = np.inf
     _one_line("inf", check_frame, bad)
     _one_line("2 frames", check_frame, np.stack([hand, hand]))

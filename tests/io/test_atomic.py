@@ -133,3 +133,59 @@ def test_a_refused_path_creates_nothing(tmp_path):
     prepare_output_dir(tmp_path / "new" / "deeper", "map")
     prepare_output_file(tmp_path / "pages" / "v.html", OURS)
     assert os.listdir(tmp_path) == ["mine"]
+
+
+def _refusal(check) -> str:
+    with pytest.raises(OutputError) as info:
+        check()
+    message = str(info.value)
+    assert "\n" not in message
+    return message
+
+
+def test_every_refusal_says_what_to_do_instead(tmp_path, monkeypatch):
+    """Each refusal names what the user can do: --force where it lets the path be replaced;
+    where it does not, it says so (not even with --force) and names another path, or removing
+    or emptying what is there."""
+    (tmp_path / "afile").write_text("the user's")
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("the user's")
+    added = tmp_path / "added"
+    _write(added, a="1")
+    (added / "extra.txt").write_text("the user's")
+    (tmp_path / "link").symlink_to(tmp_path / "nowhere")
+    (tmp_path / "here").mkdir()
+    monkeypatch.chdir(tmp_path / "here")
+    no_force = {  # refusal: what it names instead (and that --force does not help)
+        "a file as the output directory": (
+            lambda: prepare_output_dir(tmp_path / "afile", "map", force=True),
+            ["give a directory path", "or remove the file"],
+        ),
+        "a directory synergy_kin did not write": (
+            lambda: prepare_output_dir(tmp_path / "mine", "map", force=True),
+            ["give a new or empty directory", "or remove this one"],
+        ),
+        "the current directory": (
+            lambda: prepare_output_dir(tmp_path / "here", "map", force=True),
+            ["give a new directory (e.g. run1)"],
+        ),
+        "an output holding the user's files": (
+            lambda: prepare_output_dir(added, "map", force=True),
+            ["move them out or give a new directory"],
+        ),
+        "a directory where a file goes": (
+            lambda: prepare_output_file(tmp_path / "mine", OURS, force=True),
+            ["give a file path"],
+        ),
+    }
+    for case, (check, fixes) in no_force.items():
+        message = _refusal(check)
+        assert "(not even with --force)" in message, (case, message)
+        assert all(fix in message for fix in fixes), (case, message)
+    message = _refusal(lambda: prepare_output_dir(tmp_path / "link", "map"))
+    assert "give a real path, or remove the broken symlink" in message
+    _write(tmp_path / "other", "retarget", a="1")
+    message = _refusal(lambda: prepare_output_dir(tmp_path / "other", "map"))
+    assert "give --force" in message and "or give a new directory" in message
+    message = _refusal(lambda: prepare_output_file(tmp_path / "afile", OURS))
+    assert "give another path, or --force" in message

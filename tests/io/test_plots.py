@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 import synergy_kin as sk
 from synergy_kin.io.plots import JUMP_MIN, centre_jumps
@@ -33,3 +34,25 @@ def test_the_demo_s_human_ellipsoid_jumps_where_its_tips_pass_near_a_plane():
     # the tips' flatness: their third singular value about their mean, smallest near the jump
     flat = np.array([np.linalg.svd(p - p.mean(axis=0), compute_uv=False)[2] for p in traj.p_h])
     assert abs(int(np.argmin(flat)) - int(jumps[0])) <= 3
+
+
+@pytest.mark.parametrize("n", [9, 16, 20, 45])
+def test_every_joint_of_joints_png_has_its_own_colour_and_line_style(tmp_path, monkeypatch, n):
+    """16-20 joints (the paradigmatic hand, DLR/HIT II) and more: no two joint lines of a
+    plot share their (colour, line style), so each legend entry names one line."""
+    from matplotlib.colors import to_rgba
+
+    from synergy_kin.io import plots
+
+    figures = []
+    monkeypatch.setattr(plots.plt, "close", figures.append)  # keep the figure to read it
+    t = np.linspace(0.0, 1.0, 5)
+    q = np.outer(t, np.arange(n) + 1.0)
+    names = tuple(f"j{i}" for i in range(n))
+    traj = sk.Trajectory({"t": t, "q_h": q, "q_r": q}, human_joints=names, robot_joints=names)
+    plots.plot_joints(traj, tmp_path / "joints.png")
+    (fig,) = figures
+    for ax in fig.axes:
+        styles = [(to_rgba(line.get_color()), line.get_linestyle()) for line in ax.get_lines()]
+        assert len(styles) == n and len(set(styles)) == n
+    assert (tmp_path / "joints.png").stat().st_size > 0

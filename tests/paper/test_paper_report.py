@@ -37,7 +37,8 @@ def test_write_quality_report_writes_tables_figure_and_parameters(tmp_path, smal
     md = (out / "quality_report.md").read_text()
     assert "## Table I" in md and "### modular hand" in md and "## Fig. 4" in md
     for key, value in small_results.params.as_dict().items():
-        assert f"- {key} = {value!r}" in md
+        (line,) = [ln for ln in md.splitlines() if ln.startswith(f"- {key} = {value!r}")]
+        assert len(line.partition(": ")[2].strip()) > 5, line  # each parameter said, none blank
     table = small_results.tables[0]
     assert table.markdown() in md
     assert f"k_sc = {table.setup.k_sc:.4f}" in md and "test basis" in md

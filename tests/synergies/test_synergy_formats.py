@@ -146,7 +146,7 @@ def test_bad_files(tmp_path, hand):
     (tmp_path / "binary.csv").write_bytes(b"\xff\xfe\x00\x81")
     cases.append((tmp_path / "binary.csv", "cannot read binary.csv"))
     (tmp_path / "ragged.csv").write_text("1,2\n3\n")
-    cases.append((tmp_path / "ragged.csv", "line 2 has 1 values"))
+    cases.append((tmp_path / "ragged.csv", "line 2 has 1 value, the first row 2"))
     (tmp_path / "word.csv").write_text("1,2\n3,x\n")
     cases.append((tmp_path / "word.csv", "line 2: 'x' is not a number"))
     (tmp_path / "empty.csv").write_text("# nothing\n")

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from synergy_kin._files import numpy_read_error, open_npz
+from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import N_LANDMARKS
@@ -119,7 +120,9 @@ class TrackedRecording:
         """Write the recording to ``path`` (``.npz``), atomically; returns the path."""
         path = Path(path)
         if path.suffix.lower() != ".npz":
-            raise OutputError(f"a tracked recording is written as .npz, not {str(path)!r}")
+            raise OutputError(
+                f"a tracked recording is written as .npz, not {str(path)!r}; name it .npz"
+            )
         return write_atomic(path, self.npz_bytes(), TRACKED_RECORDING, force=force)
 
     def as_recording(self) -> Recording:
@@ -209,7 +212,7 @@ def collect(
     )
     if rec.n_detected == 0:
         raise ConfigurationError(
-            f"{source}: no hand in any of its {len(rec)} frames; film the hand in view (the whole "
-            "palm), or lower the minimum score"
+            f"{source}: no hand in any of its {counted(len(rec), 'frame')}; film the hand in view "
+            "(the whole palm), or lower the minimum score"
         )
     return rec
