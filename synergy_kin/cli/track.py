@@ -8,10 +8,12 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._text import counted
 from synergy_kin.cli.console import Progress, note, warnings_to_stderr
 from synergy_kin.cli.detection import (
     add_detection_options,
     add_source_options,
+    ctrl_c_stops,
     detector,
     smoothing,
     source,
@@ -58,18 +60,20 @@ def _cmd_track(args: argparse.Namespace) -> int:
             )
             if isinstance(images, Camera) and not args.quiet:
                 note(f"tracking {images.name}: press Ctrl-C to stop")
-            with Progress("tracking", quiet=args.quiet) as progress:
+            with ctrl_c_stops(images) as ctrl_c, Progress(
+                "tracking", quiet=args.quiet
+            ) as progress:
                 recording, wall = record(images, finder, overlay, progress)
             written = [str(recording.save(args.out, force=args.force))]
             if overlay is not None:
                 written.append(str(overlay.path))
     stats = finder.stats
-    if isinstance(images, Camera) and images.interrupted and not args.quiet:
-        note(f"stopped by Ctrl-C after {len(recording)} frames")
+    if ctrl_c.interrupted and not args.quiet:
+        note(f"stopped by Ctrl-C after {counted(len(recording), 'frame')}")
     extra = f", {recording.dropped} dropped" if isinstance(images, Camera) else ""
     print(
-        f"{images.name}: {len(recording)} frames{extra}, {recording.n_detected} with the "
-        f"{args.hand} hand ({100.0 * recording.n_detected / len(recording):.1f} %), detection "
+        f"{images.name}: {counted(len(recording), 'frame')}{extra}, {recording.n_detected} with "
+        f"the {args.hand} hand ({100.0 * recording.n_detected / len(recording):.1f} %), detection "
         f"{stats.fps:.1f} frames/s ({len(recording) / wall:.1f} in all); wrote "
         f"{', '.join(written)}"
     )

@@ -24,7 +24,7 @@ import pinocchio as pin
 from synergy_kin._math import rotation
 from synergy_kin.errors import HandError, HandWarning
 from synergy_kin.hands.collision import CollisionModel
-from synergy_kin.hands.description import MESH_DIRS_HINT
+from synergy_kin.hands.description import missing_meshes_message
 from synergy_kin.hands.frame import estimate_hand_frame
 from synergy_kin.hands.model import HandModel
 from synergy_kin.hands.points import PointSet
@@ -128,9 +128,7 @@ class Hand(HandModel):
         self.hand_frame.setflags(write=False)
         if self.missing_meshes:
             warnings.warn(
-                f"{name}: meshes not found ({len(self.missing_meshes)}, first "
-                f"{self.missing_meshes[0]}); the kinematics work and a view draws the hand from "
-                f"its kinematics (links as sticks): to see the meshes, {MESH_DIRS_HINT}",
+                missing_meshes_message(name, self.missing_meshes, self.package_dirs, self.source),
                 HandWarning,
                 stacklevel=2,
             )

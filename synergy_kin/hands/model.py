@@ -24,6 +24,7 @@ import pinocchio as pin
 import yourdfpy
 
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
+from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, FrameError, HandError
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
 from synergy_kin.hands.description import (
@@ -133,8 +134,8 @@ class HandModel:
             )
         if root_link is not None:
             self.notes.append(
-                f"root link {root_link}: {len(self.coupling.independent)} joints below it move, "
-                f"{len(self.locked)} others are fixed at 0"
+                f"root link {root_link}: {counted(len(self.coupling.independent), 'joint')} below "
+                f"it can move, {counted(len(self.locked), 'other')} fixed at 0"
             )
         self._index_joints(movable)
         self._choose_tips(structure, joints, tip_frames)

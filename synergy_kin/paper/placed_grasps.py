@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from synergy_kin._text import counted
 from synergy_kin.grasp import GraspAnalysis
 from synergy_kin.hands import Hand
 from synergy_kin.paper.analysis import analyse_hand_grasp
@@ -152,7 +153,8 @@ class PlacedGrasps(GraspSource[PlacedGrasp]):
         return [
             "Parameters:",
             "",
-            f"- synergy basis: {results.synergy_name} ({results.n_synergies} synergies)",
+            f"- synergy basis: {results.synergy_name} "
+            f"({counted(results.n_synergies, 'synergy', 'synergies')})",
             *results.params.describe(),
             "- external wrench: none (w = 0); contacts: hard finger",
             "",

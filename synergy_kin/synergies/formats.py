@@ -54,6 +54,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._files import numpy_read_error, open_npz
+from synergy_kin._text import counted
 from synergy_kin.errors import SynergyError
 from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
@@ -189,7 +191,8 @@ def _read_csv(path: Path) -> dict[str, Any]:
     for lineno, v in values:
         if len(v) != width:
             raise SynergyError(
-                f"{path.name} line {lineno} has {len(v)} values, the first row {width}; give every "
+                f"{path.name} line {lineno} has {counted(len(v), 'value')}, the first row {width}; "
+                "give every "
                 "row the same number of columns"
             )
     table = np.array([v for _, v in values], dtype=float).reshape(len(values), width)
@@ -199,8 +202,8 @@ def _read_csv(path: Path) -> dict[str, Any]:
         labels = [c.lower() for c in (header[1:] if named else header)]
         if len(labels) != width:
             raise SynergyError(
-                f"{path.name}: the header labels {len(labels)} columns but the rows have {width}; "
-                "label every value column"
+                f"{path.name}: the header labels {counted(len(labels), 'column')} but the rows "
+                f"have {width}; label every value column"
             )
     if labels is not None and "mean" in labels:
         j = labels.index("mean")
@@ -220,13 +223,12 @@ def _read_npy(path: Path) -> dict[str, Any]:
 
 
 def _read_npz(path: Path) -> dict[str, Any]:
-    try:
-        with np.load(path, allow_pickle=False) as npz:
+    give = "a numpy archive of numeric arrays"
+    with open_npz(path, SynergyError, give) as npz:
+        try:
             arrays = {k: npz[k] for k in npz.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise SynergyError(
-            f"cannot read {path.name} as .npz ({exc}); give a numpy archive"
-        ) from None
+        except (OSError, ValueError, zipfile.BadZipFile) as exc:
+            raise SynergyError(numpy_read_error(path, ".npz", exc, give)) from None
     if "S" not in arrays:
         raise SynergyError(
             f"{path.name} has no array 'S' (found: {', '.join(sorted(arrays)) or 'none'}); store "

@@ -94,6 +94,9 @@ def data(tmp_path_factory) -> Data:
     np.save(d / "object.npy", np.array([{"frames": 1}], dtype=object), allow_pickle=True)
     np.save(d / "twenty.npy", kp_rec.frames[:, :20])  # (T, 20, 3)
     np.save(d / "mm.npy", kp_rec.frames * 1000.0)
+    np.save(d / "cm.npy", kp_rec.frames * 100.0)
+    (d / "text.npy").write_text("0.1,0.2,0.3\n")  # a CSV given a NumPy name
+    (d / "text.npz").write_text("0.1,0.2,0.3\n")
     (d / "kp.json").write_text(json.dumps(kp_rec.frames.tolist()))
     (d / "kp.pkl").write_bytes(b"\x80\x04N.")  # pickle of None
     return Data(d, kp, ang, t, names, R)
@@ -514,9 +517,15 @@ BAD = {  # name: (argv after `retarget --robot modular`, fragments of the one-li
     "missing file": (["--keypoints", "{missing.npy}", "--fps", "30"], ["missing.npy", "not found"]),
     "wrong suffix": (["--keypoints", "{kp.json}", "--fps", "30"], ["kp.json", ".json"]),
     "pickle suffix": (["--keypoints", "{kp.pkl}", "--fps", "30"], ["kp.pkl", "pickled"]),
-    "pickled npy": (["--keypoints", "{object.npy}", "--fps", "30"], ["object.npy", "cannot read"]),
+    "pickled npy": (["--keypoints", "{object.npy}", "--fps", "30"],
+                    ["object.npy", "cannot read", "Python objects", "never unpickled"]),
+    "text as npy": (["--keypoints", "{text.npy}", "--fps", "30"],
+                    ["text.npy", "not a NumPy .npy", "looks like text: '0.1,0.2,0.3'", ".csv"]),
+    "text as npz": (["--keypoints", "{text.npz}", "--fps", "30"],
+                    ["text.npz", "not a NumPy .npz", "looks like text", ".csv"]),
+    "centimetres": (["--keypoints", "{cm.npy}", "--fps", "30"], ["centimetres", "divide by 100"]),
     "shape T,20,3": (["--keypoints", "{twenty.npy}", "--fps", "30"], [f"({T}, 20, 3)", "21"]),
-    "millimetres": (["--keypoints", "{mm.npy}", "--fps", "30"], ["millimetres"]),
+    "millimetres": (["--keypoints", "{mm.npy}", "--fps", "30"], ["millimetres", "by 1000"]),
     "angles as keypoints": (["--keypoints", "{ang.npy}", "--fps", "30"], [f"({T}, 20)"]),
     "keypoints as angles": (["--joint-angles", "{kp.npy}", "--fps", "30"], [f"({T}, 21, 3)"]),
     "both inputs": ([*KP, "--joint-angles", "{ang.npy}"], ["--keypoints", "--joint-angles"]),
@@ -567,6 +576,7 @@ def test_bad_input_gives_one_line_exit_2_and_leaves_nothing(capsys, tmp_path, da
     assert len(lines) == 1 and lines == error_lines(err), err
     for fragment in fragments:
         assert fragment in lines[0], (fragment, lines[0])
+    assert "allow_pickle" not in lines[0]  # numpy's advice: this project never unpickles
     assert list(work.iterdir()) == []  # no output directory, HTML file or temporary
 
 
@@ -582,3 +592,40 @@ def test_refused_run_creates_no_parent_directories(capsys, tmp_path, data):
     )  # fmt: skip
     assert code == 2 and len(error_lines(err)) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_summary_says_the_pinch_in_frames_and_a_percentage(capsys, tmp_path):
+    """"pinch closed in 25 of 27 frames (93 %)": counts of retarget.json's pinch, not its share
+    written as if it were a count ("0.93 of 27 frames")."""
+    kp, _ = synthetic_recording("pinch", seconds=1.0, fps=FPS, dropped=0.0, seed=3)
+    frames = kp.frames.copy()
+    # the synthetic pinch stops 4-5 cm short: its second half brought to 1 cm, index tip (8)
+    # toward thumb tip (4), so that some frames are pinches
+    gap = frames[15:, 8] - frames[15:, 4]
+    frames[15:, 8] = frames[15:, 4] + 0.01 * gap / np.linalg.norm(gap, axis=1, keepdims=True)
+    np.save(tmp_path / "pinch.npy", frames)
+    out = tmp_path / "run"
+    code, stdout, err = run(capsys, "retarget", "--robot", "modular", "--keypoints",
+                            tmp_path / "pinch.npy", "--fps", "30", "--out", out)  # fmt: skip
+    assert code == 0, err
+    pinch = json.loads((out / "retarget.json").read_text())["fidelity"]["pinch"]
+    frames = int(pinch["frames"])
+    assert frames > 1
+    closed = round(pinch["closed"] * frames)
+    assert abs(closed - pinch["closed"] * frames) < 1e-9  # a share of whole frames
+    assert f"pinch closed in {closed} of {frames} frames (" in stdout, stdout
+    assert re.search(rf"pinch closed in {closed} of {frames} frames \(\d+ %\)", stdout)
+
+
+@pytest.mark.parametrize(
+    ("closed", "frames", "said"),
+    [(25, 27, "25 of 27 frames (93 %)"), (0, 5, "0 of 5 frames (0 %)"),
+     (1, 1, "1 of 1 frame (100 %)"), (249, 250, "249 of 250 frames (99 %)"),
+     (1, 250, "1 of 250 frames (1 %)")],
+)  # fmt: skip
+def test_the_pinch_share_is_never_rounded_to_all_or_none(closed, frames, said):
+    from synergy_kin.cli.retarget import pinch_closed
+
+    assert pinch_closed({"frames": float(frames), "closed": closed / frames}) == (
+        f"pinch closed in {said}"
+    )
