@@ -15,6 +15,7 @@ import hashlib
 import zipfile
 from pathlib import Path
 
+from synergy_kin._files import numpy_file_problem, numpy_read_error
 from synergy_kin.errors import ConfigurationError
 
 __all__ = [
@@ -53,20 +54,31 @@ def _from_shape(shape: tuple[int, ...], name: str) -> str:
     )
 
 
+_GIVE = "a numeric array of keypoints or joint angles written by numpy, or a .csv"
+
+
+def _not_numpy(path: Path, kind: str) -> None:
+    """Refuse a file named as NumPy's that is not (text, a pickle, empty ...), naming it."""
+    problem = numpy_file_problem(path, kind)
+    if problem is not None:
+        raise ConfigurationError(
+            f"cannot read {path.name}: it is not a NumPy {kind} file ({problem}); give {_GIVE}"
+        )
+
+
 def _npy_kind(path: Path) -> str:
     import numpy as np
 
+    _not_numpy(path, ".npy")
     try:
         arr = np.load(path, mmap_mode="r", allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise ConfigurationError(
-            f"cannot read {path.name} as .npy ({exc}); give a numeric array of keypoints or "
-            "joint angles"
-        ) from None
+    except (OSError, ValueError, EOFError) as exc:
+        raise ConfigurationError(numpy_read_error(path, ".npy", exc, _GIVE)) from None
     return _from_shape(tuple(arr.shape), path.name)
 
 
 def _npz_kind(path: Path) -> str:
+    _not_numpy(path, ".npz")
     try:
         with zipfile.ZipFile(path) as zf:
             names = {n.removesuffix(".npy") for n in zf.namelist()}

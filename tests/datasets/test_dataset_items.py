@@ -202,3 +202,15 @@ def test_unknown_robots_and_solvers_stop_the_run_before_it_starts(tmp_path):
     with pytest.raises(UsageError, match="no robot hand given"):
         plan_batch([tmp_path / "a.npy"], None, tmp_path / "out")
     assert not (tmp_path / "out").exists()
+
+
+def test_a_text_file_named_npy_in_a_dataset_is_said_to_be_text(tmp_path):
+    """A dataset's recording named .npy that numpy did not write: what it is, and no
+    allow_pickle advice (numpy's own text)."""
+    path = tmp_path / "rec.npy"
+    path.write_text("1,2,3\n4,5,6\n")
+    with pytest.raises(ConfigurationError) as info:
+        recording_kind(path)
+    message = str(info.value)
+    assert "looks like text" in message and "allow_pickle" not in message
+    assert "\n" not in message
