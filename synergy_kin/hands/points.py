@@ -11,7 +11,6 @@ on its joint first), so both agree with Pinocchio to the last bit.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -53,6 +52,10 @@ class PointSet:
         Whether each point is at an offset from its frame's origin (n,).
     supports
         The velocity coordinates that move each point (n, nv).
+    frame_ids, joint_ids
+        :attr:`frames` and :attr:`joints` as Python ints (what Pinocchio's bindings take fastest).
+    any_offset
+        Whether any point is at an offset from its frame's origin.
     """
 
     points: tuple[ReferencePoint, ...]
@@ -61,6 +64,9 @@ class PointSet:
     local: np.ndarray
     offset: np.ndarray
     supports: np.ndarray
+    frame_ids: tuple[int, ...]
+    joint_ids: tuple[int, ...]
+    any_offset: bool
 
     @classmethod
     def resolve(
@@ -91,9 +97,17 @@ class PointSet:
                 joint = model.joints[j]
                 if j > 0 and joint.nv > 0:
                     supports[i, joint.idx_v : joint.idx_v + joint.nv] = True
+        return cls._made(refs, frames, joints, local, offset, supports)
+
+    @classmethod
+    def _made(
+        cls, refs: tuple[ReferencePoint, ...], frames: np.ndarray, joints: np.ndarray,
+        local: np.ndarray, offset: np.ndarray, supports: np.ndarray,
+    ) -> PointSet:  # fmt: skip
         for arr in (frames, joints, local, offset, supports):
             arr.setflags(write=False)
-        return cls(refs, frames, joints, local, offset, supports)
+        return cls(refs, frames, joints, local, offset, supports, tuple(frames.tolist()),
+                   tuple(joints.tolist()), bool(offset.any()))  # fmt: skip
 
     def __len__(self) -> int:
         return len(self.points)
@@ -115,31 +129,3 @@ class PointSet:
             for f, j, t, off in zip(self.frame_ids, self.joint_ids, self.local, self.offset,
                                     strict=True)
         ])  # fmt: skip
-
-    @property
-    def frame_ids(self) -> list[int]:
-        """The frame ids as Python ints (what Pinocchio's bindings take fastest)."""
-        return self._ids[0]
-
-    @property
-    def joint_ids(self) -> list[int]:
-        """The parent joint ids as Python ints."""
-        return self._ids[1]
-
-    @property
-    def any_offset(self) -> bool:
-        """Whether any point is at an offset from its frame's origin."""
-        return self._ids[2]
-
-    @functools.cached_property
-    def _ids(self) -> tuple[list[int], list[int], bool]:
-        return self.frames.tolist(), self.joints.tolist(), bool(self.offset.any())
-
-    def subset(self, indices: Sequence[int]) -> PointSet:
-        """The points ``indices`` of this set, in that order."""
-        idx = np.asarray(list(indices), dtype=np.int64)
-        parts = [a[idx].copy() for a in (self.frames, self.joints, self.local, self.offset,
-                                          self.supports)]  # fmt: skip
-        for arr in parts:
-            arr.setflags(write=False)
-        return PointSet(tuple(self.points[int(i)] for i in idx), *parts)
