@@ -1,12 +1,14 @@
 """load_hand: the one entry point that builds a :class:`~synergy_kin.hands.Hand`.
 
 A hand is immutable, so a process loads each one once: the same source with the same options
-(and the file unchanged: its size and modification time) gives the same :class:`Hand` back.
+(and the file unchanged: its size and modification time) gives the same :class:`Hand` back, and
+the warnings its build gave (meshes not found, a mimic joint kept independent) again.
 """
 
 from __future__ import annotations
 
 import functools
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -64,12 +66,15 @@ def load_hand(
         immutable).
     """
     points = None if reference_points is None else _points_key(reference_points)
-    return _load(
+    hand, caught = _load(
         str(source), _file_key(source), points,
         tuple(sorted((str(k), str(v)) for k, v in (xacro_args or {}).items())),
         None if start is None else tuple(float(v) for v in start),
         mimic, name, root_link, tuple(str(d) for d in package_dirs or ()),
     )  # fmt: skip
+    for warning in caught:
+        warnings.warn(warning.message, warning.category, stacklevel=2)
+    return hand
 
 
 def _points_key(points: Sequence[ReferencePointLike] | str) -> tuple[ReferencePoint, ...]:
@@ -100,11 +105,14 @@ def _load(
     name: str | None,
     root_link: str | None,
     package_dirs: tuple[str, ...],
-) -> Hand:
+) -> tuple[Hand, tuple[warnings.WarningMessage, ...]]:
     """:func:`load_hand` of hashable arguments, once per process for each (``file_key``: the
-    file as it is now)."""
-    return _build(source, reference_points, dict(xacro_args), start, mimic, name, root_link,
-                  package_dirs)  # fmt: skip
+    file as it is now), and the warnings of the build."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        hand = _build(source, reference_points, dict(xacro_args), start, mimic, name, root_link,
+                      package_dirs)  # fmt: skip
+    return hand, tuple(caught)
 
 
 def _build(
