@@ -1,4 +1,5 @@
-"""The parallel warm-up compiles exactly the kernels a mapping step asks for."""
+"""The parallel warm-up compiles, from the calls the kernel modules declare and importing nothing
+above them, exactly the kernels a mapping and a retargeting ask for."""
 
 from __future__ import annotations
 
@@ -8,8 +9,23 @@ import sys
 
 from conftest import ROOT
 
-# Records the name of every kernel numba compiles from here on.
-LISTEN = """
+# In a fresh numba cache: precompile() loads the kernels and nothing else of the library (but
+# what ``import synergy_kin`` loads, and the public module naming the warm-up), then records the
+# name of every kernel numba compiles from there on.
+PRELUDE = """
+import sys
+import numpy as np
+import synergy_kin
+before = set(sys.modules)
+from synergy_kin import warmup
+assert warmup.is_cold(GROUPS)
+assert warmup.precompile(groups=GROUPS)
+loaded = {m for m in set(sys.modules) - before if m.startswith("synergy_kin.")}
+kernels = {m for m in loaded if m.split(".")[:2] == ["synergy_kin", "_kernels"]}
+above = loaded - kernels - {"synergy_kin.warmup"}
+assert not above, sorted(above)
+assert "synergy_kin._kernels.kinematics" in loaded
+
 from numba.core import event
 compiled = []
 class Listener(event.Listener):
@@ -18,16 +34,12 @@ class Listener(event.Listener):
     def on_end(self, ev):
         pass
 event.register("numba:compile", Listener())
+import synergy_kin as sk
 """
 
-# A mapping after precompile() in a fresh numba cache: it must compile nothing (the warm-up's
-# signatures are the run's), and precompile() again must find the cache warm.
-SCRIPT = """
-import numpy as np
-from synergy_kin import warmup
-assert warmup.is_cold()
-assert warmup.precompile()
-{listen}import synergy_kin as sk
+# A mapping after the warm-up must compile nothing (the declared calls are the run's), and
+# precompile() again must find the cache warm.
+MAPPING = """
 human = sk.load_hand("paradigmatic")
 for robot, method, solver in (("modular", "ellipsoid", "dls"), ("allegro_right", "ellipsoid", "qp"),
                               ("dlr_hit2", "sphere", "dls")):
@@ -37,25 +49,10 @@ for robot, method, solver in (("modular", "ellipsoid", "dls"), ("allegro_right",
     mapper.run(zdot, duration=0.05, dt=0.01)
 print("COMPILED", sorted(set(compiled)))
 assert not warmup.is_cold() and not warmup.precompile()
-""".replace("{listen}", LISTEN)
+"""
 
-
-def test_a_mapping_after_the_warm_up_compiles_nothing(tmp_path):
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"), SYNERGY_KIN_PRECOMPILE="1")
-    proc = subprocess.run(
-        [sys.executable, "-c", SCRIPT], env=env, cwd=ROOT, capture_output=True, text=True,
-        timeout=600,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert "COMPILED []" in proc.stdout, proc.stdout
-
-
-# The same for a retargeting run (both routes, keypoints and angles) after precompile(RETARGETING).
-RETARGET_SCRIPT = """
-from synergy_kin import warmup
-assert warmup.is_cold(warmup.RETARGETING)
-assert warmup.precompile(groups=warmup.RETARGETING)
-{listen}import synergy_kin as sk
+# The same for a retargeting run (both routes, keypoints and angles).
+RETARGETING = """
 from synergy_kin.human import synthetic_recording
 keypoints, angles = synthetic_recording("synergies", seconds=0.5)
 for robot in ("allegro_right", "dlr_hit2"):
@@ -65,14 +62,25 @@ for robot in ("allegro_right", "dlr_hit2"):
     sk.Retargeter(hand, "synergies").run(angles.frames, t=angles.t)
 print("COMPILED", sorted(set(compiled)))
 assert not warmup.is_cold(warmup.RETARGETING)
-""".replace("{listen}", LISTEN)
+"""
 
 
-def test_a_retargeting_after_the_warm_up_compiles_nothing(tmp_path):
+def _after_the_warm_up(groups: str, run: str, tmp_path) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"), SYNERGY_KIN_PRECOMPILE="1")
-    proc = subprocess.run(
-        [sys.executable, "-c", RETARGET_SCRIPT], env=env, cwd=ROOT, capture_output=True,
-        text=True, timeout=900,
+    script = PRELUDE.replace("GROUPS", f"warmup.{groups}") + run
+    return subprocess.run(
+        [sys.executable, "-c", script], env=env, cwd=ROOT, capture_output=True, text=True,
+        timeout=900,
     )  # fmt: skip
+
+
+def test_the_warm_up_loads_only_kernels_and_a_mapping_after_it_compiles_nothing(tmp_path):
+    proc = _after_the_warm_up("MAPPING", MAPPING, tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "COMPILED []" in proc.stdout, proc.stdout
+
+
+def test_the_warm_up_loads_only_kernels_and_a_retargeting_after_it_compiles_nothing(tmp_path):
+    proc = _after_the_warm_up("RETARGETING", RETARGETING, tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "COMPILED []" in proc.stdout, proc.stdout

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
+from synergy_kin._kernels.samples import fortran, generator
 
 __all__ = ["distance_rows", "pair_motion", "pairs_moving_beyond", "unsure_pairs"]
 
@@ -80,3 +81,50 @@ def pairs_moving_beyond(step, pairs, skip, room, first, second, sweep):
             out[n] = k
             n += 1
     return out[:n]
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls): a retargeting's self-collision limit
+# and pinch (HandState in hands/state.py); all arrays C-contiguous but Pinocchio's Jacobians
+
+
+def _pairs(nq: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Three pairs of four geometries: their first and second geometries (int64), the
+    geometries' sweep bounds (G, nq) [m/rad] (one unbounded), the pairs' last distances [m]."""
+    first = np.array([0, 0, 1], dtype=np.int64)
+    second = np.array([2, 3, 3], dtype=np.int64)
+    sweep = 0.05 * generator(2).random((4, nq))
+    sweep[3, 0] = np.inf
+    return first, second, sweep, np.array([0.004, 0.02, 0.05])
+
+
+@calls(distance_rows, runs=("retargeting",))
+def _distance_rows_calls() -> Examples:
+    """``HandState.distance_jacobians``: ``data.J`` (6, nv) in Fortran order, the pairs'
+    supports (k, nv, bool), witness points and normals (k, 3)."""
+    rng = generator(3)
+    normals = rng.normal(size=(2, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    supports = rng.random((2, 2, 5)) < 0.5
+    return [(fortran(rng.normal(size=(6, 5))), supports[0], supports[1],
+             0.05 * rng.normal(size=(2, 3)), 0.05 * rng.normal(size=(2, 3)), normals)]  # fmt: skip
+
+
+@calls(unsure_pairs, runs=("retargeting",))
+def _unsure_pairs_calls() -> Examples:
+    """``HandState.unsure_pairs``: q (nq,), each pair's joints when last computed (P, nq), its
+    distances then, the pairs' geometries, the sweep bounds; reach a Python float [m]."""
+    first, second, sweep, last = _pairs()
+    q = np.array([0.1, 0.2, 0.3, 0.4])
+    ref = np.tile(q - 0.01, (3, 1))
+    return [(q, ref, last, first, second, sweep, 0.01)]
+
+
+@calls(pairs_moving_beyond, runs=("retargeting",))
+def _pairs_moving_beyond_calls() -> Examples:
+    """``HandState.pairs_moving_beyond``: a joint step (nq,), pair indices (int64), the pairs to
+    skip (bool), the room of each [m], the pairs' geometries and the sweep bounds."""
+    first, second, sweep, _ = _pairs()
+    pairs = np.array([0, 2], dtype=np.int64)
+    step = np.array([0.0, 0.02, -0.01, 0.0])
+    return [(step, pairs, np.array([False, False]), np.array([1e-4, 1e-2]), first, second,
+             sweep)]  # fmt: skip

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
+from synergy_kin._kernels.samples import fingertips, fortran, generator, rotation
 
 __all__ = ["configuration", "point_kinematics"]
 
@@ -62,3 +63,36 @@ def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos,
             for a in range(3):
                 jac[3 * i + a, k] += g * (R[0, a] * jx + R[1, a] * jy + R[2, a] * jz)
     return pos, jac
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls)
+
+
+def _coupling() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A hand of 4 independent joints and one mimic (the 5th movable joint follows the 4th):
+    the Pinocchio index of each movable joint, the coupling's offsets and its non-zeros (rows,
+    columns, gains)."""
+    q_index = np.array([0, 1, 2, 3, 5], dtype=np.int64)
+    rows = np.arange(5, dtype=np.int64)
+    cols = np.array([0, 1, 2, 3, 3], dtype=np.int64)
+    return q_index, np.zeros(5), rows, cols, np.array([1.0, 1.0, 1.0, 1.0, 0.8])
+
+
+@calls(configuration)
+def _configuration_calls() -> Examples:
+    """``Hand.to_pinocchio`` (hands/hand.py), every step: the hand's joints q (nq,) and its
+    coupling, all C-contiguous, float64 but the int64 indices."""
+    q_index, offset, rows, cols, gains = _coupling()
+    return [(np.linspace(0.1, 0.4, 4), np.zeros(6), q_index, offset, rows, cols, gains)]
+
+
+@calls(point_kinematics)
+def _point_kinematics_calls() -> Examples:
+    """``Hand.point_kinematics`` (hands/hand.py), every step: Pinocchio's joint Jacobians
+    ``data.J`` (6, nv) in Fortran order, the points' world positions (n, 3) and their supports
+    (n, nv, bool), the coupling's non-zeros, the base placement; nq a Python int."""
+    rng = generator(1)
+    _, _, rows, cols, gains = _coupling()
+    J6 = fortran(rng.normal(size=(6, 5)))
+    supports = rng.random((5, 5)) < 0.6
+    return [(J6, fingertips(5), supports, rows, cols, gains, rotation(), np.zeros(3) + 0.01, 4)]

@@ -52,6 +52,7 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                     alpha += u[r, i] * u[r, i]
                     beta += u[r, j] * u[r, j]
                     gamma += u[r, i] * u[r, j]
+                # alpha, beta: sums of squares, so the root's argument is >= 0 (or NaN)
                 if gamma == 0.0 or abs(gamma) <= EPS * math.sqrt(alpha * beta):
                     continue
                 rotated = True
@@ -74,7 +75,7 @@ def svd_columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         acc = 0.0
         for r in range(m):
             acc += u[r, j] * u[r, j]
-        norms[j] = math.sqrt(acc)
+        norms[j] = math.sqrt(acc)  # a sum of squares
     for i in range(1, k):  # stable insertion sort, descending, moving columns of u and v along
         j = i
         while j > 0 and norms[j - 1] < norms[j]:

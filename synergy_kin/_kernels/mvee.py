@@ -26,11 +26,12 @@ import math
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
 from synergy_kin._kernels.layout import AXES, CENTER, SEMI_AXES, WEIGHTS
 from synergy_kin._kernels.linalg import EPS, svd_columns
 from synergy_kin._kernels.mvee_axes import match_previous
 from synergy_kin._kernels.mvee_dual import centre_and_cholesky, fit_weights, solve_dual
+from synergy_kin._kernels.samples import fingertips, readonly
 
 __all__ = ["hull", "direct_weights", "fit_direct", "fit"]
 
@@ -60,7 +61,9 @@ def hull(
             centred[i, k] = points[i, k] - centroid[k]
     u, s, vt = svd_columns(centred)
     # |p| <= |centroid| + s[0] bounds the coordinates whose rounding sets the noise floor.
-    scale = math.sqrt(centroid[0] ** 2 + centroid[1] ** 2 + centroid[2] ** 2) + s[0]
+    # (Products, not ``** 2``: Python's power raises on overflow where numba's gives inf.)
+    c0, c1, c2 = centroid[0], centroid[1], centroid[2]
+    scale = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2) + s[0]
     threshold = max(rank_tol * s[0], _ROUNDOFF_FACTOR * EPS * scale * math.sqrt(n))
     rank = 0
     for k in range(3):
@@ -170,6 +173,7 @@ def direct_weights(
         w = 1.0 - tau * tau
         f = df = 0.0
         for bj in b:
+            # 1 - w b_j is in [0, 1]: |tau| <= 1 (the bracket) and 0 <= b_j <= 1 (a_k largest)
             r = math.sqrt(1.0 - w * bj)
             q = 1.0 / (1.0 + r)
             f += bj * q
@@ -201,7 +205,7 @@ def direct_weights(
         if i == k:
             u[i] = 1.0 + tau
         else:
-            u[i] = 1.0 + math.sqrt(1.0 - w * b[j])
+            u[i] = 1.0 + math.sqrt(1.0 - w * b[j])  # in [0, 1], as in the loop
             j += 1
         total += u[i]
     return u / total, True
@@ -257,7 +261,9 @@ def _shape(centroid, sigma, vt, d, c, chol, g_max):
     B = V_d diag(sigma) sqrt(g_max) chol(S). The SVD of that factor, rather than an eigen-
     decomposition of B B^T, keeps thin semi-axes accurate relative to their own size.
     """
-    root = math.sqrt(g_max)
+    # g_max >= d > 0 at any dual solution (sum_i u_i g_i = d); NaN when the dual was singular,
+    # and a NaN shape then says the fit failed (numba's sqrt of a negative, spelled out)
+    root = math.sqrt(g_max) if g_max >= 0.0 else math.nan
     factor = np.zeros((d, d))
     for i in range(d):
         for j in range(i + 1):
@@ -329,7 +335,7 @@ def _closed_form(white, sigma, vt, centroid, d, tol, prev_weights, hint_ok):
         # A simplex: uniform weights are optimal. In whitened coordinates (U: orthonormal columns,
         # orthogonal to 1 but for rounding, whose mean c is negligible here) S = I / n and
         # g_i = n |z_i - c|^2 = d; the ellipsoid is sqrt(g_max / n) diag(sigma) on the basis V.
-        g_max = ug.max()
+        g_max = ug.max()  # >= 0: each g_i is a sum of non-negative terms (den > 0)
         root = math.sqrt(g_max / n)
         semi = sigma[:d] * root
         axes = np.ascontiguousarray(vt.T)
@@ -480,3 +486,42 @@ def fit(
         )
     _finish(points, axes, semi, centre, weights, d, thickness_fraction, has_prev, prev, out)
     return d, iterations, g_max / d - 1.0, converged
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls): the virtual ellipsoid's fit of a
+# hand's 3-5 points (objects/virtual_object.py: points (n, 3) C-contiguous float64, the options
+# Python floats, the previous fit's rank a Python int, its flag a bool, the output buffer fresh)
+
+
+def _fits(previous: bool, writable: bool) -> Examples:
+    """Fits of 3 (a plane), 4 (a simplex) and 5 points (one more): cold, the previous buffer the
+    layout's read-only stand-in; or warm from a previous fit of the same points moved, its buffer
+    read-only (a ``VirtualObject``'s) or ``writable`` (the tracking loop's lean fit)."""
+    out = []
+    for n in (3, 4, 5):
+        points = fingertips(n, n, flat=n == 3)
+        prev = readonly(np.zeros(WEIGHTS))
+        rank = -1
+        if previous:
+            prev = np.empty(WEIGHTS + n)
+            rank = fit_direct(points, 1e-6, 1e-9, 0.1, readonly(np.zeros(WEIGHTS)), -1, False,
+                              prev)[0]  # fmt: skip
+            points = points + 1e-3 * np.arange(3 * n).reshape(n, 3) / n
+            if not writable:
+                readonly(prev)
+        out.append((points, 1e-6, 1e-9, 0.1, prev, int(rank), previous, np.empty(WEIGHTS + n)))
+    return out
+
+
+@calls(fit_direct)
+def _fit_direct_calls() -> Examples:
+    """``fit_virtual_object("ellipsoid", ...)``, cold and warm (a mapping's step, a retargeting's
+    calibration)."""
+    return _fits(False, False) + _fits(True, False)
+
+
+@calls(fit_direct, runs=("retargeting",))
+def _fit_direct_lean_calls() -> Examples:
+    """``fit_shape("ellipsoid", ...)`` of a retargeting's frames, warm from the last frame's
+    (writable) buffer."""
+    return _fits(True, True)

@@ -10,15 +10,17 @@ import math
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
 from synergy_kin._kernels.layout import (
     AXES,
     CENTER,
     ROTATION,
     STRAIN,
     TRANSLATION,
+    WEIGHTS,
 )
 from synergy_kin._kernels.linalg import cholesky_solve, gram_cols, rmatvec
+from synergy_kin._kernels.samples import fingertips, readonly, rotation
 
 __all__ = [
     "MIN_AXIS_RATIO",
@@ -113,3 +115,28 @@ def normal_rates(A: np.ndarray, mask: np.ndarray, pdot: np.ndarray) -> tuple[np.
     for j in range(k):
         out[cols[j]] = y[j] * scale[j]
     return out, bool(np.all(np.isfinite(out)))
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls): the virtual objects' fits
+# (objects/virtual_object.py), in every run; points (n, 3) C-contiguous float64
+
+
+@calls(ellipsoid_matrix)
+def _ellipsoid_matrix_calls() -> Examples:
+    """``fit_virtual_object("ellipsoid", ...)``: A at the points from the fit's buffer
+    (:mod:`synergy_kin._kernels.layout`; writable, fresh from the fit)."""
+    out = []
+    for n in (3, 4, 5):
+        buf = np.zeros(WEIGHTS + n)
+        buf[CENTER : CENTER + 3] = 0.01
+        buf[AXES : AXES + 9] = rotation(n).reshape(-1)
+        out.append((fingertips(n, n), buf))
+    return out
+
+
+@calls(object_matrix)
+def _object_matrix_calls() -> Examples:
+    """``fit_virtual_object("sphere", ...)``: A of the sphere, its centre fresh from the fit, its
+    axes the layout's read-only identity."""
+    points = fingertips(5, 7)
+    return [(points, points.mean(axis=0), readonly(np.eye(3)), False)]

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
 from synergy_kin._kernels.linalg import (
     cholesky_factor,
     cholesky_solve,
@@ -21,6 +21,7 @@ from synergy_kin._kernels.linalg import (
     gram_rows,
     rmatvec,
 )
+from synergy_kin._kernels.samples import generator
 
 __all__ = [
     "DLS_OK",
@@ -127,3 +128,51 @@ def step_bounds(q, lower, upper, velocity, dt):
         # A configuration already past a limit may only move back: keep the box non-empty.
         lb[i] = min(max(-velocity[i], (lower[i] - q[i]) / dt), ub[i])
     return lb, ub
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls): the solvers (solvers/), in every run;
+# J (m, n) and every vector C-contiguous float64, the rank a Python int, the rest Python floats
+
+
+def _jacobians() -> list[tuple[np.ndarray, np.ndarray, int]]:
+    """A task's J and right-hand side: wide (fewer rows than joints), tall, and rank-deficient
+    by design (a coupled hand: its generic rank below its rows)."""
+    rng = generator(6)
+    wide, tall = rng.normal(size=(9, 16)), rng.normal(size=(15, 6))
+    deficient = rng.normal(size=(9, 4)) @ rng.normal(size=(4, 12))
+    return [(wide, rng.normal(size=9), 9), (tall, rng.normal(size=15), 6),
+            (deficient, rng.normal(size=9), 4)]  # fmt: skip
+
+
+@calls(dls)
+def _dls_calls() -> Examples:
+    """``DlsSolver.solve`` (solvers/dls.py): λ² to be found (-1) with or without a singularity
+    threshold, then given (after :func:`gram_sigma`)."""
+    return [(J, rhs, rank, 0.01, threshold, lam2) for J, rhs, rank in _jacobians()
+            for threshold, lam2 in ((0.01, -1.0), (0.0, -1.0), (0.0, 1e-4))]  # fmt: skip
+
+
+@calls(gram_sigma)
+def _gram_sigma_calls() -> Examples:
+    """``DlsSolver.lam2`` (solvers/dls.py), near a singularity: σ_rank(J) (rank 0: all)."""
+    return [(J, rank) for J, _, rank in _jacobians()] + [(_jacobians()[0][0], 0)]
+
+
+@calls(qp_objective)
+def _qp_objective_calls() -> Examples:
+    """``QpSolver.solve`` (solvers/qp.py): as :func:`dls`'s."""
+    return [(J, target, rank, 0.01, threshold, lam2) for J, target, rank in _jacobians()
+            for threshold, lam2 in ((0.01, -1.0), (0.0, 1e-4))]  # fmt: skip
+
+
+@calls(clip)
+def _clip_calls() -> Examples:
+    """``QpSolver`` (solvers/qp.py): its solution clipped to the box."""
+    return [(np.array([-2.0, 0.5, 3.0]), np.full(3, -1.0), np.full(3, 1.0))]
+
+
+@calls(step_bounds)
+def _step_bounds_calls() -> Examples:
+    """``JointLimits.step_bounds`` (solvers/limits/joint.py): q within and past its limits."""
+    lower, upper, velocity = np.zeros(4), np.full(4, 1.5), np.full(4, 2.0)
+    return [(np.array([0.5, -0.1, 1.6, 1.5]), lower, upper, velocity, 0.01)]

@@ -17,7 +17,8 @@ import math
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
+from synergy_kin._kernels.samples import fingertips, readonly
 
 __all__ = ["FEW_POINTS", "meb_few", "meb", "enclosing_ball"]
 
@@ -83,7 +84,7 @@ def _circumsphere(rel: np.ndarray, a: int, b: int, c: int, d: int):
     uu = ux * ux + uy * uy + uz * uz
     vv = vx * vx + vy * vy + vz * vz
     ww = wx * wx + wy * wy + wz * wz
-    if abs(det) <= 1e-12 * math.sqrt(uu * vv * ww) or det == 0.0:
+    if abs(det) <= 1e-12 * math.sqrt(uu * vv * ww) or det == 0.0:  # squared lengths: >= 0
         return 0.0, 0.0, 0.0, 0.0, False
     k = 0.5 / det
     ox = (uu * p0 + vv * q0 + ww * r0) * k
@@ -438,3 +439,20 @@ def enclosing_ball(
     if points.shape[0] <= FEW_POINTS:
         return meb_few(points, hint)
     return meb(points, hint)
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls)
+
+
+@calls(meb_few)
+def _meb_few_calls() -> Examples:
+    """The enclosing sphere of every virtual object (objects/virtual_object.py): 3-5 points
+    (n, 3) C-contiguous float64; the hint the layout's read-only empty support, or the previous
+    object's (read-only, a ``VirtualObject``'s)."""
+    out = []
+    for n in (3, 4, 5):
+        points = fingertips(n, 10 + n)
+        out.append((points, readonly(np.zeros(0, dtype=np.int64))))
+        _, _, support, _ = meb_few(points, readonly(np.zeros(0, dtype=np.int64)))
+        out.append((points + 1e-3, readonly(support)))
+    return out

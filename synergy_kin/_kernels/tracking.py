@@ -16,8 +16,9 @@ import math
 
 import numpy as np
 
-from synergy_kin._kernels.jit import kernel
+from synergy_kin._kernels.jit import Examples, calls, kernel
 from synergy_kin._kernels.linalg import svd_columns
+from synergy_kin._kernels.samples import fingertips, generator, readonly, rotation
 
 __all__ = ["kabsch", "shape_matrix", "carried_points", "tracking_task", "usable_points"]
 
@@ -40,7 +41,7 @@ def _complete_second(u: np.ndarray) -> None:
     dot = u[k, 0]
     for m in range(3):
         u[m, 1] -= dot * u[m, 0]
-    norm = math.sqrt(u[0, 1] ** 2 + u[1, 1] ** 2 + u[2, 1] ** 2)
+    norm = math.sqrt(u[0, 1] * u[0, 1] + u[1, 1] * u[1, 1] + u[2, 1] * u[2, 1])
     for m in range(3):
         u[m, 1] /= norm
 
@@ -185,3 +186,59 @@ def tracking_task(
             for c in range(nq):
                 task[r, c] = mean_j[d, c] + a * (J[r, c] - mean_j[d, c])
     return task, err
+
+
+# -- the calls a run makes (synergy_kin._kernels.jit.calls): a retargeting's frames
+# (human/retargeter.py, human/tracking.py); points (n, 3) and matrices C-contiguous float64,
+# scalars Python floats
+
+
+@calls(usable_points, runs=("retargeting",))
+def _usable_points_calls() -> Examples:
+    """``Retargeter``: is a frame's set of human points usable."""
+    return [(fingertips(5), 1e-6), (np.zeros((5, 3)), 1e-6)]
+
+
+@calls(shape_matrix, runs=("retargeting",))
+def _shape_matrix_calls() -> Examples:
+    """``Calibration``: the inverse shape of the human object at the calibration, from its axes
+    and semi-axes (a ``VirtualObject``'s, read-only)."""
+    axes, semi = readonly(rotation(1)), readonly(np.array([0.06, 0.03, 0.01]))
+    return [(axes, semi, 0.003, True), (axes, semi, 0.0, False)]
+
+
+def _human_object(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A stand-in of the human object's centre, axes and semi-axes at ``points`` (the lean fit's
+    buffer views: writable)."""
+    return points.mean(axis=0), rotation(2), np.array([0.07, 0.04, 0.01])
+
+
+@calls(carried_points, runs=("retargeting",))
+def _carried_points_calls() -> Examples:
+    """``ObjectTracker.targets``: the human points and object now, the calibration's (its
+    padded inverse shape as :func:`shape_matrix` gives it), the robot's points and centre then,
+    the scale, the robot's hand frame, each robot point's paired human point (int64, -1:
+    none)."""
+    rng = generator(7)
+    out = []
+    for tip_weight, n in ((0.5, 5), (0.0, 4)):
+        calib = fingertips(n, 20)
+        now = calib @ rotation(3).T + 0.01 + 1e-3 * rng.normal(size=(n, 3))
+        center, axes, semi = _human_object(now)
+        calib_center, calib_axes, calib_semi = _human_object(calib)
+        inverse = calib_axes @ np.diag(1.0 / (calib_semi + 0.002)) @ calib_axes.T
+        robot = fingertips(4, 21)
+        pairs = np.array([0, 1, -1, n - 1], dtype=np.int64)
+        out.append((now, center, axes, semi, 0.002, calib, calib_center, inverse, robot,
+                    robot.mean(axis=0), 1.3, rotation(4), pairs, tip_weight))  # fmt: skip
+    return out
+
+
+@calls(tracking_task, runs=("retargeting",))
+def _tracking_task_calls() -> Examples:
+    """``ObjectTracker.step``: the targets and the robot's points (n, 3), its Jacobian (3n, nq),
+    the centre weight and the gain."""
+    rng = generator(8)
+    points = fingertips(4, 22)
+    return [(points + 0.002 * rng.normal(size=(4, 3)), points, rng.normal(size=(12, 16)), 0.3,
+             1.0)]  # fmt: skip
