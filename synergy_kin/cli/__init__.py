@@ -95,13 +95,14 @@ def _run(argv: Sequence[str] | None) -> int:
 
 def entry() -> int:
     """The ``synergy-kin`` executable: :func:`main` in a process whose compiled kernels are
-    deferred (:func:`synergy_kin._kernels.jit.defer`), so that a first run after an install
-    starts at once while they compile in the background (``SYNERGY_KIN_COMPILE=wait`` compiles
+    deferred while numba's cache lacks them (:func:`synergy_kin._kernels.warmup.defer_if_cold`),
+    so that a first run after an install starts at once while they compile in the background,
+    and later runs call the machine code directly (``SYNERGY_KIN_COMPILE=wait`` compiles
     them first, in parallel; ``lazy`` leaves numba to compile each on first use)."""
     if os.environ.get("SYNERGY_KIN_COMPILE", "background") == "background":
-        from synergy_kin._kernels import jit
+        from synergy_kin._kernels import warmup
 
-        jit.defer()
+        warmup.defer_if_cold()
     code = main()
     if code == INTERRUPTED:
         # said and cleaned up already: leave now, before a finaliser that a second signal (or

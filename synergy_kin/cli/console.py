@@ -20,6 +20,7 @@ __all__ = [
     "Progress",
     "CompileNotice",
     "start_kernels",
+    "kernels_clause",
 ]
 
 #: The first word of every line the command line prints on stderr.
@@ -134,12 +135,12 @@ _NOTICE = CompileNotice()
 
 def start_kernels(groups: Sequence[str], quiet: bool = False) -> Callable[[], object] | None:
     """Get the compiled kernels of ``groups`` going for a run: in a process whose kernels are
-    deferred (the ``synergy-kin`` executable), a background compilation when numba's cache is
-    cold (returns its ``poll`` for :class:`Progress`); otherwise compile them first in parallel
-    (``SYNERGY_KIN_COMPILE`` unset or ``wait``) or leave numba to compile on demand
-    (``lazy``). Every compilation is said once on stderr, unless ``quiet``."""
-    from synergy_kin import warmup
-    from synergy_kin._kernels import jit
+    deferred (the ``synergy-kin`` executable on a cold cache), a background compilation of every
+    group, unless one runs already (returns its ``poll`` for :class:`Progress`); otherwise compile
+    them first in parallel (``SYNERGY_KIN_COMPILE=wait``, or a library caller) or leave numba to
+    compile on demand (``lazy``). The command that starts a compilation says so once on stderr,
+    unless ``quiet``; so does numba compiling a kernel the warm-up does not cover."""
+    from synergy_kin._kernels import jit, warmup
 
     if jit.is_deferred():
         compilation = warmup.BackgroundCompile(groups, notify=None if quiet else note)
@@ -157,8 +158,22 @@ def start_kernels(groups: Sequence[str], quiet: bool = False) -> Callable[[], ob
         if not quiet:
             note(
                 "first run after an install: compiling the per-step kernels (numba, in "
-                f"parallel: about {warmup.COMPILE_SECONDS // max(warmup._cpus(), 1)} s here)"
+                f"parallel: about {warmup.COMPILE_SECONDS // max(warmup.cpus(), 1)} s here)"
             )
         warmup.precompile(groups=groups)
     _NOTICE.listen(quiet)
     return None
+
+
+def kernels_clause() -> str:
+    """The clause of a run's summary line on how its kernels ran, empty when as machine code
+    throughout: a first run after an install ran them (partly) as plain Python, which is why it
+    was slower than the runs after it will be."""
+    from synergy_kin._kernels import jit
+
+    seconds = jit.python_seconds()
+    if seconds is None:
+        return ""
+    if jit.is_deferred():
+        return " (kernels as plain Python, numba's cache not filled yet: slower per step)"
+    return f" (kernels as plain Python for the first {seconds:.1f} s, until numba's cache had them)"

@@ -8,7 +8,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
+from synergy_kin.cli.console import (
+    Progress,
+    kernels_clause,
+    note,
+    start_kernels,
+    warnings_to_stderr,
+)
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.outputs import add_force_option, check_run_outputs
 from synergy_kin.cli.values import (
@@ -119,7 +125,7 @@ def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajecto
     where = "" if args.out is None else f"; outputs in {out}/"
     print(
         f"{mapper.human.name} -> {mapper.robot.name} ({args.method}, {args.solver}): "
-        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples{where}"
+        f"k_sc = {traj.k_sc[0]:.4f}, {len(traj)} samples{kernels_clause()}{where}"
     )
     if args.html:
         from synergy_kin import viz

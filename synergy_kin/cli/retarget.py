@@ -9,7 +9,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
+from synergy_kin.cli.console import (
+    Progress,
+    kernels_clause,
+    note,
+    start_kernels,
+    warnings_to_stderr,
+)
 from synergy_kin.cli.detection import add_detection_options, add_source_options, detector, source
 from synergy_kin.cli.hands import add_hand_options, load, robot_source_of
 from synergy_kin.cli.outputs import add_force_option, check_run_outputs
@@ -196,7 +202,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     print(
         f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name}): "
         f"{record['frames']} frames, {record['frames_held']} held, "
-        f"{record['us_per_frame']['median']:.0f} us/frame median; aperture r "
+        f"{record['us_per_frame']['median']:.0f} us/frame median{kernels_clause()}; aperture r "
         f"{_shown(fid['aperture_r'])}, spread r {_shown(fid['spread_r'])}{closed}; outputs in "
         f"{out}/"
     )

@@ -26,11 +26,15 @@ def _cli(argv: list[str], env: dict[str, str], cwd) -> subprocess.CompletedProce
     )  # fmt: skip
 
 
-def _cold(env: dict[str, str]) -> bool:
-    code = "from synergy_kin import warmup; print(warmup.is_cold(warmup.MAPPING))"
+def _cold(env: dict[str, str], groups: str = "MAPPING") -> bool:
+    code = f"from synergy_kin import warmup; print(warmup.is_cold(warmup.{groups}))"
     out = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True,
                          text=True, timeout=300)  # fmt: skip
     return out.stdout.strip() != "False"
+
+
+def _summary(run: subprocess.CompletedProcess[str]) -> str:
+    return run.stdout.strip().splitlines()[-1]
 
 
 def test_a_first_run_says_once_that_it_compiles_in_the_background_and_a_later_run_is_compiled(
@@ -45,15 +49,34 @@ def test_a_first_run_says_once_that_it_compiles_in_the_background_and_a_later_ru
     assert len(notices) == 1 and "background" in notices[0], first.stderr
     record = json.loads((tmp_path / "first" / "mapping.json").read_text())
     assert record["versions"]["kernels"].startswith("plain Python")
+    assert "plain Python" in _summary(first), first.stdout  # why this run was slow
+    # a command while the compilation runs: not said again (once per install), but its summary
+    # line says that its kernels ran as plain Python
+    second = _cli([*MAP, "--out", "second"], env, tmp_path)
+    assert second.returncode == 0 and NOTICE not in second.stderr, second.stderr
+    assert "plain Python" in _summary(second), second.stdout
     quiet = _cli([*MAP, "--out", "quiet", "--quiet"], env, tmp_path)  # still cold, or compiling
     assert quiet.returncode == 0 and quiet.stderr == "", quiet.stderr
     deadline = time.monotonic() + 900
-    while _cold(env):  # the background compilation fills the cache
+    while _cold(env, "GROUPS"):  # the background compilation fills the cache, for every run
         assert time.monotonic() < deadline, "the background compilation never finished"
         time.sleep(2)
     warm = _cli([*MAP, "--out", "warm"], env, tmp_path)
     assert warm.returncode == 0 and NOTICE not in warm.stderr, warm.stderr
     record = json.loads((tmp_path / "warm" / "mapping.json").read_text())
+    assert record["versions"]["kernels"] == "compiled (numba)"
+    assert "plain Python" not in _summary(warm), warm.stdout
+    # two maps (``make demo``) leave the cache full for a retargeting too
+    from synergy_kin.human import synthetic_recording
+
+    keypoints, _ = synthetic_recording("synergies", seconds=1.0)
+    np.save(tmp_path / "kp.npy", keypoints.frames)
+    argv = ["retarget", "--robot", "allegro_right", "--keypoints", str(tmp_path / "kp.npy"),
+            "--fps", "30", "--out", "retarget"]  # fmt: skip
+    retarget = _cli(argv, env, tmp_path)
+    assert retarget.returncode == 0 and NOTICE not in retarget.stderr, retarget.stderr
+    assert "plain Python" not in _summary(retarget), retarget.stdout
+    record = json.loads((tmp_path / "retarget" / "retarget.json").read_text())
     assert record["versions"]["kernels"] == "compiled (numba)"
     # the same motion either way: the plain Python kernels compute what the machine code does
     with np.load(tmp_path / "first" / "trajectory.npz") as a, np.load(
