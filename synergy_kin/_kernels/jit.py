@@ -44,6 +44,7 @@ __all__ = [
     "is_deferred",
     "use_compiled",
     "kernels",
+    "reach",
     "python_seconds",
     "describe",
 ]
@@ -93,8 +94,8 @@ class DeferredKernel:
         self.__doc__ = func.__doc__
         self.__wrapped__ = func
 
-    def __call__(self, *args: Any) -> Any:
-        return self.target(*args)
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.target(*args, **kwargs)
 
     @property
     def compiled(self) -> bool:
@@ -169,6 +170,22 @@ def is_deferred() -> bool:
 def kernels() -> dict[str, Callable[..., Any]]:
     """Every kernel's Python function (its ``py_func``), by ``module:qualname``."""
     return {name: k.py_func for name, k in _KERNELS.items()}
+
+
+def reach(target: Any) -> list[Any]:
+    """The kernel ``target`` and every kernel it calls, directly or through others (what numba
+    compiles for a call of it: their bytecode's size is a fair measure of how long)."""
+    known = {id(k) for k in _KERNELS.values()}
+    found: dict[int, Any] = {}
+    todo = [target]
+    while todo:
+        k = todo.pop()
+        if id(k) in found:
+            continue
+        found[id(k)] = k
+        names, env = k.py_func.__code__.co_names, k.py_func.__globals__
+        todo += [env[n] for n in names if n in env and id(env[n]) in known]
+    return list(found.values())
 
 
 def _register_typeof() -> None:

@@ -115,17 +115,19 @@ def compile_declared(declared: Sequence[jit.Calls]) -> None:
 
 
 def _by_module(declared: Sequence[jit.Calls], n: int) -> list[list[str]]:
-    """The kernel modules of ``declared`` dealt into at most ``n`` chunks, the modules with the
-    most declared calls first (a rough stand-in for their compile time)."""
-    counts: dict[str, int] = {}
+    """The kernel modules of ``declared`` dealt into at most ``n`` chunks of about equal compile
+    time, the longest first: a module's is about the size of the bytecode its calls compile
+    (each call's kernel and every kernel it reaches), which numba takes in proportion."""
+    weights: dict[str, int] = {}
     for call in declared:
-        counts[call.module] = counts.get(call.module, 0) + 1
-    chunks: list[list[str]] = [[] for _ in range(max(1, min(n, len(counts))))]
+        size = sum(len(k.py_func.__code__.co_code) for k in jit.reach(call.kernel))
+        weights[call.module] = weights.get(call.module, 0) + size
+    chunks: list[list[str]] = [[] for _ in range(max(1, min(n, len(weights))))]
     loads = [0] * len(chunks)
-    for module in sorted(counts, key=lambda m: -counts[m]):
+    for module in sorted(weights, key=lambda m: -weights[m]):
         least = loads.index(min(loads))
         chunks[least].append(module)
-        loads[least] += counts[module]
+        loads[least] += weights[module]
     return chunks
 
 
