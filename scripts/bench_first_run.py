@@ -1,6 +1,7 @@
 """Time the first run after an install against a warm run (not a test: run it).
 
 Usage: python scripts/bench_first_run.py [--runs N] [--robot NAME] [--seconds S] [--keypoints F]
+                                        [--every-limit S]
 
 Each case runs the ``synergy-kin`` executable (``python -m synergy_kin.cli``, fresh processes, from
 a temporary directory) with its own numba cache (``NUMBA_CACHE_DIR``):
@@ -71,6 +72,8 @@ def main() -> None:
     parser.add_argument("--robot", default="allegro_right")
     parser.add_argument("--seconds", type=float, default=20.0, help="synthetic recording [s]")
     parser.add_argument("--keypoints", help="a keypoint recording (.npy/.npz/.csv) instead")
+    parser.add_argument("--every-limit", type=float, default=300.0,
+                        help="how long to wait for every run's kernels after a command's [s]")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         keypoints = args.keypoints
@@ -102,7 +105,7 @@ def main() -> None:
                 times[name, "cold"].append(_run([*argv, *out], _env(cache), tmp))
                 own = _wait_warm(_env(cache), groups, limit=1800.0)
                 assert own is not None, "the background compilation never filled the cache"
-                every = _wait_warm(_env(cache), "*")
+                every = _wait_warm(_env(cache), "*", limit=args.every_limit)
                 own_s.append(own)
                 every_s.append(own + every if every is not None else float("inf"))
                 times[name, "warm"].append(_run([*argv, *out], _env(cache), tmp))
