@@ -16,7 +16,7 @@ PACKAGE = ROOT / "synergy_kin"
 #: The layers, bottom first: a module imports only from its own layer or those before it.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("_kernels",),
-    ("errors", "_math", "_files", "_optional", "_text", "_version", "_lazy"),
+    ("errors", "_math", "_files", "_optional", "_text", "_version", "_lazy", "warmup"),
     ("io",),
     ("objects",),
     ("hands",),

@@ -10,7 +10,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from synergy_kin._text import counted
-from synergy_kin.cli.console import Progress, note, start_kernels, warnings_to_stderr
+from synergy_kin.cli.console import (
+    Progress,
+    kernels_clause,
+    note,
+    start_kernels,
+    warnings_to_stderr,
+)
 from synergy_kin.cli.detection import (
     add_detection_options,
     add_source_options,
@@ -205,7 +211,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     print(
         f"{recording.source} -> {robot.name} ({retargeter.route}, {retargeter.solver.name}): "
         f"{counted(record['frames'], 'frame')}, {record['frames_held']} held, "
-        f"{record['us_per_frame']['median']:.0f} us/frame median; aperture r "
+        f"{record['us_per_frame']['median']:.0f} us/frame median{kernels_clause()}; aperture r "
         f"{_shown(fid['aperture_r'])}, spread r {_shown(fid['spread_r'])}{closed}; outputs in "
         f"{out}/"
     )
