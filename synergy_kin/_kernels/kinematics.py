@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from synergy_kin._kernels.jit import Examples, calls, kernel
-from synergy_kin._kernels.samples import fingertips, fortran, generator, rotation
+from synergy_kin._kernels.samples import fingertips, fortran, generator, readonly, rotation
 
 __all__ = ["configuration", "point_kinematics"]
 
@@ -94,5 +94,5 @@ def _point_kinematics_calls() -> Examples:
     rng = generator(1)
     _, _, rows, cols, gains = _coupling()
     J6 = fortran(rng.normal(size=(6, 5)))
-    supports = rng.random((5, 5)) < 0.6
+    supports = readonly(rng.random((5, 5)) < 0.6)  # a PointSet's (read-only)
     return [(J6, fingertips(5), supports, rows, cols, gains, rotation(), np.zeros(3) + 0.01, 4)]

@@ -159,8 +159,6 @@ class HandModel:
             pin.framesForwardKinematics(self.model, data, self._neutral)
             base = data.oMf[self.model.getFrameId(root_link)]
             self._base_rot, self._base_pos = base.rotation.copy(), base.translation.copy()
-        for arr in (self._base_rot, self._base_pos):
-            arr.setflags(write=False)
 
     def _index_joints(self, movable: list[str]) -> None:
         """Pinocchio's coordinates of the movable joints, the coupling's non-zeros, the limits."""
@@ -254,8 +252,11 @@ class HandModel:
         """The hand base frame in the model's world frame: its rotation (3, 3) and origin (3,)
         [m] (identity and zero unless the hand is cut out of a larger description at
         ``root_link``); a world point ``p`` is ``R.T @ (p - origin)`` in the base frame.
-        Read-only arrays."""
-        return self._base_rot, self._base_pos
+        Read-only views."""
+        rot, pos = self._base_rot.view(), self._base_pos.view()
+        rot.setflags(write=False)
+        pos.setflags(write=False)
+        return rot, pos
 
     # ------------------------------------------------------------------------- joint order
     def as_configuration(

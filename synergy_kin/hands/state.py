@@ -68,7 +68,8 @@ class HandState:
         self.data = hand.model.createData()
         self.collision: CollisionModel | None = hand.collision_model() if collisions else None
         self.reset()
-        self.update(hand.as_configuration(hand.start if q is None else q))
+        # a copy: the loop's own array (a hand's start is read-only)
+        self.update(hand.as_configuration(hand.start if q is None else q).copy())
 
     def reset(self) -> None:
         """Forget what the collision queries remember (coal's starting guesses, the distances

@@ -164,7 +164,7 @@ class ObjectTracker:
         self.state = HandState(robot, robot.start, collisions=needs)
         self.last: Solution | None = None
         self.infeasible = 0
-        self._frame = np.ascontiguousarray(robot.hand_frame, dtype=float)
+        self._frame = np.array(robot.hand_frame, dtype=float)  # writable, as the kernels take it
         self.calibration: Calibration | None = None
         self._warm: object = None
 
