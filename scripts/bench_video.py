@@ -172,11 +172,11 @@ def camera(video: Path, model: Path, limit: int | None) -> None:
 
 
 def live(video: Path, model: Path, limit: int | None) -> None:
-    from synergy_kin import _optional
+    from synergy_kin._optional import import_cv2, import_mediapipe
     from synergy_kin.human.sources.camera import Camera, ReplayCapture
 
-    mp = _optional.mediapipe()
-    cv2 = _optional.cv2()
+    mp = import_mediapipe()
+    cv2 = import_cv2()
     vision = mp.tasks.vision
     done: list[float] = []
     sent: dict[int, float] = {}

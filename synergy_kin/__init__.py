@@ -8,10 +8,10 @@ The names below are imported on first use (:mod:`synergy_kin._lazy`): ``import s
 none of the heavy dependencies (Pinocchio, numba, SciPy, matplotlib) until they are needed.
 """
 
-from importlib import metadata as _metadata
 from typing import TYPE_CHECKING
 
 from synergy_kin._lazy import lazy_attributes as _lazy_attributes
+from synergy_kin._version import __version__
 from synergy_kin.errors import (
     ConfigurationError,
     FrameError,
@@ -166,10 +166,6 @@ _SUBPACKAGES = (
 _EXPORTS.update({name: f"synergy_kin.{name}" for name in _SUBPACKAGES})
 __getattr__, __dir__ = _lazy_attributes(__name__, _EXPORTS)
 
-try:
-    __version__ = _metadata.version("synergy_kin")
-except _metadata.PackageNotFoundError:  # a source tree that was never installed
-    __version__ = "0+unknown"
 
 __all__ = [
     "BUILTIN_HANDS",

@@ -1,8 +1,9 @@
 """The optional dependencies of the ``video`` extra (OpenCV, MediaPipe), imported on first use.
 
 ``import synergy_kin`` and every command but the video ones never import them; a module that needs
-one calls :func:`cv2` or :func:`mediapipe` inside the function that uses it, and a missing extra is
-one :class:`~synergy_kin.errors.ConfigurationError` naming ``pip install 'synergy-kin[video]'``.
+one calls :func:`import_cv2` or :func:`import_mediapipe` inside the function that uses it, and a
+missing extra is one :class:`~synergy_kin.errors.ConfigurationError` naming
+``pip install 'synergy-kin[video]'``.
 The native libraries' own logging (FFmpeg's, OpenCV's) is turned down to errors the library
 reports itself; a user's ``OPENCV_LOG_LEVEL`` / ``OPENCV_FFMPEG_LOGLEVEL`` is kept.
 """
@@ -15,7 +16,7 @@ from types import ModuleType
 
 from synergy_kin.errors import ConfigurationError
 
-__all__ = ["VIDEO_EXTRA", "cv2", "mediapipe", "missing_extra"]
+__all__ = ["VIDEO_EXTRA", "import_cv2", "import_mediapipe", "missing_extra"]
 
 #: How a user installs what the video commands need.
 VIDEO_EXTRA = "pip install 'synergy-kin[video]'"
@@ -37,7 +38,7 @@ def _import(name: str, package: str) -> ModuleType:
         raise missing_extra(package, exc) from None
 
 
-def cv2() -> ModuleType:
+def import_cv2() -> ModuleType:
     """The ``cv2`` module (OpenCV), its native logging quieted unless the user set it."""
     user_level = "OPENCV_LOG_LEVEL" in os.environ
     # FFmpeg's level is read when OpenCV opens a stream: quiet unless the user asked otherwise
@@ -50,7 +51,7 @@ def cv2() -> ModuleType:
     return module
 
 
-def mediapipe() -> ModuleType:
+def import_mediapipe() -> ModuleType:
     """The ``mediapipe`` package with its Tasks vision API loaded (``mediapipe.tasks.vision``,
     ``mediapipe.tasks.BaseOptions``, ``mediapipe.Image``)."""
     _import("mediapipe.tasks.python.vision", "mediapipe")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import NoReturn
 
-from synergy_kin import __version__
+from synergy_kin._version import __version__
 from synergy_kin.cli import batch, grasp, hands, map, quality, retarget, synergies, track
 from synergy_kin.cli.console import PREFIX
 

@@ -139,11 +139,11 @@ def _check_videos(items: Sequence[Item], detection: Detection) -> None:
         i.kind is None and i.recording.suffix.lower() in VIDEO_SUFFIXES)]  # fmt: skip
     if not videos:
         return
-    from synergy_kin import _optional
+    from synergy_kin._optional import import_cv2, import_mediapipe
     from synergy_kin.human.landmark_model import resolve_model
 
-    _optional.cv2()
-    _optional.mediapipe()
+    import_cv2()
+    import_mediapipe()
     resolve_model(detection.model)
 
 

@@ -14,6 +14,7 @@ import json
 import time
 from pathlib import Path
 
+from synergy_kin._version import __version__
 from synergy_kin.errors import OutputError
 from synergy_kin.io.atomic import prepare_output_dir
 
@@ -50,8 +51,6 @@ def prepare_root(out: Path) -> None:
     marker = out / ROOT_MARKER
     if marker.is_file():
         return
-    from synergy_kin import __version__
-
     try:
         out.mkdir(parents=True, exist_ok=True)
         stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())

@@ -28,7 +28,7 @@ from synergy_kin._math import rotation
 from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, UsageError
 
-__all__ = ["OBJECT_SHAPES", "GraspObject", "parse_object", "pose_from_xyz_rpy"]
+__all__ = ["OBJECT_SHAPES", "GraspObject", "convex_points", "parse_object", "pose_from_xyz_rpy"]
 
 #: The kinds of object and the number of size values each takes (a mesh: its file).
 OBJECT_SHAPES: dict[str, int] = {"sphere": 1, "box": 3, "cylinder": 2, "mesh": 0}
@@ -144,7 +144,7 @@ class GraspObject:
             return 0.5 * float(np.linalg.norm(self.size))
         if self.kind == "cylinder":
             return math.hypot(self.size[0], 0.5 * self.size[1])
-        return float(np.linalg.norm(_convex_points(self._convex), axis=1).max())
+        return float(np.linalg.norm(convex_points(self._convex), axis=1).max())
 
     def coal_geometry(self) -> coal.CollisionGeometry:
         """The coal shape in the object frame (a mesh: its convex hull)."""
@@ -179,7 +179,7 @@ class GraspObject:
         return out
 
 
-def _convex_points(convex: Any) -> np.ndarray:
+def convex_points(convex: Any) -> np.ndarray:
     """The vertices (n, 3) of a coal convex hull [m]."""
     return np.array(convex.points(), dtype=float).reshape(-1, 3)
 
@@ -201,7 +201,7 @@ def _load_convex(path: str) -> Any:
             f"cannot read mesh {path} ({reason}); give a mesh file coal reads (STL, OBJ, DAE) "
             "with a volume"
         ) from None
-    points = _convex_points(convex)
+    points = convex_points(convex)
     extent = points.max(axis=0) - points.min(axis=0)
     if not np.all(np.isfinite(points)) or np.min(extent) <= 0:
         raise ConfigurationError(

@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from synergy_kin import _optional
+from synergy_kin._optional import import_cv2, import_mediapipe
 from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, SynergyKinWarning
 from synergy_kin.human.alignment import SIDE_MARGIN, align, thumb_side
@@ -172,8 +172,8 @@ class HandDetector:
         self.hand, self.selfie, self.min_score = hand, bool(selfie), float(min_score)
         self.smoothing, self.max_hands = smoothing, max_hands
         self.model = resolve_model(model)
-        self._cv2 = _optional.cv2()
-        self._mp = _optional.mediapipe()
+        self._cv2 = import_cv2()
+        self._mp = import_mediapipe()
         self._landmarker: Any = self._create()
         self._filter: OneEuroFilter | None = smoothing.filter() if smoothing is not None else None
         self._last_ms = -1

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._version import __version__
 from synergy_kin.errors import OutputError
 
 __all__ = [
@@ -356,8 +357,6 @@ def _make_parents(target: Path, shown: str) -> None:
 
 
 def _marker_text(command: str, files: list[str]) -> str:
-    from synergy_kin import __version__
-
     stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
     record = {"command": command, "version": __version__, "time": stamp, "files": files}
     return json.dumps(record, indent=2) + "\n"

@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._version import versions
 from synergy_kin.io.atomic import atomic_directory
-from synergy_kin.io.mapping_json import versions
 
 if TYPE_CHECKING:
     from synergy_kin.grasp.analysis import GraspAnalysis

@@ -91,11 +91,11 @@ def _cylinder_lines(radius: float, length: float, n: int = 24) -> list[np.ndarra
 def object_outline(obj: GraspObject) -> tuple[list[np.ndarray], np.ndarray]:
     """What draws ``obj`` [m, hand base frame]: wireframe lines (each (k, 3)) of a primitive, and
     points (m, 3): a mesh's convex-hull vertices (none for a primitive)."""
-    from synergy_kin.grasp.objects import _convex_points
+    from synergy_kin.grasp.objects import convex_points
 
     R, c = obj.rotation, obj.center
     if obj.kind == "mesh":
-        return [], _convex_points(obj.coal_geometry()) @ R.T + c
+        return [], convex_points(obj.coal_geometry()) @ R.T + c
     if obj.kind == "sphere":
         lines = _sphere_lines(obj.size[0])
     elif obj.kind == "box":

@@ -18,44 +18,20 @@ replaced only when it is empty or such an output (of the same command, or with `
 
 from __future__ import annotations
 
-import functools
 import json
-import platform
 from collections.abc import Callable
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from synergy_kin._version import versions
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
 from synergy_kin.io.plots import plot_joints, plot_object_centres
 from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import VirtualObject
 
-__all__ = ["map_to_directory", "versions"]
-
-
-@functools.cache
-def _package_versions() -> tuple[tuple[str, str], ...]:
-    # read once per process: the metadata lookups cost ~20 ms, a dataset's pair reads them each
-    out = []
-    for dist in ("synergy_kin", "pin", "numpy", "scipy", "qpsolvers", "daqp", "proxsuite"):
-        try:
-            out.append((dist, metadata.version(dist)))
-        except metadata.PackageNotFoundError:
-            out.append((dist, "not installed"))
-    return tuple(out)
-
-
-def versions() -> dict[str, str]:
-    """Versions of Python and of the packages that shape the results, and how the compiled
-    kernels ran (a first run's are plain Python until numba's cache is filled)."""
-    from synergy_kin._kernels import jit
-
-    return {
-        "python": platform.python_version(), "kernels": jit.describe(), **dict(_package_versions())
-    }
+__all__ = ["map_to_directory"]
 
 
 def _object_json(obj: VirtualObject) -> dict[str, Any]:

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from synergy_kin import _optional
+from synergy_kin._optional import import_cv2
 from synergy_kin.errors import OutputError
 from synergy_kin.human.frames import Frame
 from synergy_kin.human.landmarks import BONES
@@ -39,7 +39,7 @@ _LOST = (40, 40, 230)
 
 def draw_frame(image: np.ndarray, frame: Frame) -> np.ndarray:
     """A copy of ``image`` (H, W, 3) BGR with ``frame``'s hand drawn on it (or marked lost)."""
-    cv2 = _optional.cv2()
+    cv2 = import_cv2()
     out = np.ascontiguousarray(image).copy()
     h, w = out.shape[:2]
     thick = max(1, round(min(h, w) / 240))
@@ -94,7 +94,7 @@ class OverlayWriter:
 
     def write(self, image: np.ndarray, frame: Frame) -> None:
         """Add ``image`` (H, W, 3) BGR with ``frame`` drawn on it."""
-        cv2 = _optional.cv2()
+        cv2 = import_cv2()
         size = (int(image.shape[1]), int(image.shape[0]))
         if self._writer is None:
             fourcc = cv2.VideoWriter_fourcc(*OVERLAY_CODEC)

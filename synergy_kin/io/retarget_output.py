@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from synergy_kin._version import versions
 from synergy_kin.human import Recording, Retargeter
 from synergy_kin.human.fidelity import (
     fidelity,
@@ -42,7 +43,6 @@ from synergy_kin.human.fidelity import (
     thumb_and_index,
 )
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
-from synergy_kin.io.mapping_json import versions
 from synergy_kin.io.plots import plot_retarget
 from synergy_kin.mapping import Trajectory
 

@@ -144,7 +144,7 @@ def write_quality_report(
     Path
         The output directory.
     """
-    from synergy_kin.io.mapping_json import versions
+    from synergy_kin._version import versions
 
     # fail before the computation, not after it
     out = prepare_output_dir(out_dir, "quality", force=force)

@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from synergy_kin import _files
 from synergy_kin._files import is_number
+from synergy_kin._files import read_npy as read_numeric_npy
 from synergy_kin.errors import SynergyError, SynergyWarning
 
 if TYPE_CHECKING:
@@ -90,4 +90,4 @@ def numbers(cells: list[str], path: Path, lineno: int) -> list[float]:
 
 def read_npy(path: Path) -> np.ndarray:
     """The array of a ``.npy`` file (no pickles)."""
-    return _files.read_npy(path, SynergyError, "a numeric array file")
+    return read_numeric_npy(path, SynergyError, "a numeric array file")

@@ -56,6 +56,7 @@ import numpy as np
 
 from synergy_kin._files import numpy_read_error, open_npz
 from synergy_kin._text import counted
+from synergy_kin._version import __version__
 from synergy_kin.errors import SynergyError
 from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
@@ -430,8 +431,6 @@ def write_basis(
 
 
 def _version() -> str:
-    from synergy_kin import __version__
-
     return f"synergy_kin {__version__}"
 
 

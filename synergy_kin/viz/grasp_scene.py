@@ -142,9 +142,9 @@ def _object_geometry(obj: GraspObject) -> tuple[mg.Geometry, np.ndarray]:
         return mg.Cylinder(obj.size[1], obj.size[0]), pose @ turn
     from scipy.spatial import ConvexHull
 
-    from synergy_kin.grasp.objects import _convex_points
+    from synergy_kin.grasp.objects import convex_points
 
-    points = _convex_points(obj.coal_geometry())
+    points = convex_points(obj.coal_geometry())
     hull = ConvexHull(points)
     return mg.TriangularMeshGeometry(points, hull.simplices.astype(np.int64)), pose
 

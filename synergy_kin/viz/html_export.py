@@ -7,6 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from synergy_kin._version import __version__
 from synergy_kin.hands import Hand
 from synergy_kin.io import FileKind, file_head, prepare_output_file, write_atomic
 from synergy_kin.mapping import Trajectory
@@ -105,8 +106,6 @@ def _write_page(
     atomically (the caller has checked ``path`` and the inputs: the server costs seconds to
     start). ``overlay(info)``, given what ``build`` returned, is HTML put at the end of the
     page's body, after the viewer's scripts (so that its own scripts find ``viewer``)."""
-    from synergy_kin import __version__
-
     vis = _start_server()
     try:
         info = _server_call("loading the scene", build, vis, *args, **options)

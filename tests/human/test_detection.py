@@ -259,13 +259,13 @@ def test_files_that_are_not_a_model_are_one_line(tmp_path):
 
 @pytest.mark.parametrize("package", ["mediapipe", "cv2"])
 def test_without_the_video_extra_the_error_names_it(monkeypatch, package):
-    from synergy_kin import _optional
+    from synergy_kin._optional import import_cv2, import_mediapipe
 
     for name in list(sys.modules):
         if name == package or name.startswith(package + "."):
             monkeypatch.setitem(sys.modules, name, None)
     monkeypatch.setitem(sys.modules, package, None)
-    load = _optional.mediapipe if package == "mediapipe" else _optional.cv2
+    load = import_mediapipe if package == "mediapipe" else import_cv2
     message = _one_line("not installed", load)
     assert "pip install 'synergy-kin[video]'" in message
     if MODEL.is_file():

@@ -25,7 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
-from synergy_kin import _optional
+from synergy_kin._optional import import_cv2
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.human.sources.images import TimedImage
 
@@ -154,7 +154,7 @@ class Camera:
 
     def _open(self) -> Capture:
         if self._capture is None:
-            cap: Capture = _optional.cv2().VideoCapture(self.index)
+            cap: Capture = import_cv2().VideoCapture(self.index)
         elif callable(self._capture) and not hasattr(self._capture, "read"):
             cap = self._capture()
         else:

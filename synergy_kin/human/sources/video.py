@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from synergy_kin import _optional
+from synergy_kin._optional import import_cv2
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.human.sources.images import TimedImage
 
@@ -50,7 +50,7 @@ class VideoFile:
         self.name = self.path.name
         if not self.path.is_file():
             raise ConfigurationError(f"video file {str(self.path)!r} not found; check the path")
-        cv2 = _optional.cv2()
+        cv2 = import_cv2()
         cap = self._open()
         try:
             fps = float(cap.get(cv2.CAP_PROP_FPS))
@@ -64,7 +64,7 @@ class VideoFile:
 
     def _open(self) -> Any:
         """An open ``cv2.VideoCapture`` of the file."""
-        cv2 = _optional.cv2()
+        cv2 = import_cv2()
         cap = cv2.VideoCapture(str(self.path))
         if not cap.isOpened():
             cap.release()
@@ -78,7 +78,7 @@ class VideoFile:
         return self.frame_count
 
     def __iter__(self) -> Iterator[TimedImage]:
-        cv2 = _optional.cv2()
+        cv2 = import_cv2()
         cap = self._open()
         n, last = 0, -math.inf
         try:
