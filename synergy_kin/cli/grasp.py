@@ -98,7 +98,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from synergy_kin.grasp.epsilon import ferrari_canny
     from synergy_kin.grasp.object_pose import default_object_pose
     from synergy_kin.grasp.objects import parse_object
-    from synergy_kin.io.grasp_output import grasp_record, write_grasp_directory
+    from synergy_kin.outputs.grasp import grasp_record, write_grasp_directory
 
     check_run_outputs(args.out, args.html, "grasp", args.force)  # before any work
     if args.edges < 3:

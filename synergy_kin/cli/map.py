@@ -100,7 +100,7 @@ def _mapper_from_args(args: argparse.Namespace) -> tuple[Mapper, np.ndarray, dic
 def _run_mapping(args: argparse.Namespace, view: bool) -> tuple[Mapper, Trajectory]:
     """Check every output path, build the mapping, run, write (a view without ``--out`` writes
     no directory)."""
-    from synergy_kin.io.mapping_json import map_to_directory
+    from synergy_kin.outputs.mapping import map_to_directory
 
     check_run_outputs(args.out, args.html, args.command, args.force)
     mapper, zdot, inputs = _mapper_from_args(args)

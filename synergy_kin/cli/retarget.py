@@ -138,7 +138,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     check_run_outputs(args.out, args.html, "retarget", args.force)
     if args.overlay is not None:
         from synergy_kin.io.atomic import prepare_output_file
-        from synergy_kin.io.overlay import OVERLAY_VIDEO
+        from synergy_kin.outputs.overlay import OVERLAY_VIDEO
 
         if Path(args.overlay).suffix.lower() != ".mp4":
             raise UsageError(f"--overlay {args.overlay!r}: the overlay is an .mp4; name it so")
@@ -191,7 +191,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         tracked = _track(args, images, retargeter, poll)
         recording = tracked.as_recording()
         extra["keypoints.npz"] = tracked.npz_bytes()
-    from synergy_kin.io.retarget_output import retarget_to_directory
+    from synergy_kin.outputs.retarget import retarget_to_directory
 
     with warnings_to_stderr(args.quiet), Progress(
         f"retargeting onto {robot.name}", quiet=args.quiet, poll=poll
@@ -225,7 +225,7 @@ def _track(args: argparse.Namespace, images: Any, retargeter: Any, poll: Any) ->
     from synergy_kin.human.sources.camera import Camera
     from synergy_kin.human.sources.record import record
     from synergy_kin.human.sources.video import DEFAULT_FPS, VideoFile
-    from synergy_kin.io.overlay import OverlayWriter
+    from synergy_kin.outputs.overlay import OverlayWriter
 
     with warnings_to_stderr(args.quiet):
         fps = images.fps if isinstance(images, VideoFile) else DEFAULT_FPS

@@ -27,7 +27,7 @@ __all__ = ["register"]
 def _check_outputs(args: argparse.Namespace) -> None:
     from synergy_kin.human.sources.tracked import TRACKED_RECORDING
     from synergy_kin.io.atomic import prepare_output_file
-    from synergy_kin.io.overlay import OVERLAY_VIDEO
+    from synergy_kin.outputs.overlay import OVERLAY_VIDEO
 
     if Path(args.out).suffix.lower() != ".npz":
         raise UsageError(f"--out {args.out!r}: a tracked recording is written as .npz; name it so")
@@ -47,7 +47,7 @@ def _cmd_track(args: argparse.Namespace) -> int:
     from synergy_kin.human.sources.camera import Camera
     from synergy_kin.human.sources.record import record
     from synergy_kin.human.sources.video import DEFAULT_FPS, VideoFile
-    from synergy_kin.io.overlay import OverlayWriter
+    from synergy_kin.outputs.overlay import OverlayWriter
 
     with warnings_to_stderr(args.quiet):
         images = source(args)

@@ -266,7 +266,7 @@ class Worker:
     def _process(
         self, item: Item, kind: str, base: PairResult, start: float, robot_notes: list[str]
     ) -> PairResult:
-        from synergy_kin.io.retarget_output import retarget_to_directory
+        from synergy_kin.outputs.retarget import retarget_to_directory
 
         config = effective_config(item, kind)
         fingerprint = self.fingerprint(item, kind)

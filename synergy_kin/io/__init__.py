@@ -1,5 +1,6 @@
-"""Outputs: atomic files and directories that replace only synergy_kin's own outputs, the
-mapping run's directory, plots."""
+"""Files at the bottom of the layers: atomic files and directories that replace only
+synergy_kin's own outputs, their markers and file heads. It imports nothing but the errors and
+the version; the writers of a run's outputs are :mod:`synergy_kin.outputs`, above the library."""
 
 from typing import TYPE_CHECKING
 

@@ -266,7 +266,7 @@ def test_a_failed_map_leaves_the_earlier_output_as_it_was(capsys, tmp_path, monk
     def disk_full(*args, **kwargs):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr("synergy_kin.io.mapping_json.plot_joints", disk_full)
+    monkeypatch.setattr("synergy_kin.outputs.mapping.plot_joints", disk_full)
     _refused(capsys, argv, "No space left on device")
     assert _contents(out) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # the temporary removed
@@ -284,7 +284,7 @@ def test_a_failed_retarget_leaves_the_earlier_output_as_it_was(
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr("synergy_kin.io.retarget_output.plot_retarget", interrupted)
+    monkeypatch.setattr("synergy_kin.outputs.retarget.plot_retarget", interrupted)
     code, _, err = run(capsys, *argv, "--out", out)
     assert code == 130 and err.startswith("synergy-kin: error: interrupted"), err
     assert _contents(out) == before

@@ -280,7 +280,8 @@ def test_the_video_modules_import_neither_mediapipe_nor_opencv():
     code = (
         "import sys, synergy_kin, synergy_kin.human as h\n"
         "import synergy_kin.human.detection, synergy_kin.human.sources.camera\n"
-        "import synergy_kin.human.sources.video, synergy_kin.io.overlay, synergy_kin.cli.parser\n"
+        "import synergy_kin.human.sources.video, synergy_kin.outputs.overlay\n"
+        "import synergy_kin.cli.parser\n"
         "h.HandDetector, h.TrackedRecording, h.Frame\n"
         "print(sorted(m for m in ('cv2', 'mediapipe') if m in sys.modules))\n"
     )

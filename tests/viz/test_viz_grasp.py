@@ -256,7 +256,7 @@ def test_the_page_shows_the_hand_the_object_and_the_cones(page):
 
 
 def test_a_closure_without_contacts_is_drawn_without_cones(grasp, tmp_path):
-    from synergy_kin.io.grasp_plot import plot_grasp
+    from synergy_kin.outputs.grasp_plot import plot_grasp
 
     hand, S, _ = grasp
     far = GraspObject("sphere", (0.02,), (np.eye(3), [0.0, 0.3, 0.3]))  # out of the hand's reach

@@ -1,26 +1,42 @@
 """A video or camera run through a hand detector into a tracked recording, the overlay drawn on
-the way."""
+the way (by any :class:`FrameSink`: the overlay video of :mod:`synergy_kin.outputs.overlay` is
+one, written by the layer above)."""
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from synergy_kin.human.sources.tracked import TrackedRecording, collect
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from synergy_kin.human.detection import HandDetector
     from synergy_kin.human.frames import Frame
-    from synergy_kin.io.overlay import OverlayWriter
 
-__all__ = ["record"]
+__all__ = ["FrameSink", "record"]
+
+
+class FrameSink(Protocol):
+    """Where each image goes with its frame, as an overlay video: written when the run ends,
+    dropped when it fails."""
+
+    def write(self, image: np.ndarray, frame: Frame) -> None:
+        """Take ``image`` (H, W, 3) BGR and the ``frame`` detected in it."""
+
+    def close(self) -> object:
+        """Finish: the run ended without error."""
+
+    def discard(self) -> None:
+        """Drop what was taken: the run failed."""
 
 
 def record(
     source: Any,
     detector: HandDetector,
-    overlay: OverlayWriter | None = None,
+    overlay: FrameSink | None = None,
     progress: Callable[[int, int], None] | None = None,
     on_frame: Callable[[Frame], None] | None = None,
 ) -> tuple[TrackedRecording, float]:
@@ -34,7 +50,8 @@ def record(
     detector
         The hand detector.
     overlay
-        Draw each frame onto its image into this video (closed here; discarded on an error).
+        Each image and its frame go to it, as an overlay video (closed here; discarded on an
+        error).
     progress
         Called with (frames done, frames expected) after each frame.
     on_frame

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import synergy_kin as sk
-from synergy_kin.io.plots import JUMP_MIN, centre_jumps
+from synergy_kin.outputs.plots import JUMP_MIN, centre_jumps
 
 
 def test_centre_jumps_finds_a_jump_and_nothing_in_a_smooth_path():
@@ -42,7 +42,7 @@ def test_every_joint_of_joints_png_has_its_own_colour_and_line_style(tmp_path, m
     plot share their (colour, line style), so each legend entry names one line."""
     from matplotlib.colors import to_rgba
 
-    from synergy_kin.io import plots
+    from synergy_kin.outputs import plots
 
     figures = []
     monkeypatch.setattr(plots.plt, "close", figures.append)  # keep the figure to read it

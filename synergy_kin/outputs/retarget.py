@@ -43,8 +43,8 @@ from synergy_kin.human.fidelity import (
     thumb_and_index,
 )
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
-from synergy_kin.io.plots import plot_retarget
 from synergy_kin.mapping import Trajectory
+from synergy_kin.outputs.plots import plot_retarget
 
 __all__ = ["retarget_record", "write_retarget_directory", "retarget_to_directory"]
 

@@ -1,5 +1,5 @@
-"""The overlay video (synergy_kin.io.overlay): the skeleton drawn where the hand is, lost frames
-marked, an mp4 that decodes, written atomically."""
+"""The overlay video (synergy_kin.outputs.overlay): the skeleton drawn where the hand is, lost
+frames marked, an mp4 that decodes, written atomically."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from synergy_kin.human.landmarks import BONES
 
 cv2 = pytest.importorskip("cv2")
 
-from synergy_kin.io.overlay import OverlayWriter, draw_frame  # noqa: E402
+from synergy_kin.outputs.overlay import OverlayWriter, draw_frame  # noqa: E402
 
 W, H = 320, 240
 

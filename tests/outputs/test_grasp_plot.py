@@ -8,7 +8,7 @@ import pytest
 
 import synergy_kin as sk
 from synergy_kin.grasp.objects import GraspObject, pose_from_xyz_rpy
-from synergy_kin.io.grasp_plot import object_outline, stick_figure
+from synergy_kin.outputs.grasp_plot import object_outline, stick_figure
 
 POSE = pose_from_xyz_rpy([0.01, 0.05, -0.04, 0.3, -0.2, 0.9])
 

@@ -8,7 +8,7 @@ its parameters) and ``force_closure`` (ε > 0), the synergy grasp analysis (``co
 force-closure cost over the controllable internal forces, and its verdict; null with the reason
 when it cannot run), the ``object`` with its pose, and the run's inputs and versions.
 ``grasp.png`` draws the hand at ``q``, the object, the contacts and their normals
-(:func:`synergy_kin.io.grasp_plot.plot_grasp`).
+(:func:`synergy_kin.outputs.grasp_plot.plot_grasp`).
 """
 
 from __future__ import annotations
@@ -129,7 +129,7 @@ def write_grasp_directory(
         (tmp / GRASP_JSON).write_text(json.dumps(_json_ready(record), indent=2))
         if hand is not None and closure is not None:
             # drawn inside the temporary directory: a failed figure leaves no half output
-            from synergy_kin.io.grasp_plot import plot_grasp
+            from synergy_kin.outputs.grasp_plot import plot_grasp
 
             plot_grasp(hand, closure, tmp / GRASP_PNG, epsilon=float(record["epsilon"]))
     return Path(out)

@@ -27,9 +27,9 @@ import numpy as np
 
 from synergy_kin._version import versions
 from synergy_kin.io.atomic import atomic_directory, prepare_output_dir
-from synergy_kin.io.plots import plot_joints, plot_object_centres
 from synergy_kin.mapping import Mapper, Trajectory
 from synergy_kin.objects import VirtualObject
+from synergy_kin.outputs.plots import plot_joints, plot_object_centres
 
 __all__ = ["map_to_directory"]
 
