@@ -364,15 +364,20 @@ class Mapper:
                 f"the run would take {n_steps} steps (duration / dt), more than {MAX_STEPS}; "
                 "check dt and duration are in seconds, or run shorter pieces"
             )
-        rec = Recorder(self, n_steps + 1)
+        rec = Recorder(
+            self.human, self.robot, self.nz, n_steps + 1,
+            method=self.method.name, solver=self.solver.name, align_frames=self.align_frames,
+        )  # fmt: skip
         for k in range(n_steps):
             zd = self._check_zdot(series[k] if series is not None else rate(self.time))
             st = self.state()
             qdot_h = self.S_h @ zd
             qdot = self._velocity(st, qdot_h, dt)
-            rec.add(k, st, zd, qdot)
+            rec.add(k, self.time, self.z, st, zd, qdot)
             self._advance(zd, qdot_h, qdot, dt, st)
             if progress is not None:
                 progress(k + 1, n_steps)
-        rec.add(n_steps, self.state(), np.zeros(self.nz), np.zeros(self.robot.nq))
+        rec.add(
+            n_steps, self.time, self.z, self.state(), np.zeros(self.nz), np.zeros(self.robot.nq)
+        )
         return rec.trajectory()

@@ -10,27 +10,49 @@ from synergy_kin.mapping.state import MappingState
 from synergy_kin.mapping.trajectory import FIELDS, Trajectory, field_shape
 
 if TYPE_CHECKING:
-    from synergy_kin.mapping.mapper import Mapper
+    from synergy_kin.hands.hand import Hand
 
 __all__ = ["Recorder"]
 
 
 class Recorder:
-    """Records ``n`` samples of ``mapper``'s run (:data:`synergy_kin.mapping.trajectory.FIELDS`)."""
+    """Records ``n`` samples of a mapping run of ``nz`` synergies from ``human`` to ``robot``
+    (:data:`synergy_kin.mapping.trajectory.FIELDS`), by ``method`` and ``solver`` (names), the
+    hands' frames aligned or not (``align_frames``)."""
 
-    def __init__(self, mapper: Mapper, n: int) -> None:
-        h, r = mapper.human, mapper.robot
+    def __init__(
+        self,
+        human: Hand,
+        robot: Hand,
+        nz: int,
+        n: int,
+        *,
+        method: str,
+        solver: str,
+        align_frames: bool,
+    ) -> None:
+        h, r = human, robot
         sizes = {
-            "T": n, "nz": mapper.nz, "nq_h": h.nq, "nq_r": r.nq,
+            "T": n, "nz": nz, "nq_h": h.nq, "nq_r": r.nq,
             "n_h": h.n_points, "n_r": r.n_points,
         }  # fmt: skip
         self.arrays = {key: np.zeros(field_shape(key, sizes)) for key in FIELDS}
-        self.mapper = mapper
+        self.human, self.robot = human, robot
+        self.method, self.solver, self.align_frames = method, solver, align_frames
 
-    def add(self, k: int, st: MappingState, zdot: np.ndarray, qdot_r: np.ndarray) -> None:
-        """Sample ``k``: the mapper's time and z, the state, the rates applied from it on."""
-        a, m = self.arrays, self.mapper
-        a["t"][k], a["z"][k], a["zdot"][k] = m.time, m.z, zdot
+    def add(
+        self,
+        k: int,
+        t: float,
+        z: np.ndarray,
+        st: MappingState,
+        zdot: np.ndarray,
+        qdot_r: np.ndarray,
+    ) -> None:
+        """Sample ``k``: the mapper's time ``t`` [s] and ``z``, the state, the rates applied
+        from it on."""
+        a = self.arrays
+        a["t"][k], a["z"][k], a["zdot"][k] = t, z, zdot
         a["q_h"][k], a["q_r"][k], a["qdot_r"][k] = st.q_h, st.q_r, qdot_r
         a["p_h"][k], a["p_r"][k] = st.p_h, st.p_r
         for side, obj in (("h", st.object_h), ("r", st.object_r)):
@@ -42,21 +64,21 @@ class Recorder:
 
     def trajectory(self) -> Trajectory:
         """The recorded run, with the names and the metadata of the mapping."""
-        m = self.mapper
+        human, robot, align = self.human, self.robot, self.align_frames
         return Trajectory(
             self.arrays,
-            human_joints=m.human.joint_names,
-            robot_joints=m.robot.joint_names,
-            human_points=m.human.point_names,
-            robot_points=m.robot.point_names,
+            human_joints=human.joint_names,
+            robot_joints=robot.joint_names,
+            human_points=human.point_names,
+            robot_points=robot.point_names,
             meta={
-                "method": m.method.name,
-                "solver": m.solver.name,
-                "human": m.human.name,
-                "robot": m.robot.name,
+                "method": self.method,
+                "solver": self.solver,
+                "human": human.name,
+                "robot": robot.name,
                 # rotations base -> common hand frame that the mapping used (identity without
                 # frame alignment), so that views compare the two hands' motions
-                "hand_frame_h": (m.human.hand_frame if m.align_frames else np.eye(3)).tolist(),
-                "hand_frame_r": (m.robot.hand_frame if m.align_frames else np.eye(3)).tolist(),
+                "hand_frame_h": (human.hand_frame if align else np.eye(3)).tolist(),
+                "hand_frame_r": (robot.hand_frame if align else np.eye(3)).tolist(),
             },
         )

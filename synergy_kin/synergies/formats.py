@@ -50,7 +50,7 @@ import os
 import zipfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -61,10 +61,29 @@ from synergy_kin.errors import SynergyError
 from synergy_kin.io import FileKind, file_head, npz_has_array, write_atomic
 from synergy_kin.synergies._shared import csv_rows, is_number, numbers, read_npy, warn
 
-if TYPE_CHECKING:
-    from synergy_kin.synergies.basis import SynergyBasis
+__all__ = ["BasisFields", "read_basis", "read_mean", "write_basis", "basis_file_kind", "npz_bytes"]
 
-__all__ = ["read_basis", "read_mean", "write_basis", "basis_file_kind", "npz_bytes"]
+
+class BasisFields(Protocol):
+    """What a basis written here holds (a :class:`~synergy_kin.synergies.SynergyBasis`, which is
+    built on these readers and so is not imported by them)."""
+
+    @property
+    def S(self) -> np.ndarray: ...
+    @property
+    def mean(self) -> np.ndarray | None: ...
+    @property
+    def joint_names(self) -> tuple[str, ...] | None: ...
+    @property
+    def explained_variance(self) -> np.ndarray | None: ...
+    @property
+    def explained_variance_ratio(self) -> np.ndarray | None: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nz(self) -> int: ...
 
 _FORMATS = (".csv", ".txt", ".npy", ".npz", ".mat")
 # the earliest date a zip entry can carry, fixed: the archive's bytes depend on the data only
@@ -357,7 +376,7 @@ def basis_file_kind(path: str | os.PathLike) -> FileKind:
 
 # ---------------------------------------------------------------------------------- writing
 def write_basis(
-    basis: SynergyBasis,
+    basis: BasisFields,
     path: str | os.PathLike,
     extra: Mapping[str, Any] | None = None,
     *,
@@ -465,7 +484,7 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
     return buf.getvalue()
 
 
-def _arrays(basis: SynergyBasis) -> dict[str, np.ndarray]:
+def _arrays(basis: BasisFields) -> dict[str, np.ndarray]:
     arrays: dict[str, np.ndarray] = {"S": np.asarray(basis.S)}
     if basis.mean is not None:
         arrays["mean"] = np.asarray(basis.mean)
@@ -477,7 +496,7 @@ def _arrays(basis: SynergyBasis) -> dict[str, np.ndarray]:
     return arrays
 
 
-def _csv_text(basis: SynergyBasis) -> str:
+def _csv_text(basis: BasisFields) -> str:
     out = io.StringIO()
     out.write(
         f"# synergy basis ({basis.source}): {basis.nq} joints (rows) x {basis.nz} synergies "
@@ -500,7 +519,7 @@ def _csv_text(basis: SynergyBasis) -> str:
     return out.getvalue()
 
 
-def _mat_bytes(basis: SynergyBasis) -> bytes:
+def _mat_bytes(basis: BasisFields) -> bytes:
     from scipy.io import savemat  # lazily: scipy.io is only needed for .mat files
 
     arrays: dict[str, Any] = {"S": np.asarray(basis.S), _MARK: _version()}
