@@ -17,6 +17,7 @@ from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING
 
 from synergy_kin._lazy import lazy_attributes
+from synergy_kin.cli.signals import INTERRUPTED
 from synergy_kin.errors import SynergyKinError
 
 if TYPE_CHECKING:
@@ -26,9 +27,6 @@ if TYPE_CHECKING:
 __getattr__, __dir__ = lazy_attributes(__name__, {"build_parser": "synergy_kin.cli.parser"})
 
 __all__ = ["main", "entry", "build_parser"]
-
-#: Exit code of a command stopped by Ctrl-C (128 + SIGINT), as shells report it.
-INTERRUPTED = 130
 
 
 def _interrupted(exc: BaseException) -> bool:

@@ -29,7 +29,13 @@ from synergy_kin.cli.console import PREFIX, note
 from synergy_kin.cli.detection import add_detection_options, smoothing
 from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.settings_options import add_settings_options
-from synergy_kin.cli.signals import acknowledge, batch_worker, ctrl_c_ignored, raising
+from synergy_kin.cli.signals import (
+    INTERRUPTED,
+    acknowledge,
+    batch_worker,
+    ctrl_c_ignored,
+    raising,
+)
 from synergy_kin.cli.values import positive_float, positive_int
 from synergy_kin.errors import HandWarning, SynergyKinWarning, UsageError
 
@@ -246,7 +252,6 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         report.close()
         _end(stop.summary, plan.out)
         _say_interrupted(stop, "SIGTERM" if isinstance(stop.cause, _Terminated) else "Ctrl-C")
-        from synergy_kin.cli import INTERRUPTED
 
         return TERMINATED if isinstance(stop.cause, _Terminated) else INTERRUPTED
     finally:

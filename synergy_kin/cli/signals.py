@@ -37,6 +37,7 @@ from types import FrameType
 from typing import Any
 
 __all__ = [
+    "INTERRUPTED",
     "SignalExit",
     "raising",
     "acknowledge",
@@ -46,6 +47,9 @@ __all__ = [
     "ctrl_c_ignored",
     "batch_worker",
 ]
+
+#: Exit code of a command stopped by Ctrl-C (128 + SIGINT), as shells report it.
+INTERRUPTED = 130
 
 #: Seconds an interruption may take from its handler to the code that stops the command
 #: before it counts as swallowed and is sent again: cleaning up on the way (a temporary

@@ -47,11 +47,8 @@ if TYPE_CHECKING:
         build_retarget_scene,
         export_retarget_html,
     )
-    from synergy_kin.viz.scene import (
-        SceneInfo,
-        build_scene,
-        frame_indices,
-    )
+    from synergy_kin.viz.scene import SceneInfo, build_scene
+    from synergy_kin.viz.scene_parts import frame_indices
     from synergy_kin.viz.style import (
         HUMAN_COLOR,
         ROBOT_COLOR,

@@ -22,7 +22,7 @@ _RETARGET_HUMAN = ("landmarks", "center_h", "axes_h", "semi_axes_h")
 # shapes of the arrays a retargeting run records beyond the mapping's table
 _EXTRA_FIELDS: dict[str, tuple[str | int, ...]] = {"landmarks": ("T", N_LANDMARKS, 3)}
 
-__all__ = ["_check_retarget", "_check_trajectory"]
+__all__ = ["check_retarget", "check_trajectory"]
 
 
 def _shape(key: str, sizes: Mapping[str, int]) -> tuple[int, ...]:
@@ -53,7 +53,7 @@ def _check_array(
     return values
 
 
-def _check_trajectory(traj: Trajectory, human: Hand, robot: Hand) -> None:
+def check_trajectory(traj: Trajectory, human: Hand, robot: Hand) -> None:
     """Raise ConfigurationError unless every array the mapping scene draws is there, of the
     hands' shapes and finite."""
     sizes = {
@@ -65,7 +65,7 @@ def _check_trajectory(traj: Trajectory, human: Hand, robot: Hand) -> None:
         _check_array(traj, key, sizes, hint)
 
 
-def _check_retarget(traj: Trajectory, robot: Hand) -> None:
+def check_retarget(traj: Trajectory, robot: Hand) -> None:
     """Raise ConfigurationError unless ``traj`` is a retargeting run onto ``robot``: the robot's
     arrays of its shapes and finite, the human's landmarks and object of their shapes with at
     least one finite frame each (NaN frames are lost ones)."""
@@ -82,19 +82,19 @@ def _check_retarget(traj: Trajectory, robot: Hand) -> None:
     for key in _RETARGET_ROBOT:
         _check_array(traj, key, sizes, hint)
     human = {key: _check_array(traj, key, sizes, hint, finite=False) for key in _RETARGET_HUMAN}
-    if not _finite_frames(human["landmarks"]).any():
+    if not finite_frames(human["landmarks"]).any():
         raise ConfigurationError(
             "trajectory array landmarks has no finite frame (the hand was never tracked); "
             "there is no human hand to show"
         )
-    if not _finite_frames(human["center_h"], human["axes_h"], human["semi_axes_h"]).any():
+    if not finite_frames(human["center_h"], human["axes_h"], human["semi_axes_h"]).any():
         raise ConfigurationError(
             "trajectory arrays center_h, axes_h, semi_axes_h have no finite frame together; "
             "there is no human object to show"
         )
 
 
-def _finite_frames(*arrays: np.ndarray) -> np.ndarray:
+def finite_frames(*arrays: np.ndarray) -> np.ndarray:
     """(T,) bool: the frames at which every one of ``arrays`` (T, ...) is finite."""
     ok = np.ones(len(arrays[0]), dtype=bool)
     for arr in arrays:

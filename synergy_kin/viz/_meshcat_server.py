@@ -13,9 +13,9 @@ import zmq
 
 from synergy_kin.errors import SynergyKinError
 
-__all__ = ["_SERVER_TIMEOUT_MS", "_server_call", "_start_server", "_stop_server"]
+__all__ = ["SERVER_TIMEOUT_MS", "server_call", "start_server", "stop_server"]
 
-_SERVER_TIMEOUT_MS = 60_000
+SERVER_TIMEOUT_MS = 60_000
 
 
 @contextlib.contextmanager
@@ -25,7 +25,7 @@ def _quiet() -> Iterator[None]:
         yield
 
 
-def _start_server() -> meshcat.Visualizer:
+def start_server() -> meshcat.Visualizer:
     """A meshcat.Visualizer with its own zmq + web server on 127.0.0.1 (a subprocess)."""
     try:
         with _quiet():
@@ -38,13 +38,13 @@ def _start_server() -> meshcat.Visualizer:
         ) from None
     # A server that stops answering must not hang the caller forever.
     sock = vis.window.zmq_socket
-    sock.setsockopt(zmq.RCVTIMEO, _SERVER_TIMEOUT_MS)
-    sock.setsockopt(zmq.SNDTIMEO, _SERVER_TIMEOUT_MS)
+    sock.setsockopt(zmq.RCVTIMEO, SERVER_TIMEOUT_MS)
+    sock.setsockopt(zmq.SNDTIMEO, SERVER_TIMEOUT_MS)
     sock.setsockopt(zmq.LINGER, 0)
     return vis
 
 
-def _stop_server(vis: meshcat.Visualizer) -> None:
+def stop_server(vis: meshcat.Visualizer) -> None:
     """Close the socket, kill the server process and close its pipes (never raises)."""
     window = vis.window
     with contextlib.suppress(Exception):
@@ -60,7 +60,7 @@ def _stop_server(vis: meshcat.Visualizer) -> None:
                 stream.close()
 
 
-def _server_call(what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
+def server_call(what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
     """``fn(*args, **kwargs)``, a server timeout turned into a one-line SynergyKinError that
     says ``what`` was being done."""
     try:
@@ -68,5 +68,5 @@ def _server_call(what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
     except zmq.Again:
         raise SynergyKinError(
             f"the meshcat server did not answer while {what} within "
-            f"{_SERVER_TIMEOUT_MS // 1000} s; try again"
+            f"{SERVER_TIMEOUT_MS // 1000} s; try again"
         ) from None

@@ -10,7 +10,7 @@ its own process. A caller that finds answers still outstanding knows that the se
 caught up, and skips a frame rather than queue it (:class:`~synergy_kin.viz.LiveRetargetView`).
 
 Most of an update is ``set_transform`` commands, and meshcat's pure-Python msgpack packs one in
-about 60 us; :func:`_transform_message` writes the same message (the matrix as 32-bit floats,
+about 60 us; :func:`transform_message` writes the same message (the matrix as 32-bit floats,
 which meshcat's viewer reads as it reads 64-bit ones) in a few.
 
 A visualizer without a server (a test's recording window) gets :class:`_Direct`, which hands
@@ -31,9 +31,9 @@ from meshcat.commands import SetTransform
 from meshcat.path import Path
 
 from synergy_kin.errors import SynergyKinError
-from synergy_kin.viz._meshcat_server import _SERVER_TIMEOUT_MS
+from synergy_kin.viz._meshcat_server import SERVER_TIMEOUT_MS
 
-__all__ = ["_Direct", "_Pipeline", "_Sender", "_sender_for", "_transform_message"]
+__all__ = ["Sender", "sender_for", "transform_message"]
 
 # msgpack of a float32 (0xca, then 4 bytes big-endian) for each of a matrix's 16 numbers
 _FLOAT32_ITEM = np.dtype([("tag", "u1"), ("value", ">f4")])
@@ -48,7 +48,7 @@ def _msgpack_str(text: str) -> bytes:
     return b"\xda" + len(raw).to_bytes(2, "big") + raw
 
 
-def _transform_message(path: str, matrix: np.ndarray) -> bytes:
+def transform_message(path: str, matrix: np.ndarray) -> bytes:
     """The msgpack of meshcat's ``set_transform`` of ``path`` to the 4 x 4 ``matrix``, as
     ``umsgpack.packb(SetTransform(matrix, path).lower())`` packs it but for the matrix's
     numbers, which are 32-bit floats (column-major, as three.js reads it)."""
@@ -64,7 +64,7 @@ def _transform_message(path: str, matrix: np.ndarray) -> bytes:
     )  # fmt: skip
 
 
-class _Sender(Protocol):
+class Sender(Protocol):
     def send(self, command: Any) -> None: ...
     def transform(self, path: Path, matrix: np.ndarray) -> None: ...
     def outstanding(self) -> int: ...
@@ -101,7 +101,7 @@ class _Pipeline:
     def __init__(self, zmq_url: str) -> None:
         self.socket: zmq.Socket[bytes] = zmq.Context.instance().socket(zmq.DEALER)
         self.socket.setsockopt(zmq.LINGER, 0)
-        self.socket.setsockopt(zmq.SNDTIMEO, _SERVER_TIMEOUT_MS)
+        self.socket.setsockopt(zmq.SNDTIMEO, SERVER_TIMEOUT_MS)
         self.socket.connect(zmq_url)
         self._pending = 0
         self._since = 0.0  # when the oldest unanswered command was sent [s, monotonic]
@@ -114,7 +114,7 @@ class _Pipeline:
     def transform(self, path: Path, matrix: np.ndarray) -> None:
         """Send ``set_transform`` of the node at ``path`` to the 4 x 4 ``matrix``."""
         text = path.lower()
-        self._send("set_transform", text, _transform_message(text, matrix))
+        self._send("set_transform", text, transform_message(text, matrix))
 
     def _send(self, kind: str, path: str, message: bytes) -> None:
         # a DEALER talking to a REP: an empty delimiter frame, then meshcat's three frames
@@ -123,7 +123,7 @@ class _Pipeline:
             self.socket.send_multipart(frames)
         except zmq.Again:
             raise SynergyKinError(
-                f"the meshcat server took no command within {_SERVER_TIMEOUT_MS // 1000} s; "
+                f"the meshcat server took no command within {SERVER_TIMEOUT_MS // 1000} s; "
                 "start the view again"
             ) from None
         if self._pending == 0:
@@ -145,13 +145,13 @@ class _Pipeline:
         Raises
         ------
         SynergyKinError
-            Nothing was answered for :data:`_SERVER_TIMEOUT_MS`.
+            Nothing was answered for :data:`SERVER_TIMEOUT_MS`.
         """
         while self._pending and self._receive(zmq.NOBLOCK):
             pass
-        if self._pending and time.monotonic() - self._since > _SERVER_TIMEOUT_MS / 1000:
+        if self._pending and time.monotonic() - self._since > SERVER_TIMEOUT_MS / 1000:
             raise SynergyKinError(
-                f"the meshcat server answered nothing for {_SERVER_TIMEOUT_MS // 1000} s; "
+                f"the meshcat server answered nothing for {SERVER_TIMEOUT_MS // 1000} s; "
                 "start the view again"
             )
         return self._pending
@@ -167,7 +167,7 @@ class _Pipeline:
             self.socket.close(linger=0)
 
 
-def _sender_for(vis: meshcat.Visualizer) -> _Sender:
+def sender_for(vis: meshcat.Visualizer) -> Sender:
     """A pipeline to the visualizer's server, or :class:`_Direct` for a window without one."""
     url = getattr(vis.window, "zmq_url", None)
     return _Pipeline(url) if isinstance(url, str) else _Direct(vis)

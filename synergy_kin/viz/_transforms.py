@@ -6,10 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["_rotation_of", "_semi_axes", "_transform", "_translation"]
+__all__ = ["rotation_of", "drawn_semi_axes", "transform_matrix", "translation_matrix"]
 
 
-def _rotation_of(axes: np.ndarray) -> np.ndarray:
+def rotation_of(axes: np.ndarray) -> np.ndarray:
     """The nearest proper rotation to a 3 x 3 matrix of (nearly) orthonormal columns."""
     u, _, vt = np.linalg.svd(np.asarray(axes, dtype=float))
     R = u @ vt
@@ -19,7 +19,7 @@ def _rotation_of(axes: np.ndarray) -> np.ndarray:
     return R
 
 
-def _transform(R: np.ndarray, p: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
+def transform_matrix(R: np.ndarray, p: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
     """The 4 x 4 transform of rotation ``R`` and translation ``p`` [m], its columns scaled by
     ``scale`` (meshcat scales a node through its transform)."""
     T = np.eye(4)
@@ -28,18 +28,18 @@ def _transform(R: np.ndarray, p: np.ndarray, scale: np.ndarray | None = None) ->
     return T
 
 
-def _translation(p: Sequence[float] | np.ndarray) -> np.ndarray:
+def translation_matrix(p: Sequence[float] | np.ndarray) -> np.ndarray:
     """The 4 x 4 transform of a pure translation by ``p`` [m]."""
-    return _transform(np.eye(3), np.asarray(p, dtype=float))
+    return transform_matrix(np.eye(3), np.asarray(p, dtype=float))
 
 
-def _semi_axes(s: np.ndarray) -> np.ndarray:
+def drawn_semi_axes(s: np.ndarray) -> np.ndarray:
     """Semi-axes drawn: at least 2 % of the largest and 0.5 mm, so a flat object stays visible."""
     s = np.abs(np.asarray(s, dtype=float))
     return np.maximum(s, max(0.02 * float(s.max(initial=0.0)), 5e-4))
 
 
-def _quaternions(R: np.ndarray) -> np.ndarray:
+def rotation_quaternions(R: np.ndarray) -> np.ndarray:
     """Unit quaternions (..., 4), three.js order ``x, y, z, w``, of rotations (..., 3, 3); along
     the first axis each keeps the sign nearer the one before (q and -q are one rotation, and a
     track that flips sign would make three.js's interpolation take the long way round)."""
@@ -68,7 +68,7 @@ def _quaternions(R: np.ndarray) -> np.ndarray:
     return q
 
 
-def _quaternion_matrices(q: np.ndarray) -> np.ndarray:
+def quaternion_rotations(q: np.ndarray) -> np.ndarray:
     """Rotations (..., 3, 3) of unit quaternions (..., 4) in three.js order ``x, y, z, w``."""
     x, y, z, w = np.moveaxis(np.asarray(q, dtype=float), -1, 0)
     return np.stack(

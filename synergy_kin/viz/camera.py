@@ -6,13 +6,13 @@ from __future__ import annotations
 import meshcat
 import numpy as np
 
-__all__ = ["_aim_camera", "_view"]
+__all__ = ["aim_camera", "camera_view"]
 
 _CAMERA_DIRECTION = np.array([-0.3, -1.0, 0.5])  # from the scene centre towards the camera
 _CAMERA_FOV = np.radians(75.0)  # meshcat's default perspective camera (vertical field of view)
 
 
-def _view(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def camera_view(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A camera target and eye offset (target -> eye) from which all ``points`` are in view.
 
     The camera looks along ``-_CAMERA_DIRECTION`` with meshcat's vertical field of view and a
@@ -43,7 +43,7 @@ def _view(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return target, dist * back
 
 
-def _aim_camera(vis: meshcat.Visualizer, eye: np.ndarray, floor_z: float) -> None:
+def aim_camera(vis: meshcat.Visualizer, eye: np.ndarray, floor_z: float) -> None:
     """Put meshcat's default camera at ``eye`` (it looks at the origin), and a floor at
     ``floor_z``; hide meshcat's axes and make the background neutral grey."""
     # meshcat's camera sits in a frame turned +90 deg about x (three.js is y-up): (x, z, -y).

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import umsgpack
 
-from synergy_kin.viz._transforms import _quaternions
+from synergy_kin.viz._transforms import rotation_quaternions
 
 __all__ = ["Clips", "SetClips"]
 
@@ -103,7 +103,7 @@ class Clips:
         """Position and quaternion tracks of a node at rotations (F, 3, 3) and positions (F, 3)
         [m]; a still one is left out."""
         self._numbers(node, "position", "vector3", positions, False)
-        self.rotations(node, _quaternions(rotations))
+        self.rotations(node, rotation_quaternions(rotations))
 
     def rotations(self, node: str, quaternions: np.ndarray) -> None:
         """A quaternion track (F, 4), three.js order ``x, y, z, w``; a still one is left out."""

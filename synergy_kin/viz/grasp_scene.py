@@ -35,11 +35,11 @@ import meshcat.geometry as mg
 import numpy as np
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.viz._transforms import _transform, _translation
-from synergy_kin.viz.camera import _aim_camera, _view
-from synergy_kin.viz.hand_drawing import _HandDrawing
-from synergy_kin.viz.scene import _placed, _pose_geometry
-from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, _color, _rgb_int
+from synergy_kin.viz._transforms import transform_matrix, translation_matrix
+from synergy_kin.viz.camera import aim_camera, camera_view
+from synergy_kin.viz.hand_drawing import HandDrawing
+from synergy_kin.viz.scene_parts import placed_rotation, pose_geometry
+from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, checked_color, rgb_int
 
 if TYPE_CHECKING:
     from synergy_kin.grasp.closing import Closure
@@ -138,7 +138,7 @@ def _object_geometry(obj: GraspObject) -> tuple[mg.Geometry, np.ndarray]:
     if obj.kind == "box":
         return mg.Box(list(obj.size)), pose
     if obj.kind == "cylinder":
-        turn = _transform(_Y_TO_Z, np.zeros(3))
+        turn = transform_matrix(_Y_TO_Z, np.zeros(3))
         return mg.Cylinder(obj.size[1], obj.size[0]), pose @ turn
     from scipy.spatial import ConvexHull
 
@@ -227,15 +227,15 @@ def build_grasp_scene(
     _check_inputs(hand, closure, mu, cone_length, contact_radius)
     length = float(np.clip(0.75 * obj.radius, 0.01, 0.03)) if cone_length is None else cone_length
     vis[SCENE_ROOT].delete()
-    drawing = _HandDrawing(vis, "hand", hand, _color(hand_color, "hand_color"))
+    drawing = HandDrawing(vis, "hand", hand, checked_color(hand_color, "hand_color"))
 
     # The hand turned by hand_frame (then the display turn) about the object's centre. Its
     # geometry is placed in the model's frame, the contacts in the base frame: the base pose
     # (identity unless the hand was cut out of a larger model) relates the two.
-    R = _placed(hand.hand_frame)
-    placement = _transform(R, -R @ obj.center)
+    R = placed_rotation(hand.hand_frame)
+    placement = transform_matrix(R, -R @ obj.center)
     base_rot, base_pos = hand.base_pose
-    model_in_base = _transform(base_rot.T, -base_rot.T @ base_pos)
+    model_in_base = transform_matrix(base_rot.T, -base_rot.T @ base_pos)
     c = closure.contacts
     local = [
         (drawing.corners(closure.q) - base_pos) @ base_rot,  # model frame -> base frame
@@ -243,18 +243,18 @@ def build_grasp_scene(
         c.points + length * c.normals,
     ]
     scene_pts = np.vstack(local) @ placement[:3, :3].T + placement[:3, 3]
-    center, eye = _view(scene_pts)
+    center, eye = camera_view(scene_pts)
 
-    vis[SCENE_ROOT].set_transform(_translation(-center))
+    vis[SCENE_ROOT].set_transform(translation_matrix(-center))
     vis[_HAND].set_transform(placement @ model_in_base)
-    paths = [SCENE_ROOT, *_pose_geometry(vis, drawing, closure.q), _GRASP]
+    paths = [SCENE_ROOT, *pose_geometry(vis, drawing, closure.q), _GRASP]
     vis[_GRASP].set_transform(placement)
 
     object_node = f"{_GRASP}/object"
     geometry, pose = _object_geometry(obj)
     vis[object_node].set_object(
         geometry,
-        mg.MeshPhongMaterial(color=_rgb_int(_OBJECT_COLOR), opacity=_OBJECT_OPACITY,
+        mg.MeshPhongMaterial(color=rgb_int(_OBJECT_COLOR), opacity=_OBJECT_OPACITY,
                              transparent=True, depthWrite=False),
     )  # fmt: skip
     vis[object_node].set_transform(pose)
@@ -262,10 +262,10 @@ def build_grasp_scene(
     # Contacts lie on the hand's surface: drawn without depth test, so that they show through
     # the links like markers.
     point_mat = mg.MeshPhongMaterial(
-        color=_rgb_int(_CONTACT_COLOR), transparent=True, opacity=1.0, depthTest=False
+        color=rgb_int(_CONTACT_COLOR), transparent=True, opacity=1.0, depthTest=False
     )
     cone_mat = mg.MeshPhongMaterial(
-        color=_rgb_int(_CONE_COLOR), opacity=_CONE_OPACITY, transparent=True, depthWrite=False
+        color=rgb_int(_CONE_COLOR), opacity=_CONE_OPACITY, transparent=True, depthWrite=False
     )
     vertices, faces = friction_cone_mesh(mu, length)
     cone = mg.TriangularMeshGeometry(vertices, faces)
@@ -273,15 +273,15 @@ def build_grasp_scene(
     for i, (p, n) in enumerate(zip(c.points, c.normals, strict=True)):
         point_node, cone_node = f"{_GRASP}/contacts/{i}", f"{_GRASP}/cones/{i}"
         vis[point_node].set_object(mg.Sphere(contact_radius), point_mat)
-        vis[point_node].set_transform(_translation(p))
+        vis[point_node].set_transform(translation_matrix(p))
         vis[cone_node].set_object(cone, cone_mat)
-        vis[cone_node].set_transform(_transform(_rotation_z_to(n), p))
+        vis[cone_node].set_transform(transform_matrix(_rotation_z_to(n), p))
         contact_nodes.append(point_node)
         cone_nodes.append(cone_node)
     paths += [object_node, *contact_nodes, *cone_nodes]
 
     if camera:
-        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
+        aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
     prefix = str(vis.path.lower()).rstrip("/")
     return GraspSceneInfo(
         paths=tuple(f"{prefix}/{p}" for p in paths),
@@ -355,7 +355,7 @@ def export_grasp_html(
         As :func:`build_grasp_scene`.
     """
     from synergy_kin.io import prepare_output_file
-    from synergy_kin.viz.html_export import HTML_VIEW, _write_page
+    from synergy_kin.viz.html_export import HTML_VIEW, write_page
 
     path = prepare_output_file(path, HTML_VIEW, force=force)
     _check_inputs(hand, closure, mu, options.get("cone_length"),
@@ -371,6 +371,6 @@ def export_grasp_html(
         return _overlay(text)
 
     title = f"synergy_kin: {hand.name} grasps a {obj.kind}"
-    return _write_page(
+    return write_page(
         path, title, force, build_grasp_scene, hand, closure, obj, mu, overlay=overlay, **options
     )

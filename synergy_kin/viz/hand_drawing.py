@@ -1,6 +1,6 @@
 """One hand in the meshcat scene: its geometry loaded as nodes, placed at a configuration.
 
-:class:`_HandDrawing` loads the geometry that :mod:`.hand_geometry` chooses through Pinocchio's
+:class:`HandDrawing` loads the geometry that :mod:`.hand_geometry` chooses through Pinocchio's
 ``MeshcatVisualizer``, shaded in the hand's colour family, under ``/meshcat/synergy_kin/<side>``,
 and names the nodes of the hand's points, object and path. It gives the geometry placements at
 any configuration (for the animation) and their bounding boxes (for laying the scene out).
@@ -17,10 +17,10 @@ import pinocchio as pin
 
 from synergy_kin.errors import HandError
 from synergy_kin.hands import Hand
-from synergy_kin.viz.hand_geometry import _visual_model
-from synergy_kin.viz.style import SCENE_ROOT, _shaded
+from synergy_kin.viz.hand_geometry import visual_model
+from synergy_kin.viz.style import SCENE_ROOT, shaded
 
-__all__ = ["_HandDrawing"]
+__all__ = ["HandDrawing"]
 
 # Pinocchio's MeshcatVisualizer warns (instead of raising) with these when it cannot draw a link.
 _LOAD_PROBLEMS = ("not supported", "Unsupported", "Unknown mesh", "Error while loading")
@@ -51,7 +51,7 @@ def _box_corners(geometry: Any) -> np.ndarray:
     )
 
 
-class _HandDrawing:
+class HandDrawing:
     """One hand of the scene: its Pinocchio visualizer and the nodes it animates.
 
     Parameters
@@ -82,9 +82,9 @@ class _HandDrawing:
 
         self.side, self.hand = side, hand
         self.root = f"{SCENE_ROOT}/{side}"
-        self.geom = _visual_model(hand)
+        self.geom = visual_model(hand)
         for obj in self.geom.geometryObjects:
-            obj.meshColor = _shaded(color, obj.meshColor)
+            obj.meshColor = shaded(color, obj.meshColor)
         self.gdata = pin.GeometryData(self.geom)
         self.data = hand.model.createData()
         self.viz = MeshcatVisualizer(

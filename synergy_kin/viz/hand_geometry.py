@@ -1,6 +1,6 @@
 """Which geometry a hand is drawn with: its URDF's visual model, or a stick figure.
 
-:func:`_visual_model` is the one place that decides. A hand whose URDF has visual geometry is
+:func:`visual_model` is the one place that decides. A hand whose URDF has visual geometry is
 drawn with it (primitives, or meshes that must be files on disk); a hand with none gets
 :func:`_skeleton`, drawn from its kinematics alone. Other fallbacks built from the kinematics
 belong here too.
@@ -17,7 +17,7 @@ from synergy_kin.errors import HandError
 from synergy_kin.hands import Hand
 from synergy_kin.hands.description import MESH_DIRS_HINT
 
-__all__ = ["_skeleton", "_visual_model"]
+__all__ = ["visual_model"]
 
 # Pinocchio's names of the primitive shapes it draws without a mesh file.
 _PRIMITIVES = ("BOX", "SPHERE", "CYLINDER", "CAPSULE", "CONE")
@@ -58,7 +58,7 @@ def _skeleton(hand: Hand) -> pin.GeometryModel:
     return gm
 
 
-def _visual_model(hand: Hand) -> pin.GeometryModel:
+def visual_model(hand: Hand) -> pin.GeometryModel:
     """The hand's visual geometry, checked for what meshcat can draw; drawn from its kinematics
     (links as sticks, with the URDF's primitive shapes) when meshes are missing. The hand warned
     about those when it was loaded (:class:`~synergy_kin.hands.Hand`), saying so: once is

@@ -11,8 +11,8 @@ from synergy_kin._version import __version__
 from synergy_kin.hands import Hand
 from synergy_kin.io import FileKind, file_head, prepare_output_file, write_atomic
 from synergy_kin.mapping import Trajectory
-from synergy_kin.viz._checks import _check_trajectory
-from synergy_kin.viz._meshcat_server import _server_call, _start_server, _stop_server
+from synergy_kin.viz._checks import check_trajectory
+from synergy_kin.viz._meshcat_server import server_call, start_server, stop_server
 from synergy_kin.viz.scene import build_scene
 
 __all__ = ["export_html", "HTML_VIEW"]
@@ -87,12 +87,12 @@ def export_html(
         As :func:`build_scene`.
     """
     path = prepare_output_file(path, HTML_VIEW, force=force)
-    _check_trajectory(traj, human, robot)  # before a server is started for nothing
+    check_trajectory(traj, human, robot)  # before a server is started for nothing
     title = _title(traj, human, robot)
-    return _write_page(path, title, force, build_scene, traj, human, robot, **options)
+    return write_page(path, title, force, build_scene, traj, human, robot, **options)
 
 
-def _write_page(
+def write_page(
     path: Path,
     title: str,
     force: bool,
@@ -106,12 +106,12 @@ def _write_page(
     atomically (the caller has checked ``path`` and the inputs: the server costs seconds to
     start). ``overlay(info)``, given what ``build`` returned, is HTML put at the end of the
     page's body, after the viewer's scripts (so that its own scripts find ``viewer``)."""
-    vis = _start_server()
+    vis = start_server()
     try:
-        info = _server_call("loading the scene", build, vis, *args, **options)
-        page = _server_call("exporting the scene", vis.static_html)
+        info = server_call("loading the scene", build, vis, *args, **options)
+        page = server_call("exporting the scene", vis.static_html)
     finally:
-        _stop_server(vis)
+        stop_server(vis)
     head = f'<title>{html.escape(title)}</title> {_GENERATOR} {html.escape(__version__)}">'
     page = page.replace("<title>MeshCat</title>", head, 1)
     if overlay is not None:

@@ -11,8 +11,8 @@ import meshcat
 
 from synergy_kin.hands import Hand
 from synergy_kin.mapping import Trajectory
-from synergy_kin.viz._checks import _check_trajectory
-from synergy_kin.viz._meshcat_server import _server_call, _start_server, _stop_server
+from synergy_kin.viz._checks import check_trajectory
+from synergy_kin.viz._meshcat_server import server_call, start_server, stop_server
 from synergy_kin.viz.scene import SceneInfo, build_scene
 
 __all__ = ["LiveView", "show"]
@@ -40,7 +40,7 @@ class LiveView:
     def close(self) -> None:
         """Stop the server (idempotent)."""
         if not self._closed:
-            _stop_server(self.visualizer)
+            stop_server(self.visualizer)
             self._closed = True
 
     @property
@@ -97,12 +97,12 @@ def show(
         ``url``, the visualizer, the scene info; ``close()`` stops the server,
         ``serve_forever()`` blocks until Ctrl-C.
     """
-    _check_trajectory(traj, human, robot)
-    vis = _start_server()
+    check_trajectory(traj, human, robot)
+    vis = start_server()
     try:
-        info = _server_call("loading the scene", build_scene, vis, traj, human, robot, **options)
+        info = server_call("loading the scene", build_scene, vis, traj, human, robot, **options)
     except BaseException:
-        _stop_server(vis)
+        stop_server(vis)
         raise
     view = LiveView(url=vis.url(), visualizer=vis, info=info)
     if open_browser:

@@ -18,12 +18,12 @@ import numpy as np
 from synergy_kin.hands import Hand
 from synergy_kin.hands.ranges import open_configuration
 from synergy_kin.objects import fit_virtual_object
-from synergy_kin.viz._transforms import _transform
-from synergy_kin.viz.camera import _view
-from synergy_kin.viz.hand_drawing import _HandDrawing
+from synergy_kin.viz._transforms import transform_matrix
+from synergy_kin.viz.camera import camera_view
+from synergy_kin.viz.hand_drawing import HandDrawing
 from synergy_kin.viz.retarget_labels import LABEL_GAP, label_spots
-from synergy_kin.viz.retarget_scene import _keypoint_to_common
-from synergy_kin.viz.scene import _DISPLAY, _GAP, _object_tips
+from synergy_kin.viz.scene_parts import DISPLAY, HAND_GAP, object_tips
+from synergy_kin.viz.skeleton import keypoint_to_common
 
 __all__ = ["LiveLayout", "live_layout", "model_landmarks"]
 
@@ -38,14 +38,14 @@ def model_landmarks(closing: float = 0.0) -> np.ndarray:
     return fit.hand.positions(q) @ fit.frame.T
 
 
-def _robot_extent(drawing: _HandDrawing, robot: Hand, method: str) -> np.ndarray:
+def _robot_extent(drawing: HandDrawing, robot: Hand, method: str) -> np.ndarray:
     """Points (k x 3) in the robot's base frame that bound it and its object at its start and
     open configurations [m]."""
     pts = []
     for q in (robot.start, open_configuration(robot.lower, robot.upper)):
         p = robot.positions(q)
         obj = fit_virtual_object(method, p, None, check=False)
-        pts += [drawing.corners(q), p, _object_tips(obj.center, obj.axes, obj.semi_axes)]
+        pts += [drawing.corners(q), p, object_tips(obj.center, obj.axes, obj.semi_axes)]
     return np.vstack(pts)
 
 
@@ -56,7 +56,7 @@ def _human_extent(method: str, tracked: Sequence[int]) -> np.ndarray:
     for closing in (0.0, 0.6):
         landmarks = 1.15 * model_landmarks(closing)
         obj = fit_virtual_object(method, landmarks[list(tracked)], None, check=False)
-        pts += [landmarks, _object_tips(obj.center, obj.axes, obj.semi_axes)]
+        pts += [landmarks, object_tips(obj.center, obj.axes, obj.semi_axes)]
     return np.vstack(pts)
 
 
@@ -85,10 +85,10 @@ class LiveLayout:
 
 
 def live_layout(
-    drawing: _HandDrawing, robot: Hand, method: str, tracked: Sequence[int]
+    drawing: HandDrawing, robot: Hand, method: str, tracked: Sequence[int]
 ) -> LiveLayout:
     """Lay the live view out (see the module docstring)."""
-    rotations = {"human": _DISPLAY @ _keypoint_to_common(), "robot": _DISPLAY @ robot.hand_frame}
+    rotations = {"human": DISPLAY @ keypoint_to_common(), "robot": DISPLAY @ robot.hand_frame}
     local = {
         "human": _human_extent(method, tracked) @ rotations["human"].T,
         "robot": _robot_extent(drawing, robot, method) @ rotations["robot"].T,
@@ -100,7 +100,7 @@ def live_layout(
         "human": np.zeros(3),
         "robot": np.array(
             [
-                hi["human"][0] - lo["robot"][0] + _GAP,
+                hi["human"][0] - lo["robot"][0] + HAND_GAP,
                 mid_y["human"] - mid_y["robot"],
                 lo["human"][2] - lo["robot"][2],
             ]
@@ -111,9 +111,9 @@ def live_layout(
     every = np.vstack(list(side_pts.values()))
     spots["time"] = np.array([every[:, 0].min(), mid_y["human"], every[:, 2].max() + LABEL_GAP])
     scene_pts = np.vstack([every, *spots.values()])
-    center, eye = _view(scene_pts)
+    center, eye = camera_view(scene_pts)
     return LiveLayout(
-        placements={side: _transform(R, offsets[side]) for side, R in rotations.items()},
+        placements={side: transform_matrix(R, offsets[side]) for side, R in rotations.items()},
         spots=spots,
         center=center,
         eye=eye,

@@ -33,24 +33,24 @@ from synergy_kin.hands import Hand
 from synergy_kin.hands.state import HandState
 from synergy_kin.human.landmarks import N_LANDMARKS, TIPS
 from synergy_kin.objects import VirtualObject, fit_virtual_object
-from synergy_kin.viz._meshcat_server import _server_call, _start_server, _stop_server
-from synergy_kin.viz._pipeline import _sender_for
-from synergy_kin.viz._transforms import _transform, _translation
-from synergy_kin.viz.camera import _aim_camera
-from synergy_kin.viz.hand_drawing import _HandDrawing
+from synergy_kin.viz._meshcat_server import server_call, start_server, stop_server
+from synergy_kin.viz._pipeline import sender_for
+from synergy_kin.viz._transforms import transform_matrix, translation_matrix
+from synergy_kin.viz.camera import aim_camera
+from synergy_kin.viz.hand_drawing import HandDrawing
 from synergy_kin.viz.labels import TextSprite
 from synergy_kin.viz.live_layout import live_layout, model_landmarks
 from synergy_kin.viz.retarget_labels import hand_labels, object_label_heights
-from synergy_kin.viz.scene import _object_transform
+from synergy_kin.viz.scene_parts import object_transform
 from synergy_kin.viz.skeleton import LOST_GREY, Skeleton
 from synergy_kin.viz.style import (
-    _OBJECT_COLOR,
-    _OBJECT_OPACITY,
-    _POINT_COLOR,
+    OBJECT_COLOR,
+    OBJECT_OPACITY,
+    POINT_COLOR,
     ROBOT_COLOR,
     SCENE_ROOT,
-    _color,
-    _rgb_int,
+    checked_color,
+    rgb_int,
 )
 
 __all__ = ["LiveRetargetView"]
@@ -63,10 +63,10 @@ def _object_material(side: str, grey: bool = False) -> Any:
     """The translucent material of a side's object (grey: a lost hand's)."""
     import meshcat.geometry as mg
 
-    color = LOST_GREY if grey else _OBJECT_COLOR[side]
+    color = LOST_GREY if grey else OBJECT_COLOR[side]
     return mg.MeshPhongMaterial(
-        color=_rgb_int(color),
-        opacity=0.5 * _OBJECT_OPACITY if grey else _OBJECT_OPACITY,
+        color=rgb_int(color),
+        opacity=0.5 * OBJECT_OPACITY if grey else OBJECT_OPACITY,
         transparent=True,
         depthWrite=False,
     )
@@ -115,7 +115,7 @@ class LiveRetargetView:
         base frame in the scene root's frame [m].
     labels
         ``{name: text}`` of the labels, as :attr:`RetargetSceneInfo.labels
-        <synergy_kin.viz.retarget_scene.RetargetSceneInfo.labels>`; the time is ``labels/time``.
+        <synergy_kin.viz.retarget_info.RetargetSceneInfo.labels>`; the time is ``labels/time``.
     drawn, skipped
         Updates drawn and skipped so far.
 
@@ -167,7 +167,7 @@ class LiveRetargetView:
             raise ConfigurationError(
                 f"human_keypoints must be landmark numbers 0-{N_LANDMARKS - 1}, got {tracked}"
             )
-        color = _color(robot_color, "robot_color")
+        color = checked_color(robot_color, "robot_color")
         self.robot, self.method, self._tracked = robot, method, tracked
         self._state = HandState(robot, jacobians=False)  # the robot's points, frame by frame
         self._radius = float(point_radius)
@@ -179,15 +179,15 @@ class LiveRetargetView:
         self._objects: dict[str, VirtualObject | None] = {"human": None, "robot": None}
         self._closed = False
         self._own = visualizer is None
-        vis = _start_server() if visualizer is None else visualizer
+        vis = start_server() if visualizer is None else visualizer
         self.visualizer = vis
         self.url = str(getattr(vis.window, "web_url", "") or "")
         try:
-            _server_call("loading the live view", self._load, color)
+            server_call("loading the live view", self._load, color)
         except BaseException:
             self.close()
             raise
-        self._sender = _sender_for(vis)
+        self._sender = sender_for(vis)
         if open_browser and self.url:
             webbrowser.open(self.url, new=2)
 
@@ -197,11 +197,11 @@ class LiveRetargetView:
         labels and the camera. The objects and their labels come with their first fit."""
         vis, robot = self.visualizer, self.robot
         vis[SCENE_ROOT].delete()
-        drawing = _HandDrawing(vis, "robot", robot, color)
+        drawing = HandDrawing(vis, "robot", robot, color)
         layout = live_layout(drawing, robot, self.method, self._tracked)
         self._drawing, self.placements = drawing, layout.placements
         self._spots = layout.spots
-        vis[SCENE_ROOT].set_transform(_translation(-layout.center))
+        vis[SCENE_ROOT].set_transform(translation_matrix(-layout.center))
         self._skeleton = Skeleton(_HUMAN)
         vis[_HUMAN].set_transform(self.placements["human"])
         self._skeleton.load(vis, model_landmarks(), self._radius, grey=True)
@@ -210,21 +210,21 @@ class LiveRetargetView:
             drawing.geom_nodes, drawing.geometry_placements(robot.start), drawing.scales,
             strict=True,
         ):  # fmt: skip
-            vis[node].set_transform(_transform(M.rotation, M.translation, s))
+            vis[node].set_transform(transform_matrix(M.rotation, M.translation, s))
         import meshcat.geometry as mg
 
         # reference points drawn last and without depth test, as in build_scene
         point_mat = mg.MeshPhongMaterial(
-            color=_rgb_int(_POINT_COLOR["robot"]), transparent=True, opacity=1.0, depthTest=False
+            color=rgb_int(POINT_COLOR["robot"]), transparent=True, opacity=1.0, depthTest=False
         )
         for node, p in zip(drawing.point_nodes, robot.positions(robot.start), strict=True):
             vis[node].set_object(mg.Sphere(self._radius), point_mat)
-            vis[node].set_transform(_translation(p))
+            vis[node].set_transform(translation_matrix(p))
         self._label_nodes = {name: f"{_LABELS}/{name}" for name in self.labels}
         for name in ("human", "robot", "lost", "time"):
             vis[self._label_nodes[name]].set_object(TextSprite(self.labels[name]))
-            vis[self._label_nodes[name]].set_transform(_translation(layout.spots[name]))
-        _aim_camera(vis, layout.eye, layout.floor)
+            vis[self._label_nodes[name]].set_transform(translation_matrix(layout.spots[name]))
+        aim_camera(vis, layout.eye, layout.floor)
 
         # the nodes an update moves, as meshcat paths (built once: an update is a hot loop)
         def path(node: str) -> Any:
@@ -275,7 +275,7 @@ class LiveRetargetView:
         label = self._paths["labels"]["lost"]
         if lost:  # a deleted node has lost its transform too
             cmds.append(SetObject(TextSprite(self.labels["lost"]), path=label))
-            cmds.append(SetTransform(_translation(self._spots["lost"]), label))
+            cmds.append(SetTransform(translation_matrix(self._spots["lost"]), label))
         else:
             cmds.append(Delete(label))
         return cmds
@@ -297,8 +297,8 @@ class LiveRetargetView:
             self.placements[side], obj.center[None], obj.axes[None], obj.semi_axes[None]
         )[0]
         moves = [
-            (node, _object_transform(obj.center, obj.axes, obj.semi_axes)),
-            (label, _translation(spot)),
+            (node, object_transform(obj.center, obj.axes, obj.semi_axes)),
+            (label, translation_matrix(spot)),
         ]
         return cmds, moves
 
@@ -306,14 +306,14 @@ class LiveRetargetView:
         """The commands (new objects) and transforms ((path, 4 x 4)) that draw one frame."""
         paths, drawing = self._paths, self._drawing
         moves: list[tuple[Any, Any]] = [
-            (p, _transform(M.rotation, M.translation, s))
+            (p, transform_matrix(M.rotation, M.translation, s))
             for p, M, s in zip(
                 paths["geoms"], drawing.geometry_placements(q), drawing.scales, strict=True
             )
         ]
         self._state.update(np.asarray(q, dtype=float))
         p_r = self._state.points
-        moves += [(p, _translation(x)) for p, x in zip(paths["points"], p_r, strict=True)]
+        moves += [(p, translation_matrix(x)) for p, x in zip(paths["points"], p_r, strict=True)]
         cmds, obj_moves = self._object("robot", p_r)
         moves += obj_moves
         lost = not np.all(np.isfinite(kp))
@@ -397,7 +397,7 @@ class LiveRetargetView:
         if sender is not None:
             sender.close()
         if self._own:
-            _stop_server(self.visualizer)
+            stop_server(self.visualizer)
 
     @property
     def closed(self) -> bool:

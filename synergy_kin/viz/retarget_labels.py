@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from synergy_kin.viz._transforms import _rotation_of, _semi_axes
+from synergy_kin.viz._transforms import drawn_semi_axes, rotation_of
 
 __all__ = ["LABEL_GAP", "hand_labels", "label_spots", "object_label_heights"]
 
@@ -57,7 +57,7 @@ def object_label_heights(
     c = center @ R.T + placement[:3, 3]
     # the ellipsoid's half-height along the scene's z: |row z of (R A diag(s))|
     rows = np.array(
-        [(R @ _rotation_of(a))[2] * _semi_axes(s) for a, s in zip(axes, semi, strict=True)]
+        [(R @ rotation_of(a))[2] * drawn_semi_axes(s) for a, s in zip(axes, semi, strict=True)]
     )
     top = np.linalg.norm(rows, axis=1)
     return c + np.c_[np.zeros((len(c), 2)), top + LABEL_GAP]

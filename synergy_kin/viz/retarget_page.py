@@ -21,16 +21,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from synergy_kin.viz.style import (
-    _OBJECT_COLOR,
-    _OBJECT_OPACITY,
-    _PATH_COLOR,
-    _POINT_COLOR,
     HUMAN_COLOR,
+    OBJECT_COLOR,
+    OBJECT_OPACITY,
+    PATH_COLOR,
+    POINT_COLOR,
     ROBOT_COLOR,
 )
 
 if TYPE_CHECKING:
-    from synergy_kin.viz.retarget_scene import RetargetSceneInfo
+    from synergy_kin.viz.retarget_info import RetargetSceneInfo
 
 __all__ = ["overlay_html", "frames_note"]
 
@@ -104,12 +104,12 @@ def _legend(info: RetargetSceneInfo, robot_name: str) -> str:
         what = "skeleton: the tracked keypoints (what the robot follows)"
     items = [
         (_css(HUMAN_COLOR), what),
-        (_css(_POINT_COLOR["human"]), "its landmarks"),
-        (_css(_OBJECT_COLOR["human"], _OBJECT_OPACITY + 0.3), "human virtual object"),
+        (_css(POINT_COLOR["human"]), "its landmarks"),
+        (_css(OBJECT_COLOR["human"], OBJECT_OPACITY + 0.3), "human virtual object"),
         (_css(ROBOT_COLOR), f"robot: {robot_name}"),
-        (_css(_POINT_COLOR["robot"]), "its reference points"),
-        (_css(_OBJECT_COLOR["robot"], _OBJECT_OPACITY + 0.3), "robot virtual object"),
-        (_css(_PATH_COLOR["human"]), "paths of the objects' centres"),
+        (_css(POINT_COLOR["robot"]), "its reference points"),
+        (_css(OBJECT_COLOR["robot"], OBJECT_OPACITY + 0.3), "robot virtual object"),
+        (_css(PATH_COLOR["human"]), "paths of the objects' centres"),
     ]
     rows = "".join(
         f'<li><span style="background: {color}"></span>{html.escape(text)}</li>'

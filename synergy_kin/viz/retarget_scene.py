@@ -40,9 +40,7 @@ Positions are in metres.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -53,37 +51,43 @@ from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands import Hand
 from synergy_kin.io import prepare_output_file
 from synergy_kin.mapping import Trajectory
-from synergy_kin.viz._checks import _check_retarget, _finite_frames
-from synergy_kin.viz._transforms import _rotation_of, _semi_axes, _transform, _translation
-from synergy_kin.viz.camera import _aim_camera, _view
+from synergy_kin.viz._checks import check_retarget, finite_frames
+from synergy_kin.viz._transforms import (
+    drawn_semi_axes,
+    rotation_of,
+    transform_matrix,
+    translation_matrix,
+)
+from synergy_kin.viz.camera import aim_camera, camera_view
 from synergy_kin.viz.clips import Clips
-from synergy_kin.viz.hand_drawing import _HandDrawing
-from synergy_kin.viz.html_export import HTML_VIEW, _write_page
+from synergy_kin.viz.hand_drawing import HandDrawing
+from synergy_kin.viz.html_export import HTML_VIEW, write_page
 from synergy_kin.viz.labels import TextSprite
+from synergy_kin.viz.retarget_info import RetargetSceneInfo
 from synergy_kin.viz.retarget_labels import (
     hand_labels,
     label_spots,
     object_label_heights,
 )
-from synergy_kin.viz.scene import (
-    _DISPLAY,
-    _auto_spacing,
-    _check_options,
-    _clip_frames,
-    _hand_extent,
-    _layout_samples,
-    _load_object,
-    _load_path,
-    _load_side,
-    _object_tips,
-    _placed,
-    _pose_geometry,
+from synergy_kin.viz.scene_parts import (
+    DISPLAY,
+    auto_spacing,
+    check_view_options,
+    clip_frames,
     frame_indices,
+    hand_extent,
+    layout_samples,
+    load_object,
+    load_path,
+    load_side,
+    object_tips,
+    placed_rotation,
+    pose_geometry,
 )
-from synergy_kin.viz.skeleton import Skeleton, bone_frames
-from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, _color
+from synergy_kin.viz.skeleton import Skeleton, bone_frames, keypoint_to_common
+from synergy_kin.viz.style import ROBOT_COLOR, SCENE_ROOT, checked_color
 
-__all__ = ["MAX_FRAMES", "RetargetSceneInfo", "build_retarget_scene", "export_retarget_html"]
+__all__ = ["MAX_FRAMES", "build_retarget_scene", "export_retarget_html"]
 
 #: The most animation frames a retargeting view keeps (10 minutes at 30 fps, a page of about
 #: 55 MB for Allegro); a longer run keeps this many, spread evenly, and says so.
@@ -92,75 +96,6 @@ MAX_FRAMES = 18_000
 _HUMAN = f"{SCENE_ROOT}/human"
 _LABELS = f"{SCENE_ROOT}/labels"
 _CLOCK = f"{SCENE_ROOT}/clock"
-
-
-@dataclass(frozen=True)
-class RetargetSceneInfo:
-    """What :func:`build_retarget_scene` put into the viewer.
-
-    Attributes
-    ----------
-    paths
-        Every meshcat node created, as absolute paths (``/meshcat/synergy_kin/...``).
-    animated
-        The nodes the animation moves (a subset of ``paths``).
-    frame_indices
-        The samples of the run shown as animation frames (ascending, first and last included;
-        all of them up to ``max_frames``).
-    n_samples
-        The run's number of samples.
-    fps
-        Frame rate of the animation clip; frame ``k`` plays at ``t[frame_indices[k]] - t[0]``
-        divided by ``speed``.
-    duration
-        Length of one playback [s].
-    speed
-        The playback speed (1: the run's time).
-    placements
-        ``{"human": T, "robot": T}``: 4 x 4 transform of the keypoint frame and of the robot's
-        base frame in the scene root's frame [m].
-    held
-        (T,) bool: the samples whose landmarks were lost (NaN) and show another frame's.
-    labels
-        ``{name: text}`` of the labels drawn (``human``, ``robot``, ``human_object``,
-        ``robot_object``, ``lost``), at ``/meshcat/synergy_kin/labels/<name>``.
-    clock
-        The node whose x position is the animation frame shown (absolute path).
-    """
-
-    paths: tuple[str, ...]
-    animated: tuple[str, ...]
-    frame_indices: np.ndarray
-    n_samples: int
-    fps: float
-    duration: float
-    speed: float
-    placements: dict[str, np.ndarray]
-    held: np.ndarray = field(repr=False)
-    labels: dict[str, str] = field(default_factory=dict)
-    clock: str = ""
-
-    @property
-    def n_frames(self) -> int:
-        """Number of animation frames."""
-        return int(self.frame_indices.size)
-
-    @property
-    def every_frame(self) -> bool:
-        """Whether every sample of the run is an animation frame."""
-        return self.n_frames == self.n_samples
-
-
-@functools.cache
-def _keypoint_to_common() -> np.ndarray:
-    """Rotation from the keypoint frame to the common hand frame
-    (:attr:`synergy_kin.human.hand_fit.HandFit.keypoint_to_common`)."""
-    # imported here: HandFit loads the paradigmatic hand, which only a drawing needs
-    from synergy_kin.human.hand_fit import HandFit
-
-    R = HandFit().keypoint_to_common.copy()
-    R.setflags(write=False)  # cached: shared by every call
-    return R
 
 
 def _hold_last_finite(*arrays: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
@@ -173,7 +108,7 @@ def _hold_last_finite(*arrays: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.n
     ConfigurationError
         No frame is finite.
     """
-    finite = _finite_frames(*arrays)
+    finite = finite_frames(*arrays)
     if not finite.any():
         raise ConfigurationError("no frame is finite; there is nothing to hold")
     n = finite.size
@@ -194,13 +129,13 @@ def _human_extent(
 ) -> np.ndarray:
     """Points (k x 3) in the keypoint frame that bound the skeleton and its object [m] over the
     frames given (the first axis of every array)."""
-    tips = [_object_tips(c, a, s) for c, a, s in zip(center, axes, semi, strict=True)]
+    tips = [object_tips(c, a, s) for c, a, s in zip(center, axes, semi, strict=True)]
     return np.vstack([landmarks.reshape(-1, 3), *tips])
 
 
 def _object_frames(axes: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotations (F, 3, 3) and drawn semi-axes (F, 3) [m] of an object's frames."""
-    return np.array([_rotation_of(a) for a in axes]), np.array([_semi_axes(s) for s in semi])
+    return np.array([rotation_of(a) for a in axes]), np.array([drawn_semi_axes(s) for s in semi])
 
 
 def _route_of(traj: Trajectory) -> tuple[str, int | None]:
@@ -275,9 +210,9 @@ def build_retarget_scene(
         The trajectory is no retargeting run of ``robot`` (an array missing or of the wrong
         shape, the robot's not finite, no tracked frame), or an option is out of range.
     """
-    _check_retarget(traj, robot)
-    _check_options(spacing, speed, point_radius)
-    color = _color(robot_color, "robot_color")
+    check_retarget(traj, robot)
+    check_view_options(spacing, speed, point_radius)
+    color = checked_color(robot_color, "robot_color")
     idx = _samples(len(traj), max_frames)
     (landmarks,), held = _hold_last_finite(traj.arrays["landmarks"])
     (c_h, a_h, s_h), _ = _hold_last_finite(
@@ -287,43 +222,46 @@ def build_retarget_scene(
     c_r, a_r, s_r = (traj.arrays[k] for k in ("center_r", "axes_r", "semi_axes_r"))
 
     vis[SCENE_ROOT].delete()
-    drawing = _HandDrawing(vis, "robot", robot, color)
+    drawing = HandDrawing(vis, "robot", robot, color)
 
     # Both sides turned into the common frame and the display orientation, each object's start
     # centre at its side's origin, as build_scene lays out two hands.
-    rotations = {"human": _DISPLAY @ _keypoint_to_common(), "robot": _placed(robot.hand_frame)}
-    samples = _layout_samples(idx)
+    rotations = {
+        "human": DISPLAY @ keypoint_to_common(),
+        "robot": placed_rotation(robot.hand_frame),
+    }
+    samples = layout_samples(idx)
     extents = {
         "human": (_human_extent(landmarks[samples], c_h[samples], a_h[samples], s_h[samples])
                   - c_h[0]) @ rotations["human"].T,
-        "robot": (_hand_extent(drawing, traj, "r", q_r, samples) - c_r[0]) @ rotations["robot"].T,
+        "robot": (hand_extent(drawing, traj, "r", q_r, samples) - c_r[0]) @ rotations["robot"].T,
     }  # fmt: skip
     if spacing is None:
-        spacing = _auto_spacing(extents["human"], extents["robot"])
+        spacing = auto_spacing(extents["human"], extents["robot"])
     offsets = {"human": np.zeros(3), "robot": np.array([spacing, 0.0, 0.0])}
     starts = {"human": c_h[0], "robot": c_r[0]}
     placements = {
-        side: _transform(R, offsets[side] - R @ starts[side]) for side, R in rotations.items()
+        side: transform_matrix(R, offsets[side] - R @ starts[side]) for side, R in rotations.items()
     }
     side_pts = {side: extents[side] + offsets[side] for side in rotations}
     route, k_syn = _route_of(traj)
     texts = hand_labels(robot.name, route, k_syn)
     spots = label_spots(side_pts)
     scene_pts = np.vstack([*side_pts.values(), *spots.values()])
-    center, eye = _view(scene_pts)
-    vis[SCENE_ROOT].set_transform(_translation(-center))
+    center, eye = camera_view(scene_pts)
+    vis[SCENE_ROOT].set_transform(translation_matrix(-center))
 
     # The first sample: the skeleton, the human object and path, the robot and its side.
     skeleton = Skeleton(_HUMAN)
     object_node, path_node = f"{_HUMAN}/object", f"{_HUMAN}/path"
     vis[_HUMAN].set_transform(placements["human"])
     skeleton.load(vis, landmarks[0], point_radius)
-    _load_object(vis, object_node, "human", c_h[0], a_h[0], s_h[0])
-    _load_path(vis, path_node, "human", c_h)
+    load_object(vis, object_node, "human", c_h[0], a_h[0], s_h[0])
+    load_path(vis, path_node, "human", c_h)
     paths = [_HUMAN, *skeleton.nodes, object_node, path_node]
     vis[drawing.root].set_transform(placements["robot"])
-    paths += _pose_geometry(vis, drawing, q_r[0])
-    paths += _load_side(vis, drawing, traj, "r", point_radius)
+    paths += pose_geometry(vis, drawing, q_r[0])
+    paths += load_side(vis, drawing, traj, "r", point_radius)
 
     # Labels: each hand's under it, each object's above it (moving with it), "hand lost" above
     # the skeleton while the hand is lost.
@@ -335,14 +273,14 @@ def build_retarget_scene(
     for name, text in texts.items():
         vis[label_nodes[name]].set_object(TextSprite(text))
         start = heights[name][0] if name in heights else spots[name]
-        vis[label_nodes[name]].set_transform(_translation(start))
+        vis[label_nodes[name]].set_transform(translation_matrix(start))
     vis[label_nodes["lost"]].set_property("visible", bool(held[idx[0]]))
     paths += [*label_nodes.values(), _CLOCK]
 
     # The animation: every node that moves, at the chosen samples, as typed arrays; the clock
     # counts the frames.
     prefix = str(vis.path.lower()).rstrip("/")
-    frames, fps = _clip_frames(traj.t, idx, speed)
+    frames, fps = clip_frames(traj.t, idx, speed)
     clips = Clips(frames, fps, prefix)
     clips.vectors(_CLOCK, "position", np.c_[np.arange(idx.size), np.zeros((idx.size, 2))],
                   keep=True)  # fmt: skip
@@ -375,7 +313,7 @@ def build_retarget_scene(
     clips.switch(label_nodes["lost"], "visible", held[idx])
     vis.window.send(clips.command(play=play, loop=loop))
     if camera:
-        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
+        aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
 
     return RetargetSceneInfo(
         paths=tuple(f"{prefix}/{p}" for p in [SCENE_ROOT, *paths]),
@@ -449,12 +387,12 @@ def export_retarget_html(
     from synergy_kin.viz.retarget_page import overlay_html
 
     path = prepare_output_file(path, HTML_VIEW, force=force)
-    _check_retarget(traj, robot)  # before a server is started for nothing
+    check_retarget(traj, robot)  # before a server is started for nothing
     title = _retarget_title(traj, robot)
 
     def overlay(info: RetargetSceneInfo) -> str:
         return overlay_html(info, np.asarray(traj.t, dtype=float), robot.name)
 
-    return _write_page(
+    return write_page(
         path, title, force, build_retarget_scene, traj, robot, overlay=overlay, **options
     )

@@ -27,38 +27,39 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import meshcat
-import meshcat.geometry as mg
 import numpy as np
 from meshcat.animation import Animation, AnimationFrameVisualizer
 
-from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands import Hand
 from synergy_kin.mapping import Trajectory
-from synergy_kin.viz._checks import _check_trajectory
-from synergy_kin.viz._transforms import _rotation_of, _semi_axes, _transform, _translation
-from synergy_kin.viz.camera import _aim_camera, _view
-from synergy_kin.viz.hand_drawing import _HandDrawing
+from synergy_kin.viz._checks import check_trajectory
+from synergy_kin.viz._transforms import (
+    drawn_semi_axes,
+    rotation_of,
+    transform_matrix,
+    translation_matrix,
+)
+from synergy_kin.viz.camera import aim_camera, camera_view
+from synergy_kin.viz.hand_drawing import HandDrawing
+from synergy_kin.viz.scene_parts import (
+    auto_spacing,
+    check_view_options,
+    clip_frames,
+    frame_indices,
+    hand_extent,
+    layout_samples,
+    load_side,
+    placed_rotation,
+    pose_geometry,
+)
 from synergy_kin.viz.style import (
-    _OBJECT_COLOR,
-    _OBJECT_OPACITY,
-    _PATH_COLOR,
-    _POINT_COLOR,
     HUMAN_COLOR,
     ROBOT_COLOR,
     SCENE_ROOT,
-    _color,
-    _rgb_int,
+    checked_color,
 )
 
 __all__ = ["SceneInfo", "build_scene", "frame_indices"]
-
-# Common hand frame -> scene: common y (along the fingers) up, common z (back of the hand) away
-# from the camera, common x (thumb -> little finger) towards -x. The camera looks along +y, so a
-# right hand shows its palm with the thumb on the viewer's right, as one's own right hand held up.
-_DISPLAY = np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
-_GAP = 0.04  # between the two hands when spacing is automatic [m]
-_MAX_PATH_POINTS = 2000
-
 
 @dataclass(frozen=True)
 class SceneInfo:
@@ -98,166 +99,6 @@ class SceneInfo:
         return int(self.frame_indices.size)
 
 
-def frame_indices(n_samples: int, max_frames: int = 200) -> np.ndarray:
-    """Evenly spread sample indices for an animation of at most ``max_frames`` frames.
-
-    Parameters
-    ----------
-    n_samples
-        Number of samples of the trajectory (>= 1).
-    max_frames
-        Upper bound on the number of frames (>= 2).
-
-    Returns
-    -------
-    ndarray of int
-        Ascending unique indices in ``0 .. n_samples - 1``, the first and last included; all of
-        them when ``n_samples <= max_frames``.
-    """
-    if n_samples < 1:
-        raise ConfigurationError("the trajectory has no samples; run the mapping first")
-    if max_frames < 2:
-        raise ConfigurationError(f"max_frames must be at least 2, got {max_frames}")
-    n = min(n_samples, max_frames)
-    return np.unique(np.round(np.linspace(0, n_samples - 1, n)).astype(int))
-
-
-def _placed(R_hand: np.ndarray) -> np.ndarray:
-    """Rotation from a hand's base frame to the scene: hand_frame, then the display turn."""
-    return _DISPLAY @ R_hand
-
-
-def _object_transform(center: np.ndarray, axes: np.ndarray, semi: np.ndarray) -> np.ndarray:
-    """The unit sphere's transform that makes it the object of ``center`` [m], principal
-    ``axes`` (columns) and semi-axes ``semi`` [m]."""
-    return _transform(_rotation_of(axes), center, _semi_axes(semi))
-
-
-def _object_tips(center: np.ndarray, axes: np.ndarray, semi: np.ndarray) -> np.ndarray:
-    """The 6 ends (6 x 3) of an object's drawn principal axes [m]: what bounds it."""
-    tips = (_rotation_of(axes) * _semi_axes(semi)).T
-    return np.vstack([center + tips, center - tips])
-
-
-def _check_options(spacing: float | None, speed: float, point_radius: float) -> None:
-    """Raise ConfigurationError for a layout or playback option out of range."""
-    if spacing is not None and not (np.isfinite(spacing) and spacing >= 0):
-        raise ConfigurationError(f"spacing must be a finite distance >= 0 [m], got {spacing!r}")
-    if not (np.isfinite(speed) and speed > 0):
-        raise ConfigurationError(f"speed must be a positive number, got {speed!r}")
-    if not (np.isfinite(point_radius) and point_radius > 0):
-        raise ConfigurationError(f"point_radius must be positive [m], got {point_radius!r}")
-
-
-def _layout_samples(idx: np.ndarray) -> np.ndarray:
-    """At most 12 of the animation's samples, spread evenly: enough to bound the motion without
-    computing every frame's geometry twice."""
-    return idx[np.unique(np.linspace(0, idx.size - 1, min(idx.size, 12)).astype(int))]
-
-
-def _hand_extent(
-    drawing: _HandDrawing, traj: Trajectory, suffix: str, q: np.ndarray, samples: np.ndarray
-) -> np.ndarray:
-    """Points (k x 3) in the hand's base frame that bound it over ``samples`` [m]: its
-    geometry's boxes, its reference points and its object."""
-    local = []
-    for k in samples:
-        local += [
-            drawing.corners(q[k]),
-            traj.arrays[f"p_{suffix}"][k],
-            _object_tips(
-                traj.arrays[f"center_{suffix}"][k],
-                traj.arrays[f"axes_{suffix}"][k],
-                traj.arrays[f"semi_axes_{suffix}"][k],
-            ),
-        ]
-    return np.vstack(local)
-
-
-def _auto_spacing(left: np.ndarray, right: np.ndarray) -> float:
-    """The spacing of two sides (their extents in scene axes, each about its own origin) that
-    puts ``right`` a gap to the right (+x) of ``left``."""
-    return float(left[:, 0].max() - right[:, 0].min()) + _GAP
-
-
-def _pose_geometry(vis: meshcat.Visualizer, drawing: _HandDrawing, q: np.ndarray) -> list[str]:
-    """Place the hand's geometry nodes at ``q`` (with their mesh scales); returns the hand's
-    root and geometry nodes."""
-    placements = drawing.geometry_placements(q)
-    for node, M, s in zip(drawing.geom_nodes, placements, drawing.scales, strict=True):
-        vis[node].set_transform(_transform(M.rotation, M.translation, s))
-    return [drawing.root, *drawing.geom_nodes]
-
-
-def _load_object(
-    vis: meshcat.Visualizer,
-    node: str,
-    side: str,
-    center: np.ndarray,
-    axes: np.ndarray,
-    semi: np.ndarray,
-) -> None:
-    """A side's virtual object: a translucent unit sphere, scaled and turned into place."""
-    obj_mat = mg.MeshPhongMaterial(
-        color=_rgb_int(_OBJECT_COLOR[side]),
-        opacity=_OBJECT_OPACITY,
-        transparent=True,
-        depthWrite=False,
-    )
-    vis[node].set_object(mg.Sphere(1.0), obj_mat)
-    vis[node].set_transform(_object_transform(center, axes, semi))
-
-
-def _load_path(vis: meshcat.Visualizer, node: str, side: str, centers: np.ndarray) -> None:
-    """The path of a side's object centre (T x 3) as a line."""
-    keep = frame_indices(len(centers), _MAX_PATH_POINTS)
-    line = mg.Line(
-        mg.PointsGeometry(np.ascontiguousarray(centers[keep].T, dtype=np.float32)),
-        mg.LineBasicMaterial(color=_rgb_int(_PATH_COLOR[side]), linewidth=2.0),
-    )
-    vis[node].set_object(line)
-
-
-def _load_side(
-    vis: meshcat.Visualizer,
-    drawing: _HandDrawing,
-    traj: Trajectory,
-    suffix: str,
-    point_radius: float,
-) -> list[str]:
-    """Points, object and path of one side, at the first sample; returns the nodes created."""
-    side = drawing.side
-    p = traj.arrays[f"p_{suffix}"]
-    # Reference points lie inside the fingertips: drawn last and without depth test, so that
-    # they show through the hand like markers.
-    point_mat = mg.MeshPhongMaterial(
-        color=_rgb_int(_POINT_COLOR[side]), transparent=True, opacity=1.0, depthTest=False
-    )
-    for node, pos in zip(drawing.point_nodes, p[0], strict=True):
-        vis[node].set_object(mg.Sphere(point_radius), point_mat)
-        vis[node].set_transform(_translation(pos))
-    _load_object(
-        vis,
-        drawing.object_node,
-        side,
-        traj.arrays[f"center_{suffix}"][0],
-        traj.arrays[f"axes_{suffix}"][0],
-        traj.arrays[f"semi_axes_{suffix}"][0],
-    )
-    _load_path(vis, drawing.path_node, side, traj.arrays[f"center_{suffix}"])
-    return [*drawing.point_nodes, drawing.object_node, drawing.path_node]
-
-
-def _clip_frames(t: np.ndarray, idx: np.ndarray, speed: float) -> tuple[np.ndarray, float]:
-    """Animation frame numbers of the samples ``idx`` of times ``t`` [s] at ``speed``, and the
-    clip's frame rate; samples one frame apart when the times do not advance."""
-    t = np.asarray(t, dtype=float)
-    span = float(t[idx[-1]] - t[idx[0]])
-    fps = 30.0
-    frames = (t[idx] - t[idx[0]]) * fps / speed if span > 0 else np.arange(idx.size, dtype=float)
-    return frames, fps
-
-
 def _animate_object(
     fv: AnimationFrameVisualizer,
     node: str,
@@ -267,13 +108,13 @@ def _animate_object(
 ) -> None:
     """One animation frame of an object: its pose, and its semi-axes as the node's scale (an
     animation's transform carries no scale)."""
-    fv[node].set_transform(_transform(_rotation_of(axes), center))
-    fv[node].set_property("scale", "vector3", _semi_axes(semi).tolist())
+    fv[node].set_transform(transform_matrix(rotation_of(axes), center))
+    fv[node].set_property("scale", "vector3", drawn_semi_axes(semi).tolist())
 
 
 def _animate_hand(
     fv: AnimationFrameVisualizer,
-    drawing: _HandDrawing,
+    drawing: HandDrawing,
     traj: Trajectory,
     suffix: str,
     q: np.ndarray,
@@ -281,9 +122,9 @@ def _animate_hand(
 ) -> None:
     """One animation frame of a hand at sample ``k``: geometry at ``q``, points, object."""
     for node, M in zip(drawing.geom_nodes, drawing.geometry_placements(q), strict=True):
-        fv[node].set_transform(_transform(M.rotation, M.translation))
+        fv[node].set_transform(transform_matrix(M.rotation, M.translation))
     for node, pos in zip(drawing.point_nodes, traj.arrays[f"p_{suffix}"][k], strict=True):
-        fv[node].set_transform(_translation(pos))
+        fv[node].set_transform(translation_matrix(pos))
     _animate_object(
         fv,
         drawing.object_node,
@@ -309,7 +150,7 @@ def _play_and_aim(
     that makes node names absolute."""
     vis.set_animation(anim, play=play, repetitions=1_000_000 if loop else 1)
     if camera:
-        _aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
+        aim_camera(vis, eye, float(scene_pts[:, 2].min() - center[2]) - 0.01)
     return str(vis.path.lower()).rstrip("/")
 
 
@@ -372,56 +213,56 @@ def build_scene(
     ConfigurationError
         The trajectory does not fit the hands, or an option is out of range.
     """
-    _check_trajectory(traj, human, robot)
-    _check_options(spacing, speed, point_radius)
+    check_trajectory(traj, human, robot)
+    check_view_options(spacing, speed, point_radius)
     colors = {
-        "human": _color(human_color, "human_color"),
-        "robot": _color(robot_color, "robot_color"),
+        "human": checked_color(human_color, "human_color"),
+        "robot": checked_color(robot_color, "robot_color"),
     }
     idx = frame_indices(len(traj), max_frames)
 
     vis[SCENE_ROOT].delete()
     drawings = {
-        "human": _HandDrawing(vis, "human", human, colors["human"]),
-        "robot": _HandDrawing(vis, "robot", robot, colors["robot"]),
+        "human": HandDrawing(vis, "human", human, colors["human"]),
+        "robot": HandDrawing(vis, "robot", robot, colors["robot"]),
     }
     suffix = {"human": "h", "robot": "r"}
     q = {"human": traj.q_h, "robot": traj.q_r}
 
     # Each hand turned by hand_frame (then the display turn), its object's start centre at the
     # origin: its extent over a few frames of the motion (geometry boxes, points, object).
-    rotations = {side: _placed(d.hand.hand_frame) for side, d in drawings.items()}
-    samples = _layout_samples(idx)
+    rotations = {side: placed_rotation(d.hand.hand_frame) for side, d in drawings.items()}
+    samples = layout_samples(idx)
     extents = {
         side: (
-            _hand_extent(d, traj, suffix[side], q[side], samples)
+            hand_extent(d, traj, suffix[side], q[side], samples)
             - traj.arrays[f"center_{suffix[side]}"][0]
         )
         @ rotations[side].T
         for side, d in drawings.items()
     }
     if spacing is None:  # side by side with a gap, the robot to the right (+x)
-        spacing = _auto_spacing(extents["human"], extents["robot"])
+        spacing = auto_spacing(extents["human"], extents["robot"])
     offsets = {"human": np.zeros(3), "robot": np.array([spacing, 0.0, 0.0])}
     placements = {
-        side: _transform(
+        side: transform_matrix(
             rotations[side],
             offsets[side] - rotations[side] @ traj.arrays[f"center_{suffix[side]}"][0],
         )
         for side in drawings
     }
     scene_pts = np.vstack([extents[side] + offsets[side] for side in drawings])
-    center, eye = _view(scene_pts)
+    center, eye = camera_view(scene_pts)
 
     paths: list[str] = []
-    vis[SCENE_ROOT].set_transform(_translation(-center))
+    vis[SCENE_ROOT].set_transform(translation_matrix(-center))
     for side, d in drawings.items():
         vis[d.root].set_transform(placements[side])
-        paths += _pose_geometry(vis, d, q[side][0])
-        paths += _load_side(vis, d, traj, suffix[side], point_radius)
+        paths += pose_geometry(vis, d, q[side][0])
+        paths += load_side(vis, d, traj, suffix[side], point_radius)
 
     # The animation: geometry placements, points and objects at the chosen samples.
-    frames, fps = _clip_frames(traj.t, idx, speed)
+    frames, fps = clip_frames(traj.t, idx, speed)
     anim = Animation(default_framerate=fps)
     animated: list[str] = []
     for d in drawings.values():

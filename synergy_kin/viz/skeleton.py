@@ -10,6 +10,7 @@ Shared by the retargeting view of a recording (:mod:`.retarget_scene`) and the l
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import meshcat
@@ -17,16 +18,28 @@ import meshcat.geometry as mg
 import numpy as np
 
 from synergy_kin.human.landmarks import BONES, LANDMARKS
-from synergy_kin.viz._transforms import _quaternion_matrices, _transform, _translation
-from synergy_kin.viz.style import _POINT_COLOR, HUMAN_COLOR, _rgb_int
+from synergy_kin.viz._transforms import quaternion_rotations, transform_matrix, translation_matrix
+from synergy_kin.viz.style import HUMAN_COLOR, POINT_COLOR, rgb_int
 
-__all__ = ["BONE_RADIUS", "LOST_GREY", "Skeleton", "bone_frames"]
+__all__ = ["BONE_RADIUS", "LOST_GREY", "Skeleton", "bone_frames", "keypoint_to_common"]
 
 BONE_RADIUS = 0.5  # of the landmark radius: the joints stand out of the bones
 #: The colour of a lost hand's skeleton (the live view greys it at the last tracked frame).
 LOST_GREY = (0.62, 0.62, 0.62)
 _A = np.array([a for a, _ in BONES])
 _B = np.array([b for _, b in BONES])
+
+
+@functools.cache
+def keypoint_to_common() -> np.ndarray:
+    """Rotation from the keypoint frame to the common hand frame
+    (:attr:`synergy_kin.human.hand_fit.HandFit.keypoint_to_common`)."""
+    # imported here: HandFit loads the paradigmatic hand, which only a drawing needs
+    from synergy_kin.human.hand_fit import HandFit
+
+    R = HandFit().keypoint_to_common.copy()
+    R.setflags(write=False)  # cached: shared by every call
+    return R
 
 
 def bone_frames(landmarks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -74,9 +87,9 @@ class Skeleton:
         """(node, geometry, material) of every landmark and bone: in the human colours, or
         grey (a lost hand)."""
         if grey:
-            joint_color = bone_color = _rgb_int(LOST_GREY)
+            joint_color = bone_color = rgb_int(LOST_GREY)
         else:
-            joint_color, bone_color = _rgb_int(_POINT_COLOR["human"]), _rgb_int(HUMAN_COLOR)
+            joint_color, bone_color = rgb_int(POINT_COLOR["human"]), rgb_int(HUMAN_COLOR)
         joint = (mg.Sphere(point_radius), mg.MeshPhongMaterial(color=joint_color))
         bone = (
             mg.Cylinder(1.0, radius=BONE_RADIUS * point_radius),
@@ -101,10 +114,13 @@ class Skeleton:
         """(node, 4 x 4 transform) of every landmark and bone at ``landmarks`` (21, 3) [m]; a
         bone's length is its transform's scale along y."""
         q, mid, length = bone_frames(landmarks)
-        R = _quaternion_matrices(q)
-        out = [(n, _translation(p)) for n, p in zip(self.landmark_nodes, landmarks, strict=True)]
+        R = quaternion_rotations(q)
+        out = [
+            (n, translation_matrix(p))
+            for n, p in zip(self.landmark_nodes, landmarks, strict=True)
+        ]
         out += [
-            (n, _transform(R[i], mid[i], np.array([1.0, length[i], 1.0])))
+            (n, transform_matrix(R[i], mid[i], np.array([1.0, length[i], 1.0])))
             for i, n in enumerate(self.bone_nodes)
         ]
         return out

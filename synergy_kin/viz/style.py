@@ -25,19 +25,19 @@ ROBOT_COLOR: RGB = (0.30, 0.52, 0.90)
 SCENE_ROOT = "synergy_kin"
 
 # Everything else drawn, per side: points, object (translucent), centre path.
-_POINT_COLOR = {"human": (0.72, 0.16, 0.10), "robot": (0.08, 0.16, 0.55)}
-_OBJECT_COLOR = {"human": (1.00, 0.86, 0.20), "robot": (0.20, 0.85, 0.78)}
-_PATH_COLOR = {"human": (0.65, 0.30, 0.05), "robot": (0.05, 0.35, 0.55)}
-_OBJECT_OPACITY = 0.35
+POINT_COLOR = {"human": (0.72, 0.16, 0.10), "robot": (0.08, 0.16, 0.55)}
+OBJECT_COLOR = {"human": (1.00, 0.86, 0.20), "robot": (0.20, 0.85, 0.78)}
+PATH_COLOR = {"human": (0.65, 0.30, 0.05), "robot": (0.05, 0.35, 0.55)}
+OBJECT_OPACITY = 0.35
 
 
-def _rgb_int(rgb: Sequence[float]) -> int:
+def rgb_int(rgb: Sequence[float]) -> int:
     """``0xRRGGBB`` of an RGB in [0, 1] (clipped), as meshcat's materials take it."""
     r, g, b = (int(round(255 * float(np.clip(c, 0.0, 1.0)))) for c in rgb[:3])
     return (r << 16) + (g << 8) + b
 
 
-def _color(value: Sequence[float] | None, what: str) -> np.ndarray | None:
+def checked_color(value: Sequence[float] | None, what: str) -> np.ndarray | None:
     """A user's colour option checked (3 or 4 numbers in [0, 1]), as RGB; ``None`` stays None."""
     if value is None:
         return None
@@ -47,7 +47,7 @@ def _color(value: Sequence[float] | None, what: str) -> np.ndarray | None:
     return arr[:3]
 
 
-def _shaded(family: np.ndarray | None, urdf_rgba: np.ndarray) -> np.ndarray:
+def shaded(family: np.ndarray | None, urdf_rgba: np.ndarray) -> np.ndarray:
     """The hand's colour family, lighter or darker as the URDF colour is (keeps the URDF alpha).
 
     ``family=None`` keeps the URDF colour as it is.

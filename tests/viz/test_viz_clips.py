@@ -9,7 +9,7 @@ import umsgpack
 import viz_cases as cases  # tests/viz/viz_cases.py
 from scipy.spatial.transform import Rotation
 
-from synergy_kin.viz._transforms import _quaternion_matrices, _quaternions
+from synergy_kin.viz._transforms import quaternion_rotations, rotation_quaternions
 from synergy_kin.viz.clips import Clips
 from synergy_kin.viz.labels import TextSprite
 from synergy_kin.viz.skeleton import bone_frames
@@ -17,24 +17,24 @@ from synergy_kin.viz.skeleton import bone_frames
 
 def test_quaternions_of_rotations_and_back():
     R = Rotation.random(500, random_state=2).as_matrix()
-    q = _quaternions(R)
+    q = rotation_quaternions(R)
     # scipy's quaternions are x, y, z, w too: the same rotation, up to sign
     assert np.allclose(np.abs(np.sum(q * Rotation.from_matrix(R).as_quat(), axis=1)), 1.0)
-    assert np.allclose(_quaternion_matrices(q), R, atol=1e-12)
+    assert np.allclose(quaternion_rotations(q), R, atol=1e-12)
     # half-turns (w = 0) and the identity, where a naive formula divides by zero
     for M in (np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1]), np.diag([-1.0, -1, 1]), np.eye(3)):
-        assert np.allclose(_quaternion_matrices(_quaternions(M)), M)
+        assert np.allclose(quaternion_rotations(rotation_quaternions(M)), M)
 
 
 def test_quaternion_tracks_keep_their_sign():
     # a slow turn through a half-turn: q and -q alternate in a naive conversion
     angles = np.linspace(0.0, 2.0 * np.pi, 50)
     R = Rotation.from_rotvec(angles[:, None] * np.array([0.0, 0.6, 0.8])).as_matrix()
-    q = _quaternions(R)
+    q = rotation_quaternions(R)
     assert np.all(np.sum(q[1:] * q[:-1], axis=1) > 0)
-    assert np.allclose(_quaternion_matrices(q), R, atol=1e-12)
+    assert np.allclose(quaternion_rotations(q), R, atol=1e-12)
     # frames by bones: each bone's track continuous on its own
-    qq = _quaternions(np.stack([R, R[::-1]], axis=1))
+    qq = rotation_quaternions(np.stack([R, R[::-1]], axis=1))
     assert np.all(np.sum(qq[1:] * qq[:-1], axis=-1) > 0)
 
 
@@ -70,7 +70,7 @@ def test_clips_send_typed_arrays_and_leave_still_tracks_out():
     ]
     assert times.tolist() == [0.0, 2.0, 8.0] and values[:, 0].tolist() == [1.0, 0.0, 0.0]
     assert set(got["/meshcat/e"]) == {".quaternion"}
-    assert np.allclose(_quaternion_matrices(got["/meshcat/e"][".quaternion"][1]), R, atol=1e-6)
+    assert np.allclose(quaternion_rotations(got["/meshcat/e"][".quaternion"][1]), R, atol=1e-6)
 
 
 def test_bone_frames_turn_the_cylinder_onto_its_bone():
@@ -80,7 +80,7 @@ def test_bone_frames_turn_the_cylinder_onto_its_bone():
     landmarks[2, 2] = landmarks[2, 1] + [0.0, -0.03, 1e-13]  # nearly so
     landmarks[3, 3] = landmarks[3, 2]  # a zero-length bone
     q, mid, length = bone_frames(landmarks)
-    R = _quaternion_matrices(q)
+    R = quaternion_rotations(q)
     from synergy_kin.human.landmarks import BONES
 
     for i, (a, b) in enumerate(BONES):

@@ -24,9 +24,9 @@ from synergy_kin import viz
 from synergy_kin.errors import ConfigurationError, SynergyKinError
 from synergy_kin.human.landmarks import BONES, LANDMARKS, TIPS
 from synergy_kin.objects import fit_virtual_object
-from synergy_kin.viz._pipeline import _transform_message
+from synergy_kin.viz._pipeline import transform_message
 from synergy_kin.viz.skeleton import LOST_GREY
-from synergy_kin.viz.style import _POINT_COLOR, HUMAN_COLOR, _rgb_int
+from synergy_kin.viz.style import HUMAN_COLOR, POINT_COLOR, rgb_int
 
 ROOT = f"/meshcat/{viz.SCENE_ROOT}"
 LABELS = f"{ROOT}/labels"
@@ -120,7 +120,7 @@ def test_update_poses_the_robot_the_skeleton_and_the_objects():
     assert texts[f"{LABELS}/time"] == f"t = {t[-1]:.2f} s"
     assert texts[f"{LABELS}/human_object"] == "human object"
     assert texts[f"{LABELS}/robot_object"] == "robot object"
-    assert _colour_of(sent, f"{ROOT}/human/landmarks/index_tip") == _rgb_int(_POINT_COLOR["human"])
+    assert _colour_of(sent, f"{ROOT}/human/landmarks/index_tip") == rgb_int(POINT_COLOR["human"])
     assert {"type": "delete", "path": f"{LABELS}/lost"} in sent  # tracked: "hand lost" removed
 
 
@@ -138,7 +138,7 @@ def test_a_lost_hand_greys_the_skeleton_at_its_last_frame():
     assert not [n for n in [*LANDMARK_NODES, *BONE_NODES] if n in moved]  # left where it was
     assert f"{ROOT}/human/object" not in moved
     assert f"{ROOT}/robot/visuals/link_1.0_0" in moved  # the robot still follows q_r
-    grey = _rgb_int(LOST_GREY)
+    grey = rgb_int(LOST_GREY)
     for node in [*LANDMARK_NODES, *BONE_NODES, f"{ROOT}/human/object"]:
         assert _colour_of(sent, node) == grey, node
     texts = cases.texts_of(sent)
@@ -151,7 +151,7 @@ def test_a_lost_hand_greys_the_skeleton_at_its_last_frame():
     before = len(window.commands)
     view.update(q_r[2], keypoints[2], t[2] + 0.2)
     sent = window.commands[before:]
-    assert _colour_of(sent, f"{ROOT}/human/bones/wrist-index_mcp") == _rgb_int(HUMAN_COLOR)
+    assert _colour_of(sent, f"{ROOT}/human/bones/wrist-index_mcp") == rgb_int(HUMAN_COLOR)
     assert {"type": "delete", "path": f"{LABELS}/lost"} in sent
     assert np.allclose(cases.last_transforms(sent)[LANDMARK_NODES[8]][:3, 3], keypoints[2][8])
 
@@ -160,7 +160,7 @@ def test_the_view_starts_with_a_grey_hand_and_no_objects():
     view, window = _view(route="synergies", synergies_k=4)
     drawn = {c["path"] for c in window.commands if c["type"] == "set_object"}
     assert set(LANDMARK_NODES) | set(BONE_NODES) <= drawn
-    assert _colour_of(window.commands, LANDMARK_NODES[0]) == _rgb_int(LOST_GREY)
+    assert _colour_of(window.commands, LANDMARK_NODES[0]) == rgb_int(LOST_GREY)
     assert not {f"{ROOT}/human/object", f"{ROOT}/robot/object"} & drawn  # none fitted yet
     texts = cases.texts_of(window.commands)
     assert texts[f"{LABELS}/human"] == "human: 4-synergy fit"
@@ -264,7 +264,7 @@ def test_transform_message_is_what_meshcat_sends():
     for name in ("x", "a" * 40, "b" * 300):
         path = Path(("meshcat", "synergy_kin", name))
         M = rng.normal(size=(4, 4))
-        ours = umsgpack.unpackb(_transform_message(path.lower(), M))
+        ours = umsgpack.unpackb(transform_message(path.lower(), M))
         theirs = SetTransform(M, path).lower()
         assert ours.keys() == theirs.keys() and ours["type"] == theirs["type"]
         assert ours["path"] == theirs["path"]

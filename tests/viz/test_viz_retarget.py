@@ -389,7 +389,7 @@ def test_bad_runs_raise_one_line_errors(case, tmp_path, monkeypatch):
     def no_server():
         raise AssertionError("a server was started for a bad trajectory")
 
-    monkeypatch.setattr("synergy_kin.viz.html_export._start_server", no_server)
+    monkeypatch.setattr("synergy_kin.viz.html_export.start_server", no_server)
     out = tmp_path / "view.html"
     with pytest.raises(ConfigurationError, match=match):
         viz.export_retarget_html(traj, robot, out)
