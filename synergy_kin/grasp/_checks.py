@@ -1,7 +1,7 @@
 """Input checks and small helpers shared by the grasp modules (one definition each).
 
 Every check raises a one-line, typed error (:mod:`synergy_kin.errors`) that says how to fix the
-input; the frozen result dataclasses use :func:`_freeze` to make their arrays read-only.
+input; the frozen result dataclasses use :func:`freeze` to make their arrays read-only.
 """
 
 from __future__ import annotations
@@ -16,36 +16,36 @@ from synergy_kin.errors import GeometryError, MappingError
 
 __all__ = [
     "FloatArray",
-    "_readonly",
-    "_freeze",
-    "_as_array",
-    "_as_matrix",
-    "_as_points",
-    "_as_center",
-    "_positive",
-    "_unit_rows",
-    "_unit_normals",
-    "_friction_args",
-    "_check_grasp_rank",
+    "readonly",
+    "freeze",
+    "as_array",
+    "as_matrix",
+    "as_points",
+    "as_center",
+    "positive",
+    "unit_rows",
+    "unit_normals",
+    "friction_args",
+    "check_grasp_rank",
 ]
 
 FloatArray = NDArray[np.float64]
 
 
-def _readonly(arr: ArrayLike) -> FloatArray:
+def readonly(arr: ArrayLike) -> FloatArray:
     """A read-only float64 copy of ``arr``."""
     out = np.array(arr, dtype=np.float64)
     out.flags.writeable = False
     return out
 
 
-def _freeze(obj: object, names: Sequence[str]) -> None:
+def freeze(obj: object, names: Sequence[str]) -> None:
     """Replace the named attributes of a frozen dataclass by read-only copies."""
     for name in names:
-        object.__setattr__(obj, name, _readonly(getattr(obj, name)))
+        object.__setattr__(obj, name, readonly(getattr(obj, name)))
 
 
-def _as_array(value: ArrayLike, name: str, error: type[Exception] = MappingError) -> FloatArray:
+def as_array(value: ArrayLike, name: str, error: type[Exception] = MappingError) -> FloatArray:
     """``value`` as a finite float64 array, else ``error`` naming ``name``."""
     try:
         arr = np.asarray(value, dtype=np.float64)
@@ -56,10 +56,10 @@ def _as_array(value: ArrayLike, name: str, error: type[Exception] = MappingError
     return arr
 
 
-def _as_matrix(
+def as_matrix(
     value: ArrayLike, name: str, rows: int | None = None, cols: int | None = None
 ) -> FloatArray:
-    arr = _as_array(value, name)
+    arr = as_array(value, name)
     """``value`` as a 2-D array, optionally with ``rows`` rows and ``cols`` columns."""
     if arr.ndim != 2 or (rows is not None and arr.shape[0] != rows):
         want = f"({rows if rows is not None else 'm'}, {cols if cols is not None else 'n'})"
@@ -69,9 +69,9 @@ def _as_matrix(
     return arr
 
 
-def _as_points(points: ArrayLike, name: str) -> FloatArray:
+def as_points(points: ArrayLike, name: str) -> FloatArray:
     """``points`` as an (n, 3) array with n >= 1 (a GeometryError otherwise)."""
-    arr = _as_array(points, name, GeometryError)
+    arr = as_array(points, name, GeometryError)
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < 1:
         raise GeometryError(
             f"{name} must have shape (n, 3) with n >= 1, got shape {arr.shape}; pass one xyz row "
@@ -80,9 +80,9 @@ def _as_points(points: ArrayLike, name: str) -> FloatArray:
     return arr
 
 
-def _as_center(center: ArrayLike) -> FloatArray:
+def as_center(center: ArrayLike) -> FloatArray:
     """The object centre as a (3,) array (a GeometryError otherwise)."""
-    ctr = _as_array(center, "object centre", GeometryError).reshape(-1)
+    ctr = as_array(center, "object centre", GeometryError).reshape(-1)
     if ctr.shape != (3,):
         raise GeometryError(
             f"object centre must have 3 coordinates, got shape {np.shape(center)}; pass x, y, z"
@@ -90,7 +90,7 @@ def _as_center(center: ArrayLike) -> FloatArray:
     return ctr
 
 
-def _positive(value: float, name: str) -> float:
+def positive(value: float, name: str) -> float:
     """``value`` as a finite float > 0 (a MappingError otherwise)."""
     try:
         x = float(value)
@@ -101,7 +101,7 @@ def _positive(value: float, name: str) -> float:
     return x
 
 
-def _unit_rows(vectors: FloatArray, name: str) -> FloatArray:
+def unit_rows(vectors: FloatArray, name: str) -> FloatArray:
     """The rows of ``vectors`` normalised; zero rows are a GeometryError."""
     lengths = np.linalg.norm(vectors, axis=1)
     scale = max(float(lengths.max(initial=0.0)), 1.0)
@@ -114,25 +114,25 @@ def _unit_rows(vectors: FloatArray, name: str) -> FloatArray:
     return vectors / lengths[:, None]
 
 
-def _unit_normals(normals: ArrayLike) -> FloatArray:
+def unit_normals(normals: ArrayLike) -> FloatArray:
     """Contact normals, shape (n, 3), normalised row by row."""
-    return _unit_rows(_as_points(normals, "contact normals"), "contact normals")
+    return unit_rows(as_points(normals, "contact normals"), "contact normals")
 
 
-def _friction_args(
+def friction_args(
     mu: float, fmin: float, fmax: float, k: float
 ) -> tuple[float, float, float, float]:
     """Checked ``(mu, fmin, fmax, k)``: all finite and > 0, and ``fmax > fmin``."""
-    mu = _positive(mu, "friction coefficient mu")
-    fmin = _positive(fmin, "minimum normal force fmin")
-    fmax = _positive(fmax, "maximum force fmax")
-    k = _positive(k, "penalty margin k")
+    mu = positive(mu, "friction coefficient mu")
+    fmin = positive(fmin, "minimum normal force fmin")
+    fmax = positive(fmax, "maximum force fmax")
+    k = positive(k, "penalty margin k")
     if fmax <= fmin:
         raise MappingError(f"fmax = {fmax:g} must exceed fmin = {fmin:g}; raise fmax")
     return mu, fmin, fmax, k
 
 
-def _check_grasp_rank(gkg: FloatArray) -> None:
+def check_grasp_rank(gkg: FloatArray) -> None:
     """Raise a MappingError unless ``G Ks G^T`` (6 x 6) has full rank."""
     s = np.linalg.svd(gkg, compute_uv=False)
     rank = int(np.sum(s > 1e-12 * s[0])) if s[0] > 0 else 0

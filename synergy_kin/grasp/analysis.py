@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import SynergyError
-from synergy_kin.grasp._checks import FloatArray, _as_array, _as_matrix, _freeze
+from synergy_kin.grasp._checks import FloatArray, as_array, as_matrix, freeze
 from synergy_kin.grasp.contacts import Contacts, hard_finger_contacts
 from synergy_kin.grasp.grasp_matrix import grasp_matrix
 from synergy_kin.grasp.internal_forces import ForceClosureResult, optimise_internal_forces
@@ -55,7 +55,7 @@ class GraspAnalysis:
     optimum: ForceClosureResult
 
     def __post_init__(self) -> None:
-        _freeze(self, ("G", "J", "E"))
+        freeze(self, ("G", "J", "E"))
 
     @property
     def force_closure(self) -> bool:
@@ -118,8 +118,8 @@ def analyse_grasp(
     """
     c = hard_finger_contacts(contacts, center, normals)
     g = grasp_matrix(c.points, c.center)
-    j = _as_matrix(J, "contact Jacobian J", rows=3 * c.n)
-    s_all = _as_array(S, "synergy matrix S", SynergyError)
+    j = as_matrix(J, "contact Jacobian J", rows=3 * c.n)
+    s_all = as_array(S, "synergy matrix S", SynergyError)
     if s_all.ndim == 1:
         s_all = s_all.reshape(-1, 1)
     if s_all.ndim != 2:

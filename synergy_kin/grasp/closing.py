@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import ConfigurationError
-from synergy_kin.grasp._checks import FloatArray, _freeze
+from synergy_kin.grasp._checks import FloatArray, freeze
 from synergy_kin.grasp.object_scene import ObjectScene
 from synergy_kin.grasp.objects import GraspObject
 from synergy_kin.grasp.synergy_field import synergy_field
@@ -87,7 +87,7 @@ class GeometricContacts:
     distances: FloatArray
 
     def __post_init__(self) -> None:
-        _freeze(self, ("points", "normals", "distances"))
+        freeze(self, ("points", "normals", "distances"))
 
     @property
     def n(self) -> int:
@@ -129,7 +129,7 @@ class Closure:
     tolerance: float
 
     def __post_init__(self) -> None:
-        _freeze(self, ("q",))
+        freeze(self, ("q",))
 
 
 def close_hand(

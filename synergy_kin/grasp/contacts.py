@@ -16,11 +16,11 @@ from numpy.typing import ArrayLike
 from synergy_kin.errors import GeometryError, MappingError
 from synergy_kin.grasp._checks import (
     FloatArray,
-    _as_center,
-    _as_matrix,
-    _as_points,
-    _freeze,
-    _unit_rows,
+    as_center,
+    as_matrix,
+    as_points,
+    freeze,
+    unit_rows,
 )
 
 __all__ = ["Contacts", "hard_finger_contacts", "contact_jacobian"]
@@ -46,7 +46,7 @@ class Contacts:
     center: FloatArray
 
     def __post_init__(self) -> None:
-        _freeze(self, ("points", "normals", "center"))
+        freeze(self, ("points", "normals", "center"))
 
     @property
     def n(self) -> int:
@@ -73,21 +73,21 @@ def hard_finger_contacts(
     -------
     Contacts
     """
-    pts = _as_points(points, "contact points")
+    pts = as_points(points, "contact points")
     if center is None:
         ctr = pts.mean(axis=0)
     else:
-        ctr = _as_center(center)
+        ctr = as_center(center)
     if normals is None:
-        nrm = _unit_rows(ctr - pts, "normals (centre - contact) of contacts")
+        nrm = unit_rows(ctr - pts, "normals (centre - contact) of contacts")
     else:
-        nrm = _as_points(normals, "contact normals")
+        nrm = as_points(normals, "contact normals")
         if nrm.shape != pts.shape:
             raise GeometryError(
                 f"contact normals have shape {nrm.shape} but the points {pts.shape}; give one "
                 "normal per contact"
             )
-        nrm = _unit_rows(nrm, "contact normals")
+        nrm = unit_rows(nrm, "contact normals")
     return Contacts(pts, nrm, ctr)
 
 
@@ -109,7 +109,7 @@ def contact_jacobian(jacobian: ArrayLike, points: Sequence[int] | None = None) -
         ``J`` with ``J @ dq`` the contact-point displacements (SynGrasp's ``SGjacobianMatrix``
         for hard-finger contacts).
     """
-    jac = _as_matrix(jacobian, "hand Jacobian")
+    jac = as_matrix(jacobian, "hand Jacobian")
     if jac.shape[0] % 3 or jac.shape[0] == 0:
         raise MappingError(
             f"hand Jacobian has {jac.shape[0]} rows, not 3 per point; pass the stacked "

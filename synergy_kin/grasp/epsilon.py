@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 from scipy.spatial import ConvexHull, QhullError
 
 from synergy_kin.errors import GeometryError
-from synergy_kin.grasp._checks import FloatArray, _as_points, _freeze, _unit_rows
+from synergy_kin.grasp._checks import FloatArray, as_points, freeze, unit_rows
 
 __all__ = ["EpsilonQuality", "ferrari_canny", "primitive_wrenches"]
 
@@ -57,7 +57,7 @@ class EpsilonQuality:
     length: float
 
     def __post_init__(self) -> None:
-        _freeze(self, ("wrenches",))
+        freeze(self, ("wrenches",))
 
 
 def _tangents(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -98,8 +98,8 @@ def primitive_wrenches(
     ndarray, (n edges, 6)
         ``(f, (p - c) × f / length)`` per edge, contact by contact.
     """
-    p = _as_points(points, "contact points")
-    n = _unit_rows(_as_points(normals, "contact normals"), "contact normals")
+    p = as_points(points, "contact points")
+    n = unit_rows(as_points(normals, "contact normals"), "contact normals")
     c = np.asarray(center, dtype=float).reshape(-1)
     if n.shape != p.shape or c.shape != (3,) or not np.all(np.isfinite(c)):
         raise GeometryError(
@@ -152,7 +152,7 @@ def ferrari_canny(
     -------
     EpsilonQuality
     """
-    p = _as_points(points, "contact points")
+    p = as_points(points, "contact points")
     c = np.asarray(center, dtype=float).reshape(-1)
     if length is None:
         reach = float(np.linalg.norm(p - c, axis=1).max()) if c.shape == (3,) else 0.0

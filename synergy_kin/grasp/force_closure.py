@@ -13,14 +13,21 @@ from numpy.typing import ArrayLike
 from synergy_kin.errors import MappingError
 from synergy_kin.grasp._checks import (
     FloatArray,
-    _as_array,
-    _as_matrix,
-    _friction_args,
-    _positive,
-    _unit_normals,
+    as_array,
+    as_matrix,
+    friction_args,
+    positive,
+    unit_normals,
 )
 
-__all__ = ["contact_forces", "contact_constraints", "penalty", "force_closure_cost"]
+__all__ = [
+    "contact_forces",
+    "contact_constraints",
+    "constraint_values",
+    "penalty",
+    "penalty_derivatives",
+    "force_closure_cost",
+]
 
 
 def contact_forces(
@@ -47,15 +54,15 @@ def contact_forces(
     -------
     ndarray, shape (nl,)
     """
-    e = _as_matrix(E, "internal-force basis E")
-    yv = _as_array(y, "internal-force coordinates y").reshape(-1)
+    e = as_matrix(E, "internal-force basis E")
+    yv = as_array(y, "internal-force coordinates y").reshape(-1)
     if yv.shape[0] != e.shape[1]:
         raise MappingError(
             f"y has {yv.shape[0]} entries but E has {e.shape[1]} columns; give one per column"
         )
     lam = e @ yv
     if w is not None:
-        wv = _as_array(w, "external wrench w").reshape(-1)
+        wv = as_array(w, "external wrench w").reshape(-1)
         if wv.shape != (6,):
             raise MappingError(f"external wrench w must have 6 entries, got {wv.shape[0]}")
         if G_pinv is None:
@@ -65,7 +72,7 @@ def contact_forces(
                     "grasp_pinv(G)"
                 )
         else:
-            gp = _as_matrix(G_pinv, "G_pinv", rows=e.shape[0], cols=6)
+            gp = as_matrix(G_pinv, "G_pinv", rows=e.shape[0], cols=6)
             lam = lam - gp @ wv
     return lam
 
@@ -92,18 +99,18 @@ def contact_constraints(
     -------
     ndarray, shape (n, 3)
     """
-    nrm = _unit_normals(normals)
-    lam = _as_array(forces, "contact forces").reshape(-1, 3)
+    nrm = unit_normals(normals)
+    lam = as_array(forces, "contact forces").reshape(-1, 3)
     if lam.shape != nrm.shape:
         raise MappingError(
             f"{lam.shape[0]} contact forces for {nrm.shape[0]} normals; give 3 force components "
             "per contact"
         )
-    mu, fmin, fmax, _ = _friction_args(mu, fmin, fmax, 1.0)
-    return _sigma(lam, nrm, mu, fmin, fmax)[0]
+    mu, fmin, fmax, _ = friction_args(mu, fmin, fmax, 1.0)
+    return constraint_values(lam, nrm, mu, fmin, fmax)[0]
 
 
-def _sigma(
+def constraint_values(
     lam: FloatArray, nrm: FloatArray, mu: float, fmin: float, fmax: float
 ) -> tuple[FloatArray, FloatArray, float]:
     """Constraint values (n, 3), force magnitudes (n,) and alpha = cos(atan(mu))."""
@@ -122,11 +129,11 @@ def penalty(sigma: ArrayLike, k: float) -> FloatArray:
     quadratic continues the barrier with matching value, slope and curvature at ``s = -k``
     (``V`` is C2, convex and non-decreasing), so violated constraints cost about ``1.5 s^2 / k^4``.
     """
-    s = _as_array(sigma, "constraint values sigma")
-    return _penalty(s, _positive(k, "penalty margin k"))[0]
+    s = as_array(sigma, "constraint values sigma")
+    return penalty_derivatives(s, positive(k, "penalty margin k"))[0]
 
 
-def _penalty(s: FloatArray, k: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def penalty_derivatives(s: FloatArray, k: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Penalty, first and second derivative."""
     a, b, c = 3.0 / (2.0 * k**4), 4.0 / k**3, 3.0 / k**2
     inside = s < -k
@@ -174,12 +181,12 @@ def force_closure_cost(
     -------
     float
     """
-    nrm = _unit_normals(normals)
-    mu, fmin, fmax, k = _friction_args(mu, fmin, fmax, k)
+    nrm = unit_normals(normals)
+    mu, fmin, fmax, k = friction_args(mu, fmin, fmax, k)
     lam = contact_forces(y, E, w, G_pinv).reshape(-1, 3)
     if lam.shape != nrm.shape:
         raise MappingError(
             f"E has {3 * lam.shape[0]} rows for {nrm.shape[0]} normals; give 3 rows per contact"
         )
-    sigma = _sigma(lam, nrm, mu, fmin, fmax)[0]
-    return float(_penalty(sigma, k)[0].sum())
+    sigma = constraint_values(lam, nrm, mu, fmin, fmax)[0]
+    return float(penalty_derivatives(sigma, k)[0].sum())

@@ -8,10 +8,10 @@ from numpy.typing import ArrayLike
 from synergy_kin._math import skew
 from synergy_kin.grasp._checks import (
     FloatArray,
-    _as_center,
-    _as_matrix,
-    _as_points,
-    _check_grasp_rank,
+    as_center,
+    as_matrix,
+    as_points,
+    check_grasp_rank,
 )
 from synergy_kin.grasp.stiffness import stiffness_matrix
 
@@ -37,8 +37,8 @@ def grasp_matrix(points: ArrayLike, center: ArrayLike) -> FloatArray:
     ndarray, shape (6, 3n)
         Force rows dimensionless, moment rows in the length unit of the points.
     """
-    pts = _as_points(points, "contact points")
-    ctr = _as_center(center)
+    pts = as_points(points, "contact points")
+    ctr = as_center(center)
     n = pts.shape[0]
     g = np.zeros((6, 3 * n))
     for i, p in enumerate(pts):
@@ -63,8 +63,8 @@ def grasp_pinv(G: ArrayLike, Ks: ArrayLike | float | None = None) -> FloatArray:
     -------
     ndarray, shape (3n, 6)
     """
-    g = _as_matrix(G, "grasp matrix G", rows=6)
+    g = as_matrix(G, "grasp matrix G", rows=6)
     ks = stiffness_matrix(1.0 if Ks is None else Ks, g.shape[1], "contact stiffness Ks")
     gkg = g @ ks @ g.T
-    _check_grasp_rank(gkg)
+    check_grasp_rank(gkg)
     return ks @ g.T @ np.linalg.inv(gkg)

@@ -16,14 +16,14 @@ from numpy.typing import ArrayLike
 from synergy_kin.errors import MappingError, SolverError
 from synergy_kin.grasp._checks import (
     FloatArray,
-    _as_array,
-    _as_matrix,
-    _freeze,
-    _friction_args,
-    _positive,
-    _unit_normals,
+    as_array,
+    as_matrix,
+    freeze,
+    friction_args,
+    positive,
+    unit_normals,
 )
-from synergy_kin.grasp.force_closure import _penalty, _sigma, contact_forces
+from synergy_kin.grasp.force_closure import constraint_values, contact_forces, penalty_derivatives
 
 __all__ = ["ForceClosureResult", "optimise_internal_forces"]
 
@@ -67,7 +67,7 @@ class ForceClosureResult:
     converged: bool
 
     def __post_init__(self) -> None:
-        _freeze(self, ("y", "forces", "sigma"))
+        freeze(self, ("y", "forces", "sigma"))
 
 
 # The order fixes which derivatives come back: the overloads tell the type checker.
@@ -112,8 +112,8 @@ def _cost_derivatives(
     """
     mu, fmin, fmax, k = params
     lam = lam0 + e3 @ y
-    sigma, norm, alpha = _sigma(lam, nrm, mu, fmin, fmax)
-    v, dv, d2v = _penalty(sigma, k)
+    sigma, norm, alpha = constraint_values(lam, nrm, mu, fmin, fmax)
+    v, dv, d2v = penalty_derivatives(sigma, k)
     cost = float(v.sum())
     if order == 0:
         return cost, None, None
@@ -183,15 +183,15 @@ def optimise_internal_forces(
     -------
     ForceClosureResult
     """
-    e = _as_matrix(E, "internal-force basis E")
-    nrm = _unit_normals(normals)
+    e = as_matrix(E, "internal-force basis E")
+    nrm = unit_normals(normals)
     n, h = nrm.shape[0], e.shape[1]
     if e.shape[0] != 3 * n:
         raise MappingError(
             f"E has {e.shape[0]} rows for {n} contacts; give 3 rows per contact (3n = {3 * n})"
         )
-    params = _friction_args(mu, fmin, fmax, k)
-    rtol = _positive(rtol, "optimiser tolerance rtol")
+    params = friction_args(mu, fmin, fmax, k)
+    rtol = positive(rtol, "optimiser tolerance rtol")
     lam0 = contact_forces(np.zeros(h), e, w, G_pinv).reshape(n, 3)
     e3 = e.reshape(n, 3, h)
 
@@ -202,7 +202,7 @@ def optimise_internal_forces(
         else:
             y_start = np.zeros(0)
     else:
-        y_start = _as_array(y0, "start y0").reshape(-1)
+        y_start = as_array(y0, "start y0").reshape(-1)
         if y_start.shape != (h,):
             raise MappingError(f"y0 has {y_start.shape[0]} entries, E {h} columns; match them")
 
@@ -244,8 +244,8 @@ def optimise_internal_forces(
             )
 
     lam = lam0 + e3 @ y
-    sigma = _sigma(lam, nrm, *params[:3])[0]
-    cost = float(_penalty(sigma, params[3])[0].sum())
+    sigma = constraint_values(lam, nrm, *params[:3])[0]
+    cost = float(penalty_derivatives(sigma, params[3])[0].sum())
     return ForceClosureResult(
         y=y,
         cost=cost,

@@ -15,10 +15,10 @@ from numpy.typing import ArrayLike
 from synergy_kin.errors import MappingError, SynergyError
 from synergy_kin.grasp._checks import (
     FloatArray,
-    _as_array,
-    _as_matrix,
-    _check_grasp_rank,
-    _freeze,
+    as_array,
+    as_matrix,
+    check_grasp_rank,
+    freeze,
 )
 from synergy_kin.grasp.stiffness import stiffness_matrix
 
@@ -69,7 +69,7 @@ class QuasistaticMaps:
     T: FloatArray
 
     def __post_init__(self) -> None:
-        _freeze(self, ("G_K", "Pq", "Vq", "Uq", "X", "Z", "Y", "V", "P", "Q", "T"))
+        freeze(self, ("G_K", "Pq", "Vq", "Uq", "X", "Z", "Y", "V", "P", "Q", "T"))
 
 
 def quasistatic_maps(
@@ -112,11 +112,11 @@ def quasistatic_maps(
     -------
     QuasistaticMaps
     """
-    g = _as_matrix(G, "grasp matrix G", rows=6)
+    g = as_matrix(G, "grasp matrix G", rows=6)
     nl = g.shape[1]
-    j = _as_matrix(J, "contact Jacobian J", rows=nl)
+    j = as_matrix(J, "contact Jacobian J", rows=nl)
     nq = j.shape[1]
-    s = _as_array(S, "synergy matrix S", SynergyError)
+    s = as_array(S, "synergy matrix S", SynergyError)
     if s.ndim == 1:
         s = s.reshape(-1, 1)
     if s.ndim != 2 or s.shape[0] != nq or s.shape[1] == 0:
@@ -128,12 +128,12 @@ def quasistatic_maps(
     ks = stiffness_matrix(Ks, nl, "contact stiffness Ks")
     kq = stiffness_matrix(Kq, nq, "joint stiffness Kq")
     kz = stiffness_matrix(Kz, nz, "synergy stiffness Kz")
-    kjq = np.zeros((nq, nq)) if Kjq is None else _as_matrix(Kjq, "Kjq", nq, nq)
-    kju = np.zeros((nq, 6)) if Kju is None else _as_matrix(Kju, "Kju", nq, 6)
-    ksz = np.zeros((nz, nz)) if Ksz is None else _as_matrix(Ksz, "Ksz", nz, nz)
+    kjq = np.zeros((nq, nq)) if Kjq is None else as_matrix(Kjq, "Kjq", nq, nq)
+    kju = np.zeros((nq, 6)) if Kju is None else as_matrix(Kju, "Kju", nq, 6)
+    ksz = np.zeros((nz, nz)) if Ksz is None else as_matrix(Ksz, "Ksz", nz, nz)
 
     gkg = g @ ks @ g.T
-    _check_grasp_rank(gkg)
+    check_grasp_rank(gkg)
     gkg_inv = np.linalg.inv(gkg)
     g_k = ks @ g.T @ gkg_inv
     ksj = ks @ j

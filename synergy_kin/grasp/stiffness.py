@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import MappingError
-from synergy_kin.grasp._checks import FloatArray, _as_array
+from synergy_kin.grasp._checks import FloatArray, as_array
 
 __all__ = ["stiffness_matrix"]
 
@@ -27,7 +27,7 @@ def stiffness_matrix(value: ArrayLike | float, size: int, name: str = "stiffness
     -------
     ndarray, shape (size, size)
     """
-    arr = _as_array(value, name)
+    arr = as_array(value, name)
     if arr.ndim == 0:
         mat = float(arr) * np.eye(size)
     elif arr.ndim == 1 and arr.shape[0] == size:

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from synergy_kin.errors import MappingError
-from synergy_kin.grasp._checks import FloatArray, _as_matrix, _freeze, _positive
+from synergy_kin.grasp._checks import FloatArray, as_matrix, freeze, positive
 from synergy_kin.grasp.quasistatic import QuasistaticMaps
 
 __all__ = ["RANK_RTOL", "internal_force_basis", "RigidBodyMotions", "rigid_body_motions"]
@@ -32,7 +32,7 @@ such noise; 1e-9 lies decades away from both.
 
 
 def _rank_rtol(rtol: float) -> float:
-    x = _positive(rtol, "rank tolerance rtol")
+    x = positive(rtol, "rank tolerance rtol")
     if x >= 1.0:
         raise MappingError(f"rank tolerance rtol must be < 1, got {rtol!r}; use e.g. {RANK_RTOL}")
     return x
@@ -68,7 +68,7 @@ def internal_force_basis(
     ndarray, shape (nl, r)
         Left singular vectors of the r retained singular values, largest first.
     """
-    p = _as_matrix(P, "contact-force map P")
+    p = as_matrix(P, "contact-force map P")
     rtol = _rank_rtol(rtol)
     u, s, _ = np.linalg.svd(p, full_matrices=False)
     r = _svd_rank(s, rtol)
@@ -103,7 +103,7 @@ class RigidBodyMotions:
     synergy_motion: FloatArray
 
     def __post_init__(self) -> None:
-        _freeze(self, ("dz", "object_motion", "joint_motion", "synergy_motion"))
+        freeze(self, ("dz", "object_motion", "joint_motion", "synergy_motion"))
 
 
 def rigid_body_motions(maps: QuasistaticMaps, rtol: float = RANK_RTOL) -> RigidBodyMotions:
