@@ -16,7 +16,7 @@ PACKAGE = ROOT / "synergy_kin"
 #: The layers, bottom first: a module imports only from its own layer or those before it.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("_kernels",),
-    ("errors", "_math", "_files", "_optional", "_text", "_version", "_lazy"),
+    ("errors", "_math", "_files", "_optional", "_text", "_version"),
     ("io",),
     ("objects",),
     ("hands",),
@@ -77,6 +77,21 @@ def _package(module: str) -> str:
     return parts[1] if len(parts) > 1 else ""
 
 
+def _stub(package: str) -> dict[str, str]:
+    """The module of each name a package declares in its ``__init__.pyi`` (lazy_loader's stub:
+    ``from .mod import name as name``), so that an import of the name is an edge to its module
+    (the package's ``__init__.py`` imports nothing)."""
+    path = MODULES[package].with_suffix(".pyi")
+    out = {}
+    if path.is_file():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                for a in node.names:
+                    module = f"{package}.{node.module}" if node.module else f"{package}.{a.name}"
+                    out[a.asname or a.name] = module
+    return out
+
+
 def _graph() -> dict[str, set[str]]:
     edges: dict[str, set[str]] = defaultdict(set)
     for module, path in MODULES.items():
@@ -85,8 +100,11 @@ def _graph() -> dict[str, set[str]]:
                 continue
             full = f"{imported}.{name}" if name else imported
             target = _target(full) if full in MODULES else _target(imported)
-            if target and target != module:
-                edges[module].add(target)
+            targets = {target}
+            declared = _stub(imported) if full not in MODULES and imported in MODULES else {}
+            if name in declared:  # a name of a lazy package: its module too
+                targets.add(_target(declared[name]))
+            edges[module] |= {t for t in targets if t and t != module}
     return edges
 
 

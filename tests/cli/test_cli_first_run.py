@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from synergy_kin.cli import INTERRUPTED, _interrupted
+from synergy_kin.cli import INTERRUPTED
+from synergy_kin.cli.command import _interrupted
 
 MAP = ["map", "--robot", "modular", "--zdot", "1,0.5", "--duration", "0.1"]
 NOTICE = "synergy-kin: first run after an install"

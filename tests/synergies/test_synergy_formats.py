@@ -11,8 +11,8 @@ import scipy.io
 from conftest import SYNGRASP
 
 import synergy_kin as sk
-from synergy_kin.errors import OutputError, SynergyError
-from synergy_kin.synergies import SynergyBasis, SynergyWarning, default_synergies
+from synergy_kin.errors import OutputError, SynergyError, SynergyWarning
+from synergy_kin.synergies import SynergyBasis, default_synergies
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import synergy_kin as sk
-from synergy_kin.synergies import SynergyBasis, SynergyWarning, learn_synergies, read_postures
+from synergy_kin.errors import SynergyWarning
+from synergy_kin.synergies import SynergyBasis, learn_synergies, read_postures
 
 
 @pytest.fixture(scope="module")

@@ -2,6 +2,6 @@
 points (:class:`~synergy_kin.human.routes.route.Route`), registered by name
 (:mod:`synergy_kin.human.routes.registry`)."""
 
-from synergy_kin.human.routes.registry import BUILTIN_ROUTES, ROUTES, route_class, route_names
+import lazy_loader
 
-__all__ = ["BUILTIN_ROUTES", "ROUTES", "route_class", "route_names"]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -1,8 +1,6 @@
 """Limits of a solve: the joint box (position limits reachable in one step, velocity limits) and
 limits that add rows ``G q̇ <= h`` (:class:`Limit`), such as self-collision avoidance."""
 
-from synergy_kin.solvers.limits.collision import CollisionStep, SelfCollisionLimit
-from synergy_kin.solvers.limits.joint import JointLimits
-from synergy_kin.solvers.limits.limit import Limit, LimitStep
+import lazy_loader
 
-__all__ = ["CollisionStep", "JointLimits", "Limit", "LimitStep", "SelfCollisionLimit"]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

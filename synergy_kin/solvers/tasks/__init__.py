@@ -1,19 +1,5 @@
 """Tasks of a solve, one a module: each gives a least-squares objective from the hand's state."""
 
-from synergy_kin.solvers.tasks.pinch import PinchTask
-from synergy_kin.solvers.tasks.points import PointsTask, ShapeTask
-from synergy_kin.solvers.tasks.posture import DampingTask, PostureTask
-from synergy_kin.solvers.tasks.task import Task
-from synergy_kin.solvers.tasks.tracking import TrackingTask
-from synergy_kin.solvers.tasks.velocity import VelocityTask
+import lazy_loader
 
-__all__ = [
-    "DampingTask",
-    "PinchTask",
-    "PointsTask",
-    "PostureTask",
-    "ShapeTask",
-    "Task",
-    "TrackingTask",
-    "VelocityTask",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

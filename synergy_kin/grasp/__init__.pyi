@@ -1,0 +1,36 @@
+# The package's names, one line each: type checkers read them here, and at run time
+# lazy_loader.attach_stub (__init__.py) imports a name's module when the name is first used.
+from .analysis import GraspAnalysis as GraspAnalysis
+from .analysis import analyse_grasp as analyse_grasp
+from .closing import Closure as Closure
+from .closing import GeometricContacts as GeometricContacts
+from .closing import close_hand as close_hand
+from .closure_analysis import analyse_closure as analyse_closure
+from .closure_analysis import closure_jacobian as closure_jacobian
+from .contacts import Contacts as Contacts
+from .contacts import contact_jacobian as contact_jacobian
+from .contacts import hard_finger_contacts as hard_finger_contacts
+from .epsilon import EpsilonQuality as EpsilonQuality
+from .epsilon import ferrari_canny as ferrari_canny
+from .epsilon import primitive_wrenches as primitive_wrenches
+from .force_closure import contact_constraints as contact_constraints
+from .force_closure import contact_forces as contact_forces
+from .force_closure import force_closure_cost as force_closure_cost
+from .force_closure import penalty as penalty
+from .grasp_matrix import grasp_matrix as grasp_matrix
+from .grasp_matrix import grasp_pinv as grasp_pinv
+from .internal_forces import ForceClosureResult as ForceClosureResult
+from .internal_forces import optimise_internal_forces as optimise_internal_forces
+from .object_pose import default_object_pose as default_object_pose
+from .objects import GraspObject as GraspObject
+from .objects import parse_object as parse_object
+from .pose_search import PoseSearch as PoseSearch
+from .pose_search import search_object_pose as search_object_pose
+from .quasistatic import QuasistaticMaps as QuasistaticMaps
+from .quasistatic import quasistatic_maps as quasistatic_maps
+from .remapped import RemappedSynergies as RemappedSynergies
+from .stiffness import stiffness_matrix as stiffness_matrix
+from .subspaces import RANK_RTOL as RANK_RTOL
+from .subspaces import RigidBodyMotions as RigidBodyMotions
+from .subspaces import internal_force_basis as internal_force_basis
+from .subspaces import rigid_body_motions as rigid_body_motions
