@@ -6,6 +6,7 @@ import numpy as np
 from grasp_case import random_grasp, random_spd
 
 from synergy_kin import grasp as gr
+from synergy_kin._math import skew
 
 # fixtures on the SynGrasp reference case: ref, case, params, santello, hand_grasp
 pytest_plugins = ["grasp_fixtures"]
@@ -19,7 +20,7 @@ def test_grasp_matrix_moment_is_cross_product(rng):
     assert np.allclose(wrench[:3], f.sum(axis=0))
     assert np.allclose(wrench[3:], np.cross(pts - o, f).sum(axis=0))
     v = rng.normal(size=3)
-    assert np.allclose(gr.skew(v) @ f[0], np.cross(v, f[0]))
+    assert np.allclose(skew(v) @ f[0], np.cross(v, f[0]))
 
 
 def test_grasp_inverse_is_right_inverse(rng, case):
