@@ -8,7 +8,7 @@ its parameters) and ``force_closure`` (ε > 0), the synergy grasp analysis (``co
 force-closure cost over the controllable internal forces, and its verdict; null with the reason
 when it cannot run), the ``object`` with its pose, and the run's inputs and versions.
 ``grasp.png`` draws the hand at ``q``, the object, the contacts and their normals
-(:func:`synergy_kin.io.grasp_plot.plot_grasp`).
+(:func:`synergy_kin.outputs.grasp_plot.plot_grasp`).
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from synergy_kin._version import versions
 from synergy_kin.io.atomic import atomic_directory
-from synergy_kin.io.mapping_json import versions
 
 if TYPE_CHECKING:
     from synergy_kin.grasp.analysis import GraspAnalysis
@@ -129,7 +129,7 @@ def write_grasp_directory(
         (tmp / GRASP_JSON).write_text(json.dumps(_json_ready(record), indent=2))
         if hand is not None and closure is not None:
             # drawn inside the temporary directory: a failed figure leaves no half output
-            from synergy_kin.io.grasp_plot import plot_grasp
+            from synergy_kin.outputs.grasp_plot import plot_grasp
 
             plot_grasp(hand, closure, tmp / GRASP_PNG, epsilon=float(record["epsilon"]))
     return Path(out)
