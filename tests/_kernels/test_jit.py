@@ -16,7 +16,7 @@ from synergy_kin._kernels import jit
 def test_a_kernel_of_a_normal_process_is_numba_s_dispatcher_itself():
     from numba.core.registry import CPUDispatcher
 
-    import synergy_kin.hands.hand as hand_module
+    import synergy_kin.hands.model as hand_module
     from synergy_kin._kernels import kinematics, solve, tracking
 
     assert not jit.defer() and not jit.is_deferred()  # kernels imported: too late to defer
@@ -40,8 +40,8 @@ assert jit.defer()
 import synergy_kin as sk
 from synergy_kin.human import synthetic_recording
 from synergy_kin._kernels import linalg, mvee, tracking
-import synergy_kin.hands.hand as hand_module
-import synergy_kin.human.retargeter as retargeter_module
+import synergy_kin.hands.model as hand_module
+import synergy_kin.human.routes.object as retargeter_module
 
 holders = ((hand_module, "point_kinematics"), (retargeter_module, "usable_points"),
            (tracking, "usable_points"), (mvee, "svd_columns"), (linalg, "cholesky_factor"))
