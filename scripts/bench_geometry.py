@@ -6,7 +6,7 @@ Prints medians (microseconds) of ``mvee`` and ``min_enclosing_sphere`` on the po
 loop feeds them: 5 human fingertips moving smoothly (2e-3 relative motion per step, the previous
 step's fit given as ``previous``), 3-4 robot fingertips (n = rank + 1), and 20 points cold. Each
 case is timed call by call along the motion, R passes of N steps, after a warm-up; the median is
-over all calls. ``--module`` times another copy of ``synergy_kin/geometry.py`` (e.g. an older
+over all calls. ``--module`` times another module with ``mvee`` and ``min_enclosing_sphere`` (e.g. an older
 one) under the same conditions; cases it lacks are printed as n/a.
 """
 
@@ -28,7 +28,7 @@ STEP = 2e-3  # relative motion per step (displacement / set size)
 
 def _load(path: str | None) -> ModuleType:
     if path is None:
-        from synergy_kin.objects import enclosing as geometry
+        import synergy_kin.objects as geometry  # mvee and the enclosing spheres
 
         return geometry
     spec = importlib.util.spec_from_file_location("geometry_under_test", path)
@@ -133,7 +133,7 @@ def main() -> None:
         ("min sphere 5 pts cold", cold_sphere, five),
         ("min sphere 5 pts warm", warm_sphere_call if warm_sphere else None, five),
     ]
-    where = args.module or "synergy_kin.objects.enclosing"
+    where = args.module or "synergy_kin.objects"
     print(f"{where}: {args.steps} steps x {args.repeat} passes, motion {STEP:g} of size per step")
     print(f"{'case':<28s} {'median us':>10s}")
     for label, fn, seq in cases:
