@@ -204,7 +204,7 @@ class Hand(HandModel):
             d positions / d q, rows point by point (x, y, z), columns in the hand's joint order,
             in the base frame's axes; a mimic joint's motion is included in its leader's column.
         """
-        qp = self._to_pinocchio(self.as_configuration(q) if check else np.asarray(q))
+        qp = self.to_pinocchio_unchecked(self.as_configuration(q) if check else np.asarray(q))
         data = self.model.createData()
         pin.computeJointJacobians(self.model, data, qp)  # also runs forward kinematics
         return self.point_kinematics(data, self.reference_set)

@@ -176,6 +176,8 @@ class HandModel:
         if sorted(idx_v) != list(range(self.model.nv)):
             raise HandError(f"{self.name}: the movable joints do not cover the model's velocities")
         self.joint_names: tuple[str, ...] = self.coupling.independent
+        #: number of joints in the hand's configuration vector (mimic joints excluded)
+        self.nq = len(self.joint_names)
         self._q_all = np.array(idx_q, dtype=np.int64)
         M = self.coupling.matrix
         rows, cols = np.nonzero(M)
@@ -215,7 +217,7 @@ class HandModel:
                 TipChoice(f, (0.0, 0.0, 0.0), _last_joint(self.model, f), "given") for f in given
             )
         else:
-            q_open = self._to_pinocchio(open_configuration(self.lower, self.upper))
+            q_open = self.to_pinocchio_unchecked(open_configuration(self.lower, self.upper))
             self.tip_choices = choose_tips(
                 structure, joints, self.model, q_open, self.package_dirs, self.source, self.name
             )
@@ -225,11 +227,6 @@ class HandModel:
         self.tip_frames: tuple[str, ...] = tuple(c.frame for c in self.tip_choices)
 
     # ----------------------------------------------------------------------------- properties
-    @property
-    def nq(self) -> int:
-        """Number of joints in the hand's configuration vector (mimic joints excluded)."""
-        return len(self.joint_names)
-
     @property
     def mimic_joints(self) -> dict[str, tuple[str, float, float]]:
         """Mimic joints as declared: name -> (leader joint, multiplier, offset)."""
@@ -302,13 +299,10 @@ class HandModel:
     def to_pinocchio(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """Map a configuration in the hand's order to Pinocchio's configuration vector (mimic
         joints set from their leaders)."""
-        return self._to_pinocchio(self.as_configuration(q))
+        return self.to_pinocchio_unchecked(self.as_configuration(q))
 
     def to_pinocchio_unchecked(self, q: np.ndarray) -> np.ndarray:
         """:meth:`to_pinocchio` of a checked float array (nq,): a loop's path."""
-        return self._to_pinocchio(q)
-
-    def _to_pinocchio(self, q: np.ndarray) -> np.ndarray:
         return configuration(
             q, self._neutral, self._q_all, self.coupling.offset,
             self._coupling_rows, self._coupling_cols, self._coupling_gains,
@@ -361,7 +355,11 @@ class HandModel:
         """Positions (n, 3) [m] and Jacobian (3n, nq) of ``points`` in the base frame, from
         ``data`` after ``pinocchio.computeJointJacobians`` (rows point by point, columns in the
         hand's joint order, a mimic joint's motion in its leader's column)."""
-        world = points.world(self.model, data)
+        if points.any_offset:
+            world = points.world(self.model, data)
+        else:  # a loop's usual set: the frames' origins (one binding call each)
+            upd, model = pin.updateFramePlacement, self.model
+            world = np.array([upd(model, data, f).translation for f in points.frame_ids])
         # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
         return point_kinematics(
             data.J.reshape(6, -1), world, points.supports, self._coupling_v, self._coupling_cols,

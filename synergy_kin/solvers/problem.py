@@ -40,6 +40,8 @@ class Constraint(NamedTuple):
 def stack_objectives(objectives: Sequence[Objective]) -> tuple[np.ndarray, np.ndarray]:
     """One least-squares system ``(J, e)`` whose cost is the sum of the objectives': each block
     of rows scaled by the square root of its weight."""
+    if len(objectives) == 1 and objectives[0].weight == 1.0 and objectives[0].J.shape[0] > 0:
+        return objectives[0].J, objectives[0].e  # a loop's usual single task, as it is
     live = [o for o in objectives if o.weight > 0.0 and o.J.shape[0] > 0]
     if not live:
         raise SolverError("no task to solve: give at least one objective with a weight > 0")

@@ -125,26 +125,35 @@ def solve(
     if subspace is not None:
         J = J @ subspace
     if not solver.enforces_limits:
-        x = _box_only(solver.problem(J, e, rank, damping))
+        x = solver.problem(J, e, rank, damping).solve()
+        assert x is not None  # a problem without rows always has a solution (or raises)
         return Solution(x, 1, True, (), subspace)
-    steps: list[LimitStep] = [limit.step(state, dt) for limit in limits]
+    steps: list[LimitStep] = []
+    growing: list[LimitStep] = []  # the steps that may name rows later (a box's never does)
+    given: list[Constraint | None] = []
     box: Box | None = None
-    if subspace is not None:
-        steps = [_InSubspace(step, subspace) for step in steps]
-    for step in steps:
+    for limit in limits:
+        step = limit.step(state, dt)
+        if subspace is not None:
+            step = _InSubspace(step, subspace)
+        steps.append(step)
         box = meet(box, step.box)
+        rows = step.first()
+        if rows is not None:
+            given.append(rows)
+        if type(step).missing is not LimitStep.missing:
+            growing.append(step)
     problem = solver.problem(J, e, rank, damping, box)
-    given: list[Constraint | None] = [step.first() for step in steps]
     nq, rounds = J.shape[1], 1
-    first = problem.solve(stack_constraints(given, nq))
+    first = problem.solve(stack_constraints(given, nq) if given else None)
     feasible = first is not None
     qdot = first if first is not None else _box_only(problem)
-    while True:
-        more = [step.missing(qdot) for step in steps]
-        if all(rows is None for rows in more):
+    while growing:
+        more = [step.missing(qdot) for step in growing]
+        if all(m is None for m in more):
             break
         last = rounds >= max_rounds
-        given += more + ([step.rest() for step in steps] if last else [])
+        given += more + ([step.rest() for step in growing] if last else [])
         rounds += 1
         if feasible:  # rows only grow: once they cannot be met, they never can
             found = problem.solve(stack_constraints(given, nq))

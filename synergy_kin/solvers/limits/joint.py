@@ -19,8 +19,7 @@ class _Box(LimitStep):
     position limits (rounding in ``q + ((upper - q) / dt) dt`` must not cross them)."""
 
     def __init__(self, limits: JointLimits, box: tuple[np.ndarray, np.ndarray]) -> None:
-        super().__init__(box)
-        self.limits = limits
+        self.box, self.rows, self.limits = box, None, limits  # LimitStep's, set here (every step)
 
     def correct(self, q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
         return self.limits.clip(q_to)

@@ -32,4 +32,5 @@ class VelocityTask(Task):
     def objective(self, state: HandState, dt: float) -> Objective | None:
         if self.target is None:
             return None
-        return Objective(point_kinematics(state, self.points)[1], self.target)
+        J = state.jacobian if self.points is None else point_kinematics(state, self.points)[1]
+        return Objective(J, self.target)
