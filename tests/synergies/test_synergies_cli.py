@@ -88,7 +88,7 @@ def test_cli_learn_from_keypoint_recordings(tmp_path, capsys):
                      "--components", "5"])  # fmt: skip
     printed = capsys.readouterr()
     assert code == 0, printed.err
-    assert "of 2 recording(s)" in printed.out and "landmark error median" in printed.out
+    assert "of 2 recordings" in printed.out and "landmark error median" in printed.out
     learnt = SynergyBasis.load(out)
     assert learnt.nz == 5 and learnt.mean is not None
     assert "PCA of the hand fitted to synergies.npy, pinch.npy" in printed.out

@@ -78,7 +78,7 @@ def test_subset_and_first(rng, hand):
         (lambda: SynergyBasis(np.array([[1.0, 0.0], [0.0, 0.0]])), "all zeros"),
         (lambda: SynergyBasis(np.eye(3), mean=[0.0, 1.0]), r"mean posture .* shape \(2,\)"),
         (lambda: SynergyBasis(np.eye(2), joint_names=("a", "a")), "duplicate"),
-        (lambda: SynergyBasis(np.eye(2), joint_names=("a",)), "names 1 joints"),
+        (lambda: SynergyBasis(np.eye(2), joint_names=("a",)), "names 1 joint but"),
     ],
 )
 def test_bad_bases(make, match):
