@@ -42,6 +42,8 @@ class Solution:
     ----------
     qdot
         The joint velocity [rad/s], hand order.
+    variables
+        What was solved for: ``qdot``, or ``ż`` of a solve in a subspace (``qdot = S ż``).
     rounds
         The solves run (rounds of rows).
     feasible
@@ -61,7 +63,6 @@ class Solution:
         steps: Sequence[LimitStep],
         subspace: np.ndarray | None = None,
     ) -> None:
-        #: the variables solved for: ``q̇``, or ``ż`` in a subspace
         self.variables = variables
         self.qdot = variables if subspace is None else subspace @ variables
         self.rounds, self.feasible, self.steps = rounds, feasible, steps
