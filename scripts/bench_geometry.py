@@ -6,8 +6,8 @@ Prints medians (microseconds) of ``mvee`` and ``min_enclosing_sphere`` on the po
 loop feeds them: 5 human fingertips moving smoothly (2e-3 relative motion per step, the previous
 step's fit given as ``previous``), 3-4 robot fingertips (n = rank + 1), and 20 points cold. Each
 case is timed call by call along the motion, R passes of N steps, after a warm-up; the median is
-over all calls. ``--module`` times another module with ``mvee`` and ``min_enclosing_sphere`` (e.g. an older
-one) under the same conditions; cases it lacks are printed as n/a.
+over all calls. ``--module`` times another module with ``mvee`` and ``min_enclosing_sphere`` (e.g.
+an older one) under the same conditions; cases it lacks are printed as n/a.
 """
 
 from __future__ import annotations
