@@ -53,7 +53,8 @@ def test_the_distance_jacobian_matches_finite_differences(name):
             moved = []
             for sign in (1.0, -1.0):
                 state.update(q + sign * H * step)
-                moved.append(next(x for x in state.distances(1.0) if x.pair == pd.pair).distance)
+                # this pair's distance alone (coal's, as distances() computes each pair's)
+                moved.append(state.distance_values([pd.pair])[0])
             state.update(q)
             fd = (moved[0] - moved[1]) / (2 * H)
             errors.append(abs(fd - row @ step))
