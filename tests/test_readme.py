@@ -1,16 +1,20 @@
 """The README's examples run as written, and it stays a README of the essentials.
 
 Its ```python blocks are executed as scripts and the ``synergy-kin`` lines of its ```sh blocks run
-as commands (a live server or a camera excepted); each ```sh block is run by one test below, which
-checks what it writes. ``tests/test_docs.py`` does the same for ``docs/``.
+as commands (a live server or a camera excepted; in this process, through the executable's
+``synergy_kin.cli.main``: ``tests/test_wheel.py`` runs them as an installed wheel's processes);
+each ```sh block is run by one test below, which checks what it writes. ``tests/test_docs.py``
+does the same for ``docs/``.
 """
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
 import numpy as np
+import pytest
 from conftest import ROOT
 
 README = ROOT / "README.md"
@@ -38,13 +42,15 @@ def command_lines(block: str) -> list[str]:
 
 
 def _run_commands(block: str, cwd, python: str | None = None, env: dict | None = None) -> list:
-    """Run each ``synergy-kin`` line of a README block as the command (with ``python``'s
-    installation of synergy_kin: the test's own by default; ``env`` added to the environment);
-    returns the finished processes."""
-    import os
+    """Run each ``synergy-kin`` line of a README block as the command, in ``cwd`` with ``env``
+    added to the environment; returns each run as a ``subprocess.CompletedProcess`` (its exit
+    code, stdout and stderr).
+
+    Without ``python`` the commands run in this process (``synergy_kin.cli.main``, what the
+    executable calls: what they do is tested here, not the process around them); with it, as
+    processes of that interpreter's installation of synergy_kin (``tests/test_wheel.py``)."""
     import shlex
     import subprocess
-    import sys
 
     done = []
     for line in command_lines(block):
@@ -54,17 +60,38 @@ def _run_commands(block: str, cwd, python: str | None = None, env: dict | None =
             continue  # a live server runs until stopped; tests/viz/ covers it
         if "--camera" in argv:
             continue  # no camera here; tests/cli/test_cli_camera.py replays one
-        proc = subprocess.run(
-            [python or sys.executable, "-m", "synergy_kin.cli", *argv[1:]],
-            cwd=cwd,
-            env={**os.environ, **(env or {})},
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
+        if python is None:
+            proc = _run_in_process(argv, cwd, env or {})
+        else:
+            proc = subprocess.run(
+                [python, "-m", "synergy_kin.cli", *argv[1:]],
+                cwd=cwd,
+                env={**os.environ, **(env or {})},
+                capture_output=True,
+                text=True,
+                timeout=300,
+            )
         assert proc.returncode == 0, f"{line}\n{proc.stderr}"
         done.append(proc)
     return done
+
+
+def _run_in_process(argv: list[str], cwd, env: dict):
+    """``synergy_kin.cli.main(argv[1:])`` run in ``cwd`` with ``env`` set, its output captured."""
+    import contextlib
+    import io
+    import subprocess
+
+    from synergy_kin.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(cwd)
+        for key, value in env.items():
+            patch.setenv(key, value)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main(argv[1:])
+    return subprocess.CompletedProcess(argv, code, out.getvalue(), err.getvalue())
 
 
 def shell_block(*words: str) -> str:
