@@ -44,7 +44,7 @@ def _drive(hand, q, use_limit, steps=45, generated=False):
         solution = solve(state, [task], limits, DT, solver)
         infeasible += not solution.feasible
         state.update(np.clip(state.q + DT * solution.qdot, hand.lower, hand.upper))
-        low = min(low, min(pd.distance for pd in state.distances(1.0)))
+        low = min(low, state.near_pairs(1.0)[1].min())  # distances(1.0)'s, witness points aside
     return low, infeasible
 
 
@@ -55,7 +55,7 @@ def test_fingers_driven_into_each_other_stop_at_the_margin(name):
     for _ in range(3):
         while True:  # a random posture with the fingers apart
             q = rng.uniform(hand.lower, hand.upper)
-            if min(pd.distance for pd in _near(hand, q)) > 2e-3:
+            if min(_near(hand, q).values()) > 2e-3:
                 break
         without, _ = _drive(hand, q, False)
         for generated in (False, True):
@@ -169,16 +169,27 @@ def test_solvers_that_ignore_limits_ignore_the_rows_and_the_qp_keeps_them():
     )  # fmt: skip
 
 
-def _near(hand, q):
-    """Every self-collision pair's distance at ``q``."""
-    return HandState(hand, q, collisions=True).distances(1.0)
+#: One state per hand for :func:`_near` (a new one per posture costs more than the queries).
+_STATES: dict[int, HandState] = {}
+
+
+def _near(hand, q) -> dict[int, float]:
+    """Every self-collision pair's distance at ``q`` [m], by pair: what a new state's
+    ``distances(1.0)`` gives (a reset state remembers no earlier query), witness points aside."""
+    state = _STATES.get(id(hand))
+    if state is None or state.hand is not hand:
+        state = _STATES[id(hand)] = HandState(hand, hand.start, collisions=True)
+    state.reset()
+    state.update(np.asarray(q, dtype=float))
+    pairs, d = state.near_pairs(1.0)
+    return dict(zip(pairs.tolist(), d.tolist(), strict=True))
 
 
 def _postures(hand, rng, keep, tries=4000):
     """A random posture inside the limits whose least finger distance [m] ``keep`` accepts."""
     for _ in range(tries):
         q = rng.uniform(hand.lower, hand.upper)
-        if keep(min(pd.distance for pd in _near(hand, q))):
+        if keep(min(_near(hand, q).values())):
             return q
     raise AssertionError("no such posture found")
 
@@ -195,8 +206,8 @@ def test_a_step_longer_than_the_reach_does_not_end_inside(name):
     while done < 3:
         q_from = _postures(hand, rng, lambda d: d > 2e-3)
         q_to = _postures(hand, rng, lambda d: d < -2e-3)
-        start = {pd.pair: pd.distance for pd in _near(hand, q_from)}
-        inside = [pd.pair for pd in _near(hand, q_to) if pd.distance < 0]
+        start = _near(hand, q_from)
+        inside = [k for k, d in _near(hand, q_to).items() if d < 0]
         if min(start[k] for k in inside) <= limit.reach:
             continue  # a pair with a row: the other tests' case
         state = HandState(hand, q_from, collisions=True)
@@ -204,7 +215,7 @@ def test_a_step_longer_than_the_reach_does_not_end_inside(name):
         step.rest()
         q = step.correct(q_from, q_to)
         # coal's distance to 1e-9 m
-        assert min(pd.distance for pd in _near(hand, q)) >= -1e-8
+        assert min(_near(hand, q).values()) >= -1e-8
         done += 1
 
 
@@ -227,11 +238,10 @@ def test_a_step_whose_rows_predict_room_but_that_ends_inside_is_shortened(name):
         direction = rng.normal(size=hand.nq)
         for scale in np.linspace(0.05, 1.5, 30):
             q_to = np.clip(q_from + scale * direction, hand.lower, hand.upper)
-            after = _near(hand, q_to)
-            inside = [pd.pair for pd in after if pd.distance < 0]
+            inside = [k for k, d in _near(hand, q_to).items() if d < 0]
             if inside:
                 break
-        start = {pd.pair: pd.distance for pd in _near(hand, q_from)}
+        start = _near(hand, q_from)
         predicted = dict(zip(step.pairs, -(rows.G @ (q_to - q_from)), strict=True))
         if not inside or not all(
             k in predicted and start[k] + predicted[k] > 6e-3 for k in inside
@@ -239,7 +249,7 @@ def test_a_step_whose_rows_predict_room_but_that_ends_inside_is_shortened(name):
             continue
         q = step.correct(q_from, q_to)
         # coal's distance to 1e-9 m
-        assert min(pd.distance for pd in _near(hand, q)) >= -1e-8
+        assert min(_near(hand, q).values()) >= -1e-8
         done += 1
         if done == 3:
             return
