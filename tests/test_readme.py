@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 
 import numpy as np
-import pytest
+from command_line import run_in_process
 from conftest import ROOT
 
 README = ROOT / "README.md"
@@ -61,7 +61,7 @@ def _run_commands(block: str, cwd, python: str | None = None, env: dict | None =
         if "--camera" in argv:
             continue  # no camera here; tests/cli/test_cli_camera.py replays one
         if python is None:
-            proc = _run_in_process(argv, cwd, env or {})
+            proc = run_in_process(argv[1:], cwd, env)
         else:
             proc = subprocess.run(
                 [python, "-m", "synergy_kin.cli", *argv[1:]],
@@ -74,24 +74,6 @@ def _run_commands(block: str, cwd, python: str | None = None, env: dict | None =
         assert proc.returncode == 0, f"{line}\n{proc.stderr}"
         done.append(proc)
     return done
-
-
-def _run_in_process(argv: list[str], cwd, env: dict):
-    """``synergy_kin.cli.main(argv[1:])`` run in ``cwd`` with ``env`` set, its output captured."""
-    import contextlib
-    import io
-    import subprocess
-
-    from synergy_kin.cli import main
-
-    out, err = io.StringIO(), io.StringIO()
-    with pytest.MonkeyPatch.context() as patch:
-        patch.chdir(cwd)
-        for key, value in env.items():
-            patch.setenv(key, value)
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            code = main(argv[1:])
-    return subprocess.CompletedProcess(argv, code, out.getvalue(), err.getvalue())
 
 
 def shell_block(*words: str) -> str:

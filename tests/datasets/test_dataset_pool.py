@@ -2,11 +2,16 @@
 ways a run is interrupted — a worker killed, SIGTERM, Ctrl-C (SIGINT to the whole process group),
 the run killed outright — then run again. Each time: every pair that finished is complete, no
 pair is half-written, and the rerun completes the set with the same ``q_r`` as an uninterrupted
-run, bit for bit."""
+run, bit for bit.
+
+The runs that are not interrupted (the uninterrupted reference, the reruns) are the same command
+in this process (``synergy_kin.cli.main``): their pools spawn their workers alike, and a
+process of their own would only add its start-up."""
 
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from command_line import run_in_process
 
 from synergy_kin.datasets.summary import COLUMNS, read_summary
 from synergy_kin.human import synthetic_recording
@@ -35,20 +41,22 @@ def data(tmp_path_factory):
     return d
 
 
-def _command(data: Path, out: Path, *extra: str) -> list[str]:
-    return [sys.executable, "-c", "import sys; from synergy_kin.cli import entry; "
-            "sys.exit(entry())", "batch", str(data), "--robot", ROBOT, "--fps", "30",
-            "--out", str(out), "--workers", "2", *extra]  # fmt: skip
+def _argv(data: Path, out: Path) -> list[str]:
+    return ["batch", str(data), "--robot", ROBOT, "--fps", "30", "--out", str(out),
+            "--workers", "2"]  # fmt: skip
 
 
-def _run(data: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(_command(data, out, *extra), capture_output=True, text=True,
-                          timeout=600)  # fmt: skip
+def _run(data: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    """A run to its end (in this process)."""
+    return run_in_process(_argv(data, out))
 
 
 def _start(data: Path, out: Path) -> subprocess.Popen[str]:
-    return subprocess.Popen(_command(data, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)  # fmt: skip
+    """A run in its own process, as the executable (to be interrupted)."""
+    command = [sys.executable, "-c", "import sys; from synergy_kin.cli import entry; "
+               "sys.exit(entry())", *_argv(data, out)]  # fmt: skip
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)  # fmt: skip
 
 
 def _finished(out: Path) -> list[Path]:
@@ -106,7 +114,8 @@ def _check_no_half_written(out: Path) -> None:
 
 
 @pytest.fixture(scope="module")
-def reference(data, tmp_path_factory):
+def finished_run(data, tmp_path_factory) -> Path:
+    """The output of an uninterrupted run (not to be changed: a test copies it)."""
     out = tmp_path_factory.mktemp("reference") / "out"
     done = _run(data, out)
     assert done.returncode == 0, done.stderr
@@ -114,7 +123,12 @@ def reference(data, tmp_path_factory):
     assert [r["status"] for r in rows] == ["ok"] * N_RECORDINGS
     assert list(rows[0]) == list(COLUMNS)
     assert len({r["worker"] for r in rows}) == 2  # both workers ran pairs
-    return _q(out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def reference(finished_run) -> dict[str, np.ndarray]:
+    return _q(finished_run)
 
 
 def _rerun_completes(data: Path, out: Path, reference: dict[str, np.ndarray], kept: int) -> None:
@@ -130,9 +144,9 @@ def _rerun_completes(data: Path, out: Path, reference: dict[str, np.ndarray], ke
     _check_no_half_written(out)
 
 
-def test_a_rerun_of_a_finished_run_skips_every_pair(data, reference, tmp_path):
+def test_a_rerun_of_a_finished_run_skips_every_pair(data, finished_run, reference, tmp_path):
     out = tmp_path / "out"
-    assert _run(data, out).returncode == 0
+    shutil.copytree(finished_run, out)  # the finished run, in a folder of this test's
     mtimes = {p: (p / "trajectory.npz").stat().st_mtime_ns for p in _finished(out)}
     _rerun_completes(data, out, reference, kept=N_RECORDINGS)
     assert {p: (p / "trajectory.npz").stat().st_mtime_ns for p in _finished(out)} == mtimes
