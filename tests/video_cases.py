@@ -1,5 +1,6 @@
 """Shared by the video tests: the shared video and model (skipped without them), one detection
-run over the whole video (computed once per test process), short clips."""
+run over the whole video (computed once per test process, raw and as the default settings smooth
+it), short clips."""
 
 from __future__ import annotations
 
@@ -26,14 +27,34 @@ def need_video() -> None:
 
 
 @functools.lru_cache(maxsize=1)
-def raw_run():
-    """The whole video through the detector, without smoothing: (TrackedRecording, stats)."""
+def raw_frames():
+    """The whole video through the detector, without smoothing: (frames, stats); MediaPipe's
+    one pass over it in a test process, shared by the tests that need the whole video."""
     from synergy_kin.human.detection import HandDetector
-    from synergy_kin.human.sources.tracked import collect
 
     with HandDetector(MODEL, smoothing=None) as det:
-        rec = collect(det.frames(VIDEO), VIDEO.name)
-        return rec, det.stats
+        return tuple(det.frames(VIDEO)), det.stats
+
+
+def raw_run():
+    """The whole video through the detector, without smoothing: (TrackedRecording, stats)."""
+    from synergy_kin.human.sources.tracked import collect
+
+    frames, stats = raw_frames()
+    return collect(frames, VIDEO.name), stats
+
+
+@functools.lru_cache(maxsize=1)
+def tracked_run():
+    """The whole video as the detector with its default settings gives it (a TrackedRecording):
+    its smoothing filters the raw frames (:func:`raw_frames`) in order, exactly as the detector's
+    own filter does (``tests/human/test_detection.py`` checks that they agree), so MediaPipe's
+    pass is not run twice."""
+    from synergy_kin.human.smoothing import Smoothing, smooth
+    from synergy_kin.human.sources.tracked import collect
+
+    frames, _ = raw_frames()
+    return collect(smooth(frames, Smoothing()), VIDEO.name)
 
 
 def clip(n: int):

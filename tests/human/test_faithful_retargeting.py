@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import SHARED
+from video_cases import need_video, tracked_run
 
 import synergy_kin as sk
 from synergy_kin.errors import MappingError
@@ -178,20 +178,11 @@ def test_velocity_limits_scale_and_drop(allegro):
 
 
 @pytest.fixture(scope="module")
-def real_recording(tmp_path_factory):
-    """The shared real video, tracked (skips without ../shared/video or the video extra)."""
-    video = SHARED / "video" / "human_hand_video.mp4"
-    model = SHARED / "video" / "hand_landmarker.task"
-    if not (video.is_file() and model.is_file()):
-        pytest.skip(f"the shared video is not at {video.parent}")
-    pytest.importorskip("mediapipe")
-    from synergy_kin.human.detection import HandDetector
-    from synergy_kin.human.sources.record import record
-    from synergy_kin.human.sources.video import VideoFile
-
-    with HandDetector(model) as detector:
-        tracked, _ = record(VideoFile(video), detector)
-    return tracked.as_recording()
+def real_recording():
+    """The shared real video, tracked with the detector's default settings (skips without
+    ../shared/video or the video extra; the detection shared with the other video tests)."""
+    need_video()
+    return tracked_run().as_recording()
 
 
 def test_the_real_recording_s_fidelity_floor_on_allegro(real_recording, allegro):
