@@ -22,10 +22,12 @@ demo: $(STAMP)
 	$(BIN)/synergy-kin map --robot allegro_right --zdot 1.0,0.5 --duration 1 \
 		--out $(DEMO_OUT)/allegro_right --html $(DEMO_OUT)/allegro_right.html
 
+# The suite on two processes (CI's two cores), each test file whole on one of them, so that a
+# file's shared set-up (a wheel, a reference run, the video's detection) is made once.
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 urdf: $(STAMP)
 	$(BIN)/python scripts/build_urdf.py
