@@ -29,16 +29,15 @@ out.
 
 With ``--ab PYTHON`` (the venv of another checkout, e.g. today's main), the same dataset is run on
 the local pool (``--workers``) by this checkout and by that one, in alternating rounds in one run
-(each side a fresh process running this script with ``--data DIR --json``), and the ratio of
-their frame rates is printed: a change is measured against its baseline on the same machine at
-the same time.
+(each side a fresh process running this script with ``--data DIR --json``, ``scripts/ab.py``),
+and the ratios of their wall times, frame solve times and overheads per pair are printed: a
+change is measured against its baseline on the same machine at the same time.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -120,29 +119,22 @@ def dex_us_per_frame(python: str, robot: str, data: Path) -> float | None:
 
 
 def ab(args: argparse.Namespace) -> None:
-    """This checkout against ``args.ab`` on one dataset, in alternating rounds."""
-    sides = {"this": sys.executable, "other": args.ab}
-    found: dict[str, list[dict[str, float]]] = {name: [] for name in sides}
+    """This checkout against ``args.ab`` on one dataset, in alternating rounds
+    (``scripts/ab.py``): the pool's wall time, a frame's solve time and a pair's overhead."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    import ab as ab_runs
+
     with tempfile.TemporaryDirectory(prefix="bench_batch_ab_") as tmp:
         good = make_dataset(Path(tmp), args.recordings, args.frames, args.bad)
-        print(f"dataset: {args.recordings} recordings of {args.frames} frames ({good} frames) and "
-              f"{args.bad} bad files, onto {args.robot}; pool of {args.workers} workers; "
-              f"{args.rounds} rounds, alternating\n")  # fmt: skip
-        print("| round | side | wall [s] | frames/s | overhead/pair median [ms] |")
-        print("|---|---|---|---|---|")
-        for k in range(args.rounds):
-            order = list(sides) if k % 2 == 0 else list(sides)[::-1]
-            for name in order:
-                command = [sides[name], __file__, "--data", tmp, "--json", "--robot", args.robot,
-                           "--workers", str(args.workers)]  # fmt: skip
-                done = subprocess.run(command, capture_output=True, text=True, check=True)
-                r = json.loads(done.stdout.strip().splitlines()[-1])
-                found[name].append(r)
-                print(f"| {k + 1} | {name} | {r['wall']:.2f} | {r['fps']:.0f} "
-                      f"| {r['overhead_ms']:.1f} |", flush=True)  # fmt: skip
-    med = {name: float(np.median([r["fps"] for r in rs])) for name, rs in found.items()}
-    print(f"\nframes/s, median of {args.rounds}: this {med['this']:.0f}, other "
-          f"{med['other']:.0f}; this / other = {med['this'] / med['other']:.3f}")  # fmt: skip
+        print(f"dataset: {args.recordings} recordings of {args.frames} frames ({good} frames) "
+              f"and {args.bad} bad files, onto {args.robot}; pool of {args.workers} workers")
+        child = ["--data", tmp, "--robot", args.robot, "--workers", str(args.workers)]
+        pythons = {"this": sys.executable, "other": args.ab}
+        found = ab_runs.alternate(Path(__file__), pythons, child, args.rounds)
+    kept = {"wall [s]": "wall", "frame's solve [µs]": "us_per_frame",
+            "overhead per pair [ms]": "overhead_ms"}  # fmt: skip
+    ab_runs.report({side: [{label: r[key] for label, key in kept.items()} for r in rounds]
+                    for side, rounds in found.items()}, "the units of each case")  # fmt: skip
 
 
 def main() -> None:

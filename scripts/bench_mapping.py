@@ -8,13 +8,22 @@ in the same run: the Pinocchio kinematics alone for both hands (computeJointJaco
 placements and frame Jacobians of the reference points), the floor any step pays. Medians over N
 steps of a real motion (a constant synergy rate), after a warm-up, taken in R rounds that
 interleave the cases.
+
+With ``--ab PYTHON`` (the venv of another checkout, e.g. today's main), the mapper cases are timed
+by this checkout and by that one in alternating fresh processes (``--rounds`` of each, see
+``scripts/ab.py``) and the ratios printed: a change measured against its baseline on the same
+machine at the same time.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
+import sys
 import time
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -50,7 +59,17 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--rounds", type=int, default=10)
     parser.add_argument("--robot", default="allegro_right")
+    parser.add_argument("--ab", metavar="PYTHON", help="python of another checkout to A/B against")
+    parser.add_argument("--json", action="store_true", help="the mapper cases' medians as JSON")
     args = parser.parse_args()
+    if args.ab:
+        sys.path.insert(0, str(Path(__file__).parent))
+        import ab
+
+        child = ["--steps", str(args.steps), "--rounds", "5", "--robot", args.robot]
+        pythons = {"this": sys.executable, "other": args.ab}
+        ab.report(ab.alternate(Path(__file__), pythons, child, args.rounds), "µs per step")
+        return
 
     human, robot = sk.load_hand("paradigmatic"), sk.load_hand(args.robot)
     basis = sk.default_synergies()
@@ -68,9 +87,11 @@ def main() -> None:
     ]
     floor_label = "kinematics only (floor)"
     datas = [human.model.createData(), robot.model.createData()]
-    timed = {
-        floor_label: lambda: kinematics_floor([human, robot], [human.start, robot.start], datas)
-    }
+    timed: dict[str, Callable[[], object]] = {}
+    if not args.json:  # the child of an A/B times only what both checkouts' API has
+        timed[floor_label] = lambda: kinematics_floor(
+            [human, robot], [human.start, robot.start], datas
+        )
     for method, solver, opts in cases:
         mapper = sk.Mapper(human, robot, method, solver, basis, **opts)
         for _ in range(50):  # warm-up, and get the ellipsoid warm starts going
@@ -85,6 +106,9 @@ def main() -> None:
     for _ in range(args.rounds):
         for label, fn in timed.items():
             _time_ns(fn, per_round, times[label])
+    if args.json:
+        print(json.dumps({label: _median_p90_us(t)[0] for label, t in times.items()}))
+        return
     print(
         f"paradigmatic -> {robot.name}, {basis.nz} synergies, dt = {dt} s, "
         f"{per_round * args.rounds} steps per case in {args.rounds} interleaved rounds"

@@ -2,6 +2,8 @@
 
 Usage: python scripts/bench_retarget.py [--recordings REC.npz ...] [--robots allegro_right,...]
        [--peer-python /path/to/venv/bin/python] [--no-synthetic] [--seconds 4] [--seed 3]
+       python scripts/bench_retarget.py --ab /path/to/other/checkout/.venv/bin/python
+       [--rounds 3] [--recordings REC.npz ...] [--robots ...]
 
 The first table is real: recordings of a real hand, tracked keypoints in the wrist frame [m]
 (``synergy-kin track`` output or any keypoint file ``read_keypoints`` reads); by default the shared
@@ -27,11 +29,17 @@ project), dex-retargeting runs in the same run on the same keypoints with the co
 for the robot (``configs/offline/<hand>.yml``, position; ``configs/teleop/<hand>.yml``, vector),
 on our URDF (``scripts/peer_dex_retargeting.py``); keypoints reach it in the robot's base frame
 through both hands' common frames, at our scale for position (which does not scale).
+
+With ``--ab PYTHON`` (the venv of another checkout, e.g. today's main), only the time per frame
+of both routes (their defaults) on the real recordings is measured, by this checkout and by that
+one in alternating fresh processes (``--rounds`` of each, ``scripts/ab.py``), and the ratios
+printed.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -62,21 +70,66 @@ METHODS: dict[str, dict] = {
 }
 
 
-def real_set(paths: list[str]) -> list[tuple[str, sk.Recording]]:
-    """The real recordings: the files given, else the shared video tracked now (by ``synergy-kin
-    track`` in a process of its own: after MediaPipe has run in a process, the retargeting in
-    that process runs about 1.8 times slower, which would bias every timing of ours)."""
-    if paths:
-        return [(Path(p).stem, read_keypoints(p)) for p in paths]
+def track_shared_video(out: Path) -> bool:
+    """Track the shared video into the keypoint file ``out`` (by ``synergy-kin track`` in a
+    process of its own: after MediaPipe has run in a process, the retargeting in that process
+    runs about 1.8 times slower, which would bias every timing of ours); False where the shared
+    video is missing."""
     video, model = SHARED / "human_hand_video.mp4", SHARED / "hand_landmarker.task"
     if not (video.is_file() and model.is_file()):
-        return []
+        return False
+    subprocess.run([sys.executable, "-m", "synergy_kin.cli", "track", "--video", str(video),
+                    "--hand-model", str(model), "--out", str(out), "--quiet"],
+                   check=True, capture_output=True)  # fmt: skip
+    return True
+
+
+def real_set(paths: list[str]) -> list[tuple[str, sk.Recording]]:
+    """The real recordings: the files given, else the shared video tracked now."""
+    if paths:
+        return [(Path(p).stem, read_keypoints(p)) for p in paths]
     with tempfile.TemporaryDirectory(prefix="bench_retarget_track_") as tmp:
         out = Path(tmp) / "tracked.npz"
-        subprocess.run([sys.executable, "-m", "synergy_kin.cli", "track", "--video", str(video),
-                        "--hand-model", str(model), "--out", str(out), "--quiet"],
-                       check=True, capture_output=True)  # fmt: skip
-        return [("human_hand_video", read_keypoints(out))]
+        return [("human_hand_video", read_keypoints(out))] if track_shared_video(out) else []
+
+
+def frame_times(paths: list[str], robots: list[str], runs: int = 3) -> dict[str, float]:
+    """The median time per frame [µs] of both routes with their defaults, per robot, over the
+    recordings (the best of ``runs`` runs each): the child of an A/B, so only what both
+    checkouts' API has (``Retargeter(robot, route).run``, the trajectory's ``ns``)."""
+    import warnings
+
+    warnings.simplefilter("ignore")  # a recording's warnings are the same on both sides
+    recordings = [read_keypoints(p) for p in paths]
+    times: dict[str, float] = {}
+    for name in robots:
+        for route in ("object", "synergies"):
+            rt = Retargeter(name, route)
+            per_run = []
+            for _ in range(runs):
+                ns = np.concatenate([rt.run(rec).ns for rec in recordings])
+                per_run.append(float(np.median(ns)) / 1e3)
+            times[f"{name} {route}"] = min(per_run)
+    return times
+
+
+def ab(args: argparse.Namespace) -> None:
+    """The frame times of this checkout against ``args.ab``'s, in alternating processes."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    import ab as ab_runs
+
+    with tempfile.TemporaryDirectory(prefix="bench_retarget_ab_") as tmp:
+        paths = list(args.recordings)
+        if not paths:
+            tracked = Path(tmp) / "tracked.npz"
+            if not track_shared_video(tracked):
+                raise SystemExit("no recording: give --recordings (or put ../shared/video next "
+                                 "to the checkout)")  # fmt: skip
+            paths = [str(tracked)]
+        child = ["--robots", args.robots, "--recordings", *paths]
+        pythons = {"this": sys.executable, "other": args.ab}
+        found = ab_runs.alternate(Path(__file__), pythons, child, args.rounds)
+    ab_runs.report(found, "µs per frame (median of a run, best of 3 runs)")
 
 
 def synthetic_set(seconds: float, seed: int) -> list[tuple[str, sk.Recording]]:
@@ -278,8 +331,17 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=3)
     p.add_argument("--peer-python", help="python of a venv with dex-retargeting")
     p.add_argument("--no-synthetic", action="store_true", help="the real recordings only")
+    p.add_argument("--ab", metavar="PYTHON", help="python of another checkout to A/B against")
+    p.add_argument("--rounds", type=int, default=3, help="rounds of the A/B (each side once)")
+    p.add_argument("--json", action="store_true", help="the frame times only, as JSON")
     args = p.parse_args()
     robots = args.robots.split(",")
+    if args.ab:
+        ab(args)
+        return
+    if args.json:
+        print(json.dumps(frame_times(args.recordings, robots)))
+        return
     real = real_set(args.recordings)
     if real:
         table("real recordings", real, robots, args.peer_python)

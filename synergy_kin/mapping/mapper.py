@@ -249,10 +249,10 @@ class Mapper:
         """Robot joint velocity for the human joint velocity ``qdot_h`` (checked inputs)."""
         target = self.method.robot_target(st, qdot_h)
         if not self._joint_target:
-            self._task.set_target(target)
-            return solve(
-                self._state_r, (self._task,), (self.limits,), dt, self.solver, rank=self._rank_r
-            ).qdot
+            task = self._task
+            task.target = target  # set_target's effect, one call less per step
+            return solve(self._state_r, (task,), (self.limits,), dt, self.solver,
+                         rank=self._rank_r).qdot  # fmt: skip
         if self.solver.enforces_limits:
             return self.limits.clip_velocity(self.q_r, target, dt)
         return target

@@ -138,7 +138,8 @@ def solve(
         if subspace is not None:
             step = _InSubspace(step, subspace)
         steps.append(step)
-        box = meet(box, step.box)
+        if step.box is not None:
+            box = step.box if box is None else meet(box, step.box)
         rows = step.first()
         if rows is not None:
             given.append(rows)

@@ -75,3 +75,17 @@ def test_adaptive_damping_ignores_structural_zeros():
     assert np.linalg.norm(dq - free) <= 1e-3 * np.linalg.norm(free)
     blind = dls.problem(J, target).solve()
     assert np.linalg.norm(J @ blind - target) > 0.1 * np.linalg.norm(target)
+
+
+def test_the_joint_limits_clip_is_numpy_s_clip(rng):
+    from synergy_kin.solvers.limits import JointLimits
+
+    lower = -rng.uniform(0.1, 1.0, 16)
+    upper = rng.uniform(0.1, 1.0, 16)
+    limits = JointLimits(lower, upper, np.ones(16))
+    for scale in (0.5, 1.0, 3.0):  # inside, around and mostly outside the limits
+        q = scale * rng.uniform(-1.0, 1.0, 16)
+        q[0], q[1] = lower[0], upper[1]  # exactly at a limit
+        clipped = limits.clip(q)
+        assert np.array_equal(clipped, np.clip(q, lower, upper))
+        assert clipped is not q
