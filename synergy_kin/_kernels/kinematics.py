@@ -20,21 +20,23 @@ __all__ = ["configuration", "point_kinematics"]
 
 
 @kernel
-def configuration(q, neutral, q_index, offset, rows, cols, gains):
-    """Pinocchio's configuration vector from the hand's independent joints ``q``: ``neutral``
-    with each movable joint ``r`` (at ``q_index[r]``) set to ``offset[r] + sum M[r, k] q[k]``,
-    the coupling M given by its non-zeros ``M[rows[e], cols[e]] = gains[e]``."""
-    qp = neutral.copy()
+def configuration(q, neutral, q_index, offset, rows, cols, gains, qp):
+    """Pinocchio's configuration vector from the hand's independent joints ``q``, into ``qp``:
+    ``neutral`` with each movable joint ``r`` (at ``q_index[r]``) set to
+    ``offset[r] + sum M[r, k] q[k]``, the coupling M given by its non-zeros
+    ``M[rows[e], cols[e]] = gains[e]``. (The caller allocates the outputs of the kernels a step
+    calls: an array a kernel returns costs numba's boxing more than its allocation.)"""
+    qp[:] = neutral
     for r in range(q_index.shape[0]):
         qp[q_index[r]] = offset[r]
     for e in range(rows.shape[0]):
         qp[q_index[rows[e]]] += gains[e] * q[cols[e]]
-    return qp
 
 
 @kernel
-def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos, nq):
-    """Positions (n, 3) and Jacobian (3n, nq) of the points in the base frame.
+def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos, pos, jac):
+    """Positions ``pos`` (n, 3) and Jacobian ``jac`` (3n, nq, zeros on entry) of the points in
+    the base frame (outputs of the caller's, as :func:`configuration`'s).
 
     ``world`` (n, 3): point positions in the model's world frame [m]; ``supports`` (n, nv): the
     velocity coordinates that move each point; the coupling ``M`` (nv, nq) as its non-zeros
@@ -42,8 +44,6 @@ def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos,
     with the base axes as columns, ``base_pos`` [m]): base coordinates ``R^T (x - t)``.
     """
     n = world.shape[0]
-    pos = np.empty((n, 3))
-    jac = np.zeros((3 * n, nq))
     R = base_rot
     for i in range(n):
         px, py, pz = world[i, 0], world[i, 1], world[i, 2]
@@ -62,7 +62,6 @@ def point_kinematics(J6, world, supports, rows, cols, gains, base_rot, base_pos,
             g, k = gains[e], cols[e]
             for a in range(3):
                 jac[3 * i + a, k] += g * (R[0, a] * jx + R[1, a] * jy + R[2, a] * jz)
-    return pos, jac
 
 
 # -- the calls a run makes (synergy_kin._kernels.jit.calls)
@@ -81,18 +80,21 @@ def _coupling() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndar
 @calls(configuration)
 def _configuration_calls() -> Examples:
     """``Hand.to_pinocchio`` (hands/hand.py), every step: the hand's joints q (nq,) and its
-    coupling, all C-contiguous, float64 but the int64 indices."""
+    coupling, all C-contiguous, float64 but the int64 indices, and the output (Pinocchio's nq,)."""
     q_index, offset, rows, cols, gains = _coupling()
-    return [(np.linspace(0.1, 0.4, 4), np.zeros(6), q_index, offset, rows, cols, gains)]
+    return [(np.linspace(0.1, 0.4, 4), np.zeros(6), q_index, offset, rows, cols, gains,
+             np.empty(6))]  # fmt: skip
 
 
 @calls(point_kinematics)
 def _point_kinematics_calls() -> Examples:
     """``Hand.point_kinematics`` (hands/hand.py), every step: Pinocchio's joint Jacobians
     ``data.J`` (6, nv) in Fortran order, the points' world positions (n, 3) and their supports
-    (n, nv, bool), the coupling's non-zeros, the base placement; nq a Python int."""
+    (n, nv, bool), the coupling's non-zeros, the base placement, and the outputs (n, 3) and
+    (3n, nq)."""
     rng = generator(1)
     _, _, rows, cols, gains = _coupling()
     J6 = fortran(rng.normal(size=(6, 5)))
     supports = readonly(rng.random((5, 5)) < 0.6)  # a PointSet's (read-only)
-    return [(J6, fingertips(5), supports, rows, cols, gains, rotation(), np.zeros(3) + 0.01, 4)]
+    return [(J6, fingertips(5), supports, rows, cols, gains, rotation(), np.zeros(3) + 0.01,
+             np.empty((5, 3)), np.zeros((15, 4)))]  # fmt: skip

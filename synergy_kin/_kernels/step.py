@@ -30,10 +30,11 @@ def object_target(J_h, qdot_h, A_h, observable, k_sc, R_params, A_r):
 
 
 @kernel
-def euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):
-    """One explicit Euler step of both hands and of z; flag: both configurations finite."""
+def euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt, new_h, new_r, new_z):
+    """One explicit Euler step of both hands and of z, into ``new_h``, ``new_r``, ``new_z`` (the
+    caller's new arrays: an array a kernel returns costs numba's boxing more than its
+    allocation); returns whether both configurations are finite."""
     finite = True
-    new_h, new_r, new_z = np.empty_like(q_h), np.empty_like(q_r), np.empty_like(z)
     for i in range(q_h.shape[0]):
         new_h[i] = q_h[i] + dt * qdot_h[i]
         finite = finite and math.isfinite(new_h[i])
@@ -42,7 +43,7 @@ def euler(q_h, qdot_h, q_r, qdot_r, z, zdot, dt):
         finite = finite and math.isfinite(new_r[i])
     for i in range(z.shape[0]):
         new_z[i] = z[i] + dt * zdot[i]
-    return new_h, new_r, new_z, finite
+    return finite
 
 
 # -- the calls a run makes (synergy_kin._kernels.jit.calls): a mapping's step (mapping/)
@@ -70,6 +71,7 @@ def _object_target_calls() -> Examples:
 @calls(euler, runs=("mapping",))
 def _euler_calls() -> Examples:
     """``Mapper.step`` (mapping/mapper.py): both hands' joints and rates and z, ż (1-D float64,
-    C-contiguous), dt a Python float [s]."""
+    C-contiguous), dt a Python float [s], and the three new arrays."""
     rng = generator(5)
-    return [(*(rng.normal(size=n) for n in (20, 20, 16, 16, 2, 2)), 0.01)]
+    return [(*(rng.normal(size=n) for n in (20, 20, 16, 16, 2, 2)), 0.01,
+             np.empty(20), np.empty(16), np.empty(2))]  # fmt: skip

@@ -303,10 +303,12 @@ class HandModel:
 
     def to_pinocchio_unchecked(self, q: np.ndarray) -> np.ndarray:
         """:meth:`to_pinocchio` of a checked float array (nq,): a loop's path."""
-        return configuration(
+        qp = np.empty(self._neutral.shape[0])
+        configuration(
             q, self._neutral, self._q_all, self.coupling.offset,
-            self._coupling_rows, self._coupling_cols, self._coupling_gains,
+            self._coupling_rows, self._coupling_cols, self._coupling_gains, qp,
         )  # fmt: skip
+        return qp
 
     def from_pinocchio(self, q_pin: np.ndarray) -> np.ndarray:
         """Map a Pinocchio configuration vector to the hand's joint order."""
@@ -360,11 +362,14 @@ class HandModel:
         else:  # a loop's usual set: the frames' origins (one binding call each)
             upd, model = pin.updateFramePlacement, self.model
             world = np.array([upd(model, data, f).translation for f in points.frame_ids])
+        n = world.shape[0]
+        pos, jac = np.empty((n, 3)), np.zeros((3 * n, self.nq))
         # reshape: eigenpy returns a one-column matrix (a one-joint hand) as a flat vector
-        return point_kinematics(
+        point_kinematics(
             data.J.reshape(6, -1), world, points.supports, self._coupling_v, self._coupling_cols,
-            self._coupling_gains, self._base_rot, self._base_pos, self.nq,
+            self._coupling_gains, self._base_rot, self._base_pos, pos, jac,
         )  # fmt: skip
+        return pos, jac
 
     def point_positions(self, data: pin.Data, points: PointSet) -> np.ndarray:
         """Positions (n, 3) [m] of ``points`` in the base frame, from ``data`` after forward

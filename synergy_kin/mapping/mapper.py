@@ -295,7 +295,8 @@ class Mapper:
         dt: float,
         st: MappingState,
     ) -> None:
-        q_h, q_r, z, finite = kernels.euler(self.q_h, qdot_h, self.q_r, qdot_r, self.z, zdot, dt)
+        q_h, q_r, z = np.empty(self.q_h.shape), np.empty(self.q_r.shape), np.empty(self.z.shape)
+        finite = kernels.euler(self.q_h, qdot_h, self.q_r, qdot_r, self.z, zdot, dt, q_h, q_r, z)
         if not finite:  # before any change: the mapper stays at its last good state
             raise ConfigurationError(
                 "the mapped motion became non-finite (a singular configuration?); use the dls "

@@ -133,7 +133,8 @@ def _edges() -> list[Case]:
                       (A, np.ones(9, dtype=bool), rng.normal(size=12))))  # fmt: skip
     steps = (rng.normal(size=20), np.full(20, np.inf), rng.normal(size=16), rng.normal(size=16),
              np.zeros(2), np.zeros(2))  # fmt: skip
-    cases.append(("step.euler: an infinite rate", step.euler, (*steps, 0.01)))
+    cases.append(("step.euler: an infinite rate", step.euler,
+                  (*steps, 0.01, np.empty(20), np.empty(16), np.empty(2))))  # fmt: skip
     # the broad phase: an unbounded sweep that does and does not move, every pair skipped
     first, second = np.array([0, 1], dtype=np.int64), np.array([2, 3], dtype=np.int64)
     sweep = np.full((4, 3), np.inf)
@@ -168,10 +169,11 @@ def _edges() -> list[Case]:
     idx = np.arange(3, dtype=np.int64)
     cases.append(("kinematics.point_kinematics: nothing moves", kinematics.point_kinematics,
                   (fortran(rng.normal(size=(6, 3))), fingertips(2, 51), np.zeros((2, 3), bool),
-                   idx, idx, np.zeros(3), rotation(52), np.ones(3), 3)))  # fmt: skip
+                   idx, idx, np.zeros(3), rotation(52), np.ones(3), np.empty((2, 3)),
+                   np.zeros((6, 3)))))  # fmt: skip
     cases.append(("kinematics.configuration: zero gains", kinematics.configuration,
                   (np.ones(3), np.full(4, 0.5), np.array([0, 1, 3], dtype=np.int64), np.ones(3),
-                   idx, idx, np.zeros(3))))  # fmt: skip
+                   idx, idx, np.zeros(3), np.empty(4))))  # fmt: skip
     # the small dense algebra used directly: graded, rank-deficient, zero
     for name, a in (("graded", np.diag([1.0, 1e-8, 1e-15]) @ rotation(50)),
                     ("rank 1", np.outer(np.arange(5.0), [1.0, 2.0, 3.0])),
