@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["PINV_RCOND", "ROTATION_TOL", "pinv", "rotation", "skew"]
+__all__ = ["PINV_RCOND", "ROTATION_TOL", "clip", "pinv", "rotation", "skew"]
 
 #: Relative singular-value cut-off of every pseudo-inverse taken by synergy_kin (the robot's point
 #: Jacobian, the A matrices): singular values below ``PINV_RCOND`` times the largest are zero.
@@ -16,6 +16,12 @@ PINV_RCOND = 1e-12
 #: 7 significant digits (float32, a config file, a printed matrix) is off by about 1e-7, and a
 #: matrix not meant as a rotation by far more than 1e-6.
 ROTATION_TOL = 1e-6
+
+
+def clip(x: NDArray[np.float64], lower: ArrayLike, upper: ArrayLike) -> NDArray[np.float64]:
+    """``np.clip(x, lower, upper)`` of float arrays (the same values, a new array) at a third of
+    its cost: without its dispatch, which a loop pays several times a frame."""
+    return np.minimum(np.maximum(x, lower), upper)
 
 
 def rotation(matrix: ArrayLike) -> NDArray[np.float64] | None:

@@ -24,6 +24,7 @@ import pinocchio as pin
 import yourdfpy
 
 from synergy_kin._kernels.kinematics import configuration, point_kinematics
+from synergy_kin._math import clip
 from synergy_kin._text import counted
 from synergy_kin.errors import ConfigurationError, FrameError, HandError
 from synergy_kin.hands.coupling import JointCoupling, build_coupling, cut_limits
@@ -323,7 +324,7 @@ class HandModel:
 
     def clip(self, q: np.ndarray) -> np.ndarray:
         """Clip a configuration (hand order) to the joint limits."""
-        return np.clip(q, self.lower, self.upper)
+        return clip(q, self.lower, self.upper)
 
     def expand_mimic(self, q_coupled: Sequence[float] | np.ndarray) -> list[float]:
         """Values for every joint of a model loaded with ``mimic=False`` from values for the

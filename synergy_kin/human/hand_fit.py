@@ -25,6 +25,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from synergy_kin._math import clip
 from synergy_kin.errors import ConfigurationError
 from synergy_kin.hands.hand import Hand
 from synergy_kin.hands.loading import load_hand
@@ -156,7 +157,7 @@ class HandFit:
                 state.update(q)
             error = task.error(state)
             step_q = solve(state, [task], (), 1.0, FIT_SOLVER, damping=self.damping).qdot
-            q_next = np.clip(q + step_q, hand.lower, hand.upper)
+            q_next = clip(q + step_q, hand.lower, hand.upper)
             error = error - state.jacobian @ (q_next - q)
             q = q_next
         self.q, self._warm = q, True

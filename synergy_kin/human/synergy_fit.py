@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from synergy_kin._math import clip
 from synergy_kin.errors import MappingError
 from synergy_kin.hands.state import HandState
 from synergy_kin.human.hand_fit import HandFit
@@ -80,7 +81,7 @@ class SynergyFit:
         """``q̄ + S z`` inside the limits (clipped: the QP keeps it within its feasibility
         tolerance of them)."""
         hand = self.fit.hand
-        return np.clip(self.mean + self.S @ z, hand.lower, hand.upper)
+        return clip(self.mean + self.S @ z, hand.lower, hand.upper)
 
     def fit_posture(self, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`fit_frame` of one frame on its own (a calibration frame), at its own scale; the
@@ -100,7 +101,7 @@ class SynergyFit:
         task: PointsTask | None = None
         for _ in range(self.iterations if self._warm else self.cold_iterations):
             raw = self.mean + S @ z
-            state.update(np.clip(raw, hand.lower, hand.upper))
+            state.update(clip(raw, hand.lower, hand.upper))
             if task is None:
                 task = PointsTask(self.fit.proportioned(keypoints, state.points))
             # the limits from the posture itself, not its clipped copy: a step that ends outside

@@ -39,6 +39,10 @@ QP_BACKENDS: tuple[str, ...] = ("daqp", "proxqp")
 #: A bound that binds nothing (daqp takes no infinities).
 NO_BOUND = 1e30
 
+# daqp's constraint senses (C ints), as a dtype made once: numpy converts a ctypes type anew at
+# every call that names it
+_SENSE = np.dtype(c_int)
+
 # Backend options: proxqp stops at its tolerance; tighten it so that the projection onto the
 # bounds moves the solution by no more than rounding.
 _BACKEND_OPTIONS: dict[str, dict[str, float]] = {"proxqp": {"eps_abs": 1e-10, "eps_rel": 0.0}}
@@ -66,14 +70,14 @@ class Daqp:
         self._solve = daqp.solve
         self._n = -1
         self._no_rows = np.zeros((0, 0))
-        self._sense = np.zeros(0, dtype=c_int)
+        self._sense = np.zeros(0, dtype=_SENSE)
 
     def __call__(
         self, P: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray
     ) -> np.ndarray | None:
         n = c.shape[0]
         if n != self._n:
-            self._n, self._no_rows, self._sense = n, np.zeros((0, n)), np.zeros(n, dtype=c_int)
+            self._n, self._no_rows, self._sense = n, np.zeros((0, n)), np.zeros(n, dtype=_SENSE)
         x, _, exitflag, _ = self._solve(P, c, self._no_rows, ub, lb, self._sense)
         return np.asarray(x) if exitflag > 0 else None
 
@@ -84,31 +88,49 @@ class Daqp:
         k = rows.h.shape[0]
         upper = np.concatenate([ub, rows.h])
         lower = np.concatenate([lb, np.full(k, -NO_BOUND)])
-        sense = np.zeros(lb.shape[0] + k, dtype=c_int)
+        sense = np.zeros(lb.shape[0] + k, dtype=_SENSE)
         x, _, exitflag, _ = self._solve(P, c, np.ascontiguousarray(rows.G), upper, lower, sense)
         return np.asarray(x) if exitflag > 0 else None
 
 
 class _QpProblem(Problem):
-    """``P``, ``c`` and the box of one step, solved under any rows."""
+    """``P``, ``c`` and the box of one step, solved under any rows. Without a box (a solve in a
+    subspace gives its bounds as rows) and without rows, the minimum is the unconstrained one,
+    ``P x = -c``: one small linear solve instead of a QP (P is positive definite when damped)."""
 
-    def __init__(self, solver: QpSolver, P: np.ndarray, c: np.ndarray, box: Box) -> None:
-        self.solver, self.P, self.c = solver, P, c
-        self.lb, self.ub = box
+    def __init__(self, solver: QpSolver, P: np.ndarray, c: np.ndarray, box: Box | None) -> None:
+        self.solver, self.P, self.c, self.box = solver, P, c, box
+
+    def _bounds(self) -> Box:
+        """The box, or bounds that bind nothing where there is none (made only where a backend
+        needs them)."""
+        if self.box is not None:
+            return self.box
+        free = np.full(self.c.shape[0], NO_BOUND)
+        return -free, free
 
     def solve(self, rows: Constraint | None = None) -> np.ndarray | None:
-        P, c, lb, ub, solver = self.P, self.c, self.lb, self.ub, self.solver
-        if rows is None:
-            x = solver.box_solve(P, c, lb, ub)
-            if x is None or not np.isfinite(x).all():
-                raise SolverError(
-                    f"QP backend {solver.backend} found no solution; try another backend or dls"
-                )
-        else:
+        P, c, solver = self.P, self.c, self.solver
+        if rows is not None:
+            lb, ub = self._bounds()
             x = solver.rows_solve(P, c, lb, ub, rows)
             if x is None or not np.isfinite(x).all():
                 return None
-        return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+            return kernels.clip(np.ascontiguousarray(x, dtype=float), lb, ub)
+        x = self._unbounded() if self.box is None else solver.box_solve(P, c, *self.box)
+        if x is None or not np.isfinite(x).all():
+            raise SolverError(
+                f"QP backend {solver.backend} found no solution; try another backend or dls"
+            )
+        if self.box is None:
+            return x  # no bound to project onto
+        return kernels.clip(np.ascontiguousarray(x, dtype=float), *self.box)
+
+    def _unbounded(self) -> np.ndarray | None:
+        try:
+            return np.asarray(np.linalg.solve(self.P, -self.c))
+        except np.linalg.LinAlgError:  # undamped and singular: the backend's minimum
+            return self.solver.box_solve(self.P, self.c, *self._bounds())
 
 
 @register_solver
@@ -158,9 +180,6 @@ class QpSolver(DampedSolver):
         P, c, status = kernels.qp_objective(J, e, r, d.damping, d.singular_threshold, -1.0)
         if status == kernels.DLS_NEEDS_SIGMA:
             P, c, _ = kernels.qp_objective(J, e, r, d.damping, 0.0, d.lam2(J, r))
-        if box is None:
-            free = np.full(J.shape[1], NO_BOUND)
-            box = (-free, free)
         return _QpProblem(self, P, c, box)
 
     def box_solve(

@@ -168,36 +168,37 @@ def solve(
 
 class _InSubspace(LimitStep):
     """A limit's step in a subspace ``q̇ = S ż``: its rows times ``S``, its box as the rows
-    ``±S ż <= ±bounds``, given once a solution leaves the box."""
+    ``±S ż <= ±bounds``, built and given once a solution leaves the box (most steps of a fit
+    along synergies stay inside: they build nothing)."""
 
     def __init__(self, step: LimitStep, S: np.ndarray) -> None:
         super().__init__()
-        self.step, self.S = step, S
-        self.bounds = step.box
-        self.box_rows: Constraint | None = None
-        if step.box is not None:
-            lb, ub = step.box
-            self.box_rows = Constraint(np.ascontiguousarray(np.vstack([S, -S])),
-                                       np.concatenate([ub, -lb]))  # fmt: skip
+        self.step, self.S, self.bounds = step, S, step.box
+        self.grows = type(step).missing is not LimitStep.missing
+        self.box_given = step.box is None
 
     def _mapped(self, rows: Constraint | None) -> Constraint | None:
         return None if rows is None else Constraint(rows.G @ self.S, rows.h)
 
     def _box(self) -> Constraint | None:
-        rows, self.box_rows = self.box_rows, None  # given once
-        return rows
+        if self.box_given or self.bounds is None:
+            return None
+        self.box_given = True
+        lb, ub = self.bounds
+        return Constraint(np.vstack([self.S, -self.S]), np.concatenate([ub, -lb]))
 
     def first(self) -> Constraint | None:
         return self._mapped(self.step.first())
 
     def missing(self, qdot: np.ndarray) -> Constraint | None:
         joint = self.S @ qdot
-        rows = [self._mapped(self.step.missing(joint))]
-        if self.box_rows is not None and self.bounds is not None:
+        rows = self._mapped(self.step.missing(joint)) if self.grows else None
+        if not self.box_given and self.bounds is not None:
             lb, ub = self.bounds
-            if np.any(joint > ub) or np.any(joint < lb):
-                rows.append(self._box())
-        return stack_constraints(rows, self.S.shape[1])
+            if (joint > ub).any() or (joint < lb).any():
+                box = self._box()
+                rows = box if rows is None else stack_constraints([rows, box], self.S.shape[1])
+        return rows
 
     def rest(self) -> Constraint | None:
         return stack_constraints([self._mapped(self.step.rest()), self._box()], self.S.shape[1])

@@ -164,3 +164,24 @@ def test_the_posture_and_damping_tasks(hand):
     np.testing.assert_allclose(hand.start + step, middle, atol=1e-9)
     damping = DampingTask(3.0).objective(state, DT)
     assert damping is not None and damping.weight == 3.0 and not damping.e.any()
+
+
+def test_an_undamped_singular_subspace_solve_gives_a_minimum_or_says_so(hand):
+    """Two equal synergies and no damping: P x = -c is singular; the backend's minimum is taken
+    (its cost the least-squares one), or the solver says it found none; numpy's LinAlgError
+    never escapes."""
+    rng = np.random.default_rng(5)
+    column = rng.normal(size=(hand.nq, 1))
+    S = np.hstack([column, column])
+    state = HandState(hand, hand.start)
+    task = PointsTask(state.points + rng.normal(scale=0.01, size=state.points.shape))
+    A, e = state.jacobian @ S, task.error(state)
+    best = np.linalg.lstsq(A, e, rcond=None)[0]
+    try:
+        found = solve(state, [task], [], 1.0, make_solver("qp"),
+                      damping=sk.solvers.Damping.constant(0.0), subspace=S)  # fmt: skip
+    except sk.errors.SolverError as error:
+        assert "found no solution" in str(error)
+    else:
+        cost = np.sum((A @ found.variables - e) ** 2)
+        assert cost <= np.sum((A @ best - e) ** 2) * (1 + 1e-6) + 1e-12

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from synergy_kin._math import clip
 from synergy_kin.errors import MappingError
 from synergy_kin.hands.loading import load_hand
 from synergy_kin.human.landmarks import INDEX_TIP, N_LANDMARKS, THUMB_TIP
@@ -74,8 +75,8 @@ class SynergyRoute(Route):
     def rebuilt(self, q_h: np.ndarray) -> np.ndarray:
         """The posture rebuilt from its first K synergies, ``q̄ + S_K S_K^+ (q_h - q̄)``, inside
         the paradigmatic hand's limits."""
-        return np.clip(self.mean + self.S_k @ (self._S_pinv @ (q_h - self.mean)), self._lower,
-                       self._upper)  # fmt: skip
+        return clip(self.mean + self.S_k @ (self._S_pinv @ (q_h - self.mean)), self._lower,
+                    self._upper)  # fmt: skip
 
     def points(self, frame: np.ndarray) -> np.ndarray | None:
         if not np.isfinite(frame).all():

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from synergy_kin._kernels import solve as kernels
+from synergy_kin._math import clip
 from synergy_kin.errors import SolverError
 from synergy_kin.hands.state import HandState
 from synergy_kin.solvers.limits.limit import Limit, LimitStep
@@ -86,5 +87,4 @@ class JointLimits(Limit):
 
     def clip(self, q: np.ndarray) -> np.ndarray:
         """``q`` clipped to the position limits [rad]."""
-        # np.clip's value for floats, at a third of its cost (its dispatch)
-        return np.minimum(np.maximum(q, self.lower), self.upper)
+        return clip(q, self.lower, self.upper)

@@ -46,7 +46,8 @@ class PointsTask(Task):
         if self.targets is None:
             return None
         J = point_kinematics(state, self.points)[1]
-        return Objective(J, self.error(state) / dt, self.weight)
+        error = self.error(state)
+        return Objective(J, error if dt == 1.0 else error / dt, self.weight)  # a fit's dt is 1
 
 
 class ShapeTask(Task):
