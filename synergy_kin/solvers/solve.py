@@ -151,8 +151,8 @@ def solve(
     feasible = first is not None
     qdot = first if first is not None else _box_only(problem)
     while growing:
-        more = [step.missing(qdot) for step in growing]
-        if all(m is None for m in more):
+        more = [rows for step in growing if (rows := step.missing(qdot)) is not None]
+        if not more:
             break
         last = rounds >= max_rounds
         given += more + ([step.rest() for step in growing] if last else [])
@@ -191,6 +191,8 @@ class _InSubspace(LimitStep):
         return self._mapped(self.step.first())
 
     def missing(self, qdot: np.ndarray) -> Constraint | None:
+        if self.box_given and not self.grows:
+            return None  # every row it has was given
         joint = self.S @ qdot
         rows = self._mapped(self.step.missing(joint)) if self.grows else None
         if not self.box_given and self.bounds is not None:

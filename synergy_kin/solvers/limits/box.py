@@ -23,4 +23,6 @@ class BoxLimit(Limit):
         self.lower, self.upper = lower, upper
 
     def step(self, state: HandState, dt: float) -> LimitStep:
+        if dt == 1.0:  # a fit's step: the bounds as they are
+            return LimitStep(box=(self.lower, self.upper))
         return LimitStep(box=(self.lower / dt, self.upper / dt))
