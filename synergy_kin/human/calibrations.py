@@ -182,14 +182,16 @@ _NAMED: dict[str, type[Calibration]] = {
 CALIBRATIONS: tuple[str, ...] = tuple(_NAMED)
 
 
+def _is_frame_number(value: Any) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool)
+
+
 def calibration_setting(value: Any) -> str | int | None:
     """A calibration given as a name or a frame number, as a setting holds it (None for a frame
     or a :class:`Calibration`, which no setting holds)."""
     if isinstance(value, str):
         return value
-    if isinstance(value, int | np.integer) and not isinstance(value, bool):
-        return int(value)
-    return None
+    return int(value) if _is_frame_number(value) else None
 
 
 def calibration_from(value: Any, n_joints: int) -> Calibration:
@@ -205,7 +207,7 @@ def calibration_from(value: Any, n_joints: int) -> Calibration:
                 "a frame"
             )
         return _NAMED[value]()
-    if isinstance(value, int | np.integer) and not isinstance(value, bool):
+    if _is_frame_number(value):
         if value < 0:
             raise MappingError(f"calibration frame {value} is negative; give a frame 0, 1, ...")
         return FrameNumberCalibration(int(value), n_joints)

@@ -139,9 +139,10 @@ class Retargeter:
 
     def route_for(self, kind: str) -> Route:
         """The route built for frames of ``kind`` (``"keypoints"`` or ``"angles"``), once."""
-        return self._routes.get(kind) or self._routes.setdefault(
-            kind, self._route_class(self._context, kind)
-        )
+        route = self._routes.get(kind)
+        if route is None:
+            route = self._routes[kind] = self._route_class(self._context, kind)
+        return route
 
     def reset(self, calibration: Calibration | None = None) -> None:
         """Back to the start: no calibration or target, the robot at its start (the given
@@ -283,7 +284,7 @@ class Retargeter:
                 route.store(records, i)
         arrays = {"t": times, "q_r": q_r, "held": held, "ns": ns, kind: arr}
         arrays.update(run_views(route, self.method, arr, human, records, q_r))
-        arrays.update({k: v for k, v in records.items() if k != "q_k"})
+        arrays.update(route.records(records))
         robot = self.robot
         return Trajectory(
             arrays,

@@ -153,6 +153,11 @@ class Route(ABC):
     def store(self, fields: dict[str, np.ndarray], i: int) -> None:  # noqa: B027
         """Frame ``i``'s values into :meth:`fields`' arrays (after a frame that was not lost)."""
 
+    def records(self, fields: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Those of :meth:`fields`' arrays that a run's trajectory keeps (default: all; the
+        others serve :meth:`landmarks` only)."""
+        return fields
+
     @abstractmethod
     def landmarks(self, frames: np.ndarray, fields: dict[str, np.ndarray]) -> np.ndarray:
         """The human hand a view of the run shows: landmarks (T, 21, 3) [m, keypoint frame]."""

@@ -143,6 +143,9 @@ class SynergyRoute(Route):
         fields["q_h"][i], fields["z"][i] = self.q_h, self.z
         fields["reconstruction_error"][i], fields["q_k"][i] = self.reconstruction_error, self.q_k
 
+    def records(self, fields: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return {k: v for k, v in fields.items() if k != "q_k"}  # q_k: the view's posture
+
     def landmarks(self, frames: np.ndarray, fields: dict[str, np.ndarray]) -> np.ndarray:
         q_k, fit = fields["q_k"], self.human.fit
         out = np.full((len(q_k), N_LANDMARKS, 3), np.nan)
