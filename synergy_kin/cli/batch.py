@@ -20,12 +20,11 @@ import contextlib
 import signal
 import sys
 import threading
-import warnings
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from synergy_kin.cli.console import PREFIX, note
+from synergy_kin.cli.console import PREFIX, WarningLines, note
 from synergy_kin.cli.detection import add_detection_options, smoothing
 from synergy_kin.cli.hands import add_package_dir_option
 from synergy_kin.cli.settings_options import add_settings_options
@@ -37,7 +36,7 @@ from synergy_kin.cli.signals import (
     raising,
 )
 from synergy_kin.cli.values import positive_float, positive_int
-from synergy_kin.errors import HandWarning, SynergyKinWarning, UsageError
+from synergy_kin.errors import UsageError
 
 if TYPE_CHECKING:
     from synergy_kin.datasets.run import BatchInterrupted
@@ -70,44 +69,11 @@ def _sigterm_stops() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
-class _Warnings:
-    """The library's warnings of a run, one line each, each distinct one once; quiet: none of
-    a robot hand's (they say what was done for a hand that still works, as the notes do)."""
-
-    def __init__(self, quiet: bool) -> None:
-        self.quiet = quiet
-        self.said: set[str] = set()
-        self.write = lambda line: print(line, file=sys.stderr, flush=True)
-
-    def say(self, messages: Iterable[str], hand: bool) -> None:
-        if self.quiet and hand:
-            return
-        for message in messages:
-            if message not in self.said:
-                self.said.add(message)
-                self.write(f"{PREFIX} warning: {message}")
-
-    @contextlib.contextmanager
-    def caught(self) -> Iterator[None]:
-        """Say the library's warnings of the block once it ends (others go on as warnings)."""
-        caught: list[warnings.WarningMessage] = []
-        try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", SynergyKinWarning)
-                yield
-        finally:
-            for w in caught:
-                if issubclass(w.category, SynergyKinWarning):
-                    self.say([str(w.message)], issubclass(w.category, HandWarning))
-                else:
-                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-
-
 class _Report:
     """Progress over pairs: a bar on an interactive terminal, else a line every few pairs; each
     failure one line as it happens (unless quiet), and each distinct warning once."""
 
-    def __init__(self, total: int, quiet: bool, said: _Warnings) -> None:
+    def __init__(self, total: int, quiet: bool, said: WarningLines) -> None:
         self.total, self.quiet, self.warnings = total, quiet, said
         self.every = max(1, min(50, total // 10))
         self.bar: Any = None
@@ -214,7 +180,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         smoothing=None if smooth is None else (smooth.min_cutoff, smooth.beta),
         max_hands=args.max_hands,
     )  # fmt: skip
-    said = _Warnings(args.quiet)
+    said = WarningLines(args.quiet)
     with said.caught():  # a robot hand's warnings on loading, once each
         plan = plan_batch(
             args.recordings or None,

@@ -7,7 +7,7 @@ import contextlib
 import os
 import sys
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 from synergy_kin.errors import HandWarning, SynergyKinWarning
@@ -16,6 +16,7 @@ __all__ = [
     "PREFIX",
     "error",
     "note",
+    "WarningLines",
     "warnings_to_stderr",
     "Progress",
     "CompileNotice",
@@ -37,26 +38,49 @@ def note(message: str) -> None:
     print(f"{PREFIX} {message}", file=sys.stderr, flush=True)
 
 
+class WarningLines:
+    """The library's warnings as one ``synergy-kin: warning:`` line each, each distinct message
+    once (over every block :meth:`caught` records); ``quiet`` drops the hand warnings
+    (:class:`~synergy_kin.errors.HandWarning`: meshes not found, a mimic made independent),
+    which, like the notes, say what was done for a hand that still works. :attr:`write` prints a
+    line (a progress bar replaces it with its own)."""
+
+    def __init__(self, quiet: bool = False) -> None:
+        self.quiet = quiet
+        self.said: set[str] = set()
+        self.write: Callable[[str], None] = lambda line: print(line, file=sys.stderr, flush=True)
+
+    def say(self, messages: Iterable[str], hand: bool) -> None:
+        """Say ``messages`` not said yet (none of a hand's when quiet)."""
+        if self.quiet and hand:
+            return
+        for message in messages:
+            if message not in self.said:
+                self.said.add(message)
+                self.write(f"{PREFIX} warning: {message}")
+
+    @contextlib.contextmanager
+    def caught(self) -> Iterator[None]:
+        """Say the library's warnings of the block once it ends (others go on as warnings)."""
+        caught: list[warnings.WarningMessage] = []
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", SynergyKinWarning)
+                yield
+        finally:
+            # after the recording ends: a warning shown while recording would be recorded again
+            for w in caught:
+                if issubclass(w.category, SynergyKinWarning):
+                    self.say([str(w.message)], issubclass(w.category, HandWarning))
+                else:
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 @contextlib.contextmanager
 def warnings_to_stderr(quiet: bool = False) -> Iterator[None]:
-    """Print the library's warnings as one ``synergy-kin: warning:`` line each, each distinct
-    message once; ``quiet`` drops the hand warnings (:class:`~synergy_kin.errors.HandWarning`:
-    meshes not found, a mimic made independent), which, like the notes, say what was done for a
-    hand that still works."""
-    caught: list[warnings.WarningMessage] = []
-    try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", SynergyKinWarning)
-            yield
-    finally:
-        # after the recording ends: a warning shown while recording would be recorded again
-        said: set[str] = set()
-        for w in caught:
-            if not issubclass(w.category, SynergyKinWarning):
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-            elif not (quiet and issubclass(w.category, HandWarning)) and str(w.message) not in said:
-                said.add(str(w.message))
-                print(f"{PREFIX} warning: {w.message}", file=sys.stderr)
+    """The library's warnings of the block as :class:`WarningLines` says them."""
+    with WarningLines(quiet).caught():
+        yield
 
 
 class Progress:
