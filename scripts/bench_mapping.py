@@ -49,9 +49,9 @@ def kinematics_floor(hands: list[sk.Hand], qs: list[np.ndarray], datas: list[pin
         model = hand.model
         qp = hand.to_pinocchio(q)
         pin.computeJointJacobians(model, data, qp)
-        for fid in hand.reference_set.frames:
-            pin.updateFramePlacement(model, data, int(fid))
-            pin.getFrameJacobian(model, data, int(fid), pin.LOCAL_WORLD_ALIGNED)
+        for fid in hand.reference_set.frame_ids:  # Python ints, as the step passes them
+            pin.updateFramePlacement(model, data, fid)
+            pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
 
 
 def main() -> None:
